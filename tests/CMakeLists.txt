@@ -34,7 +34,10 @@ if(DEPTH_HINTS_BUILD_TRAINER)
   file(GLOB train_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/train/*_test.cc)
   add_executable(train_tests ${train_sources})
   target_link_libraries(train_tests PRIVATE dh_train dh_pipeline dh_test_support GTest::gtest_main)
-  gtest_discover_tests(train_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1200)
+  # As depth-hints-train does with mallopt: keep freed heap for torch's per-step blocks
+  # (without it the training tests spend most of their time faulting pages back in).
+  gtest_discover_tests(train_tests DISCOVERY_TIMEOUT 120
+    PROPERTIES TIMEOUT 1200 ENVIRONMENT MALLOC_TOP_PAD_=1073741824)
 endif()
 
 # The Python store reader (pipelines/python) on one store of the shared KITTI frames and its

@@ -16,7 +16,12 @@ double AbsRel(const torch::Tensor& predicted, const torch::Tensor& truth) {
   return ((predicted - truth).abs() / truth).mean().item<double>();
 }
 
-TEST(Training, StepsOnOneSyntheticPairDriveTheLossDown) {
+// Overfitting one pair with the Depth Hints loss. At the trainer's default learning rate (1e-4)
+// the full-resolution output of this pair stays near its initial depth for ~450 steps (the
+// coarser scales fit within 50) and then drops to the truth; at 1e-3 it gets there within ~100
+// steps, so the test uses 1e-3 (measured: abs rel 0.88 -> 0.09-0.32 over three pair/network
+// seeds, loss down by two thirds).
+TEST(Training, StepsOnOneSyntheticPairDriveTheLossDownAndTheDepthTowardTheTruth) {
   SetTorchThreads(0);
   const int w = 128, h = 64;
   TrainingBatch batch = SyntheticPairBatch(w, h);
@@ -26,19 +31,18 @@ TEST(Training, StepsOnOneSyntheticPairDriveTheLossDown) {
   TrainerConfig config;
   config.size = cv::Size(w, h);
   config.batch_size = 2;
-  config.learning_rate = 3e-4;
+  config.learning_rate = 1e-3;
   config.loss.kind = LossKind::kDepthHints;
   Trainer trainer(config);
-  // Measured as the loss sees the network (batch statistics): running statistics of a batch of
-  // one pair lag the weights' fast change in so few steps.
+  // As `predict` sees the network: evaluation mode, the full-resolution output.
   auto depth_error = [&] {
     torch::NoGradGuard no_grad;
-    trainer.network()->train();
+    trainer.network()->eval();
     return AbsRel(DepthFromSigmoid(trainer.network()->forward(batch.network_input)[0]), truth);
   };
   const double error_before = depth_error();
   double first_loss = 0, last_loss = 0;
-  constexpr int kSteps = 100;
+  constexpr int kSteps = 200;
   for (int i = 0; i < kSteps; ++i) {
     const StepResult result = trainer.Step(batch);
     if (i < 5) first_loss += result.total / 5;
@@ -46,10 +50,8 @@ TEST(Training, StepsOnOneSyntheticPairDriveTheLossDown) {
   }
   const double error_after = depth_error();
   EXPECT_LT(last_loss, 0.5 * first_loss);
-  // The depth error is recorded, not asserted: on this pair it rose (0.44 -> 0.88 abs rel)
-  // while the loss halved, which is not understood yet (the proof's hinted runs do learn
-  // metric depth on real frames).
-  EXPECT_TRUE(std::isfinite(error_after));
+  EXPECT_GT(error_before, 0.5);  // the untrained network is far off
+  EXPECT_LT(error_after, 0.5 * error_before);
   RecordProperty("abs_rel_before", std::to_string(error_before));
   RecordProperty("abs_rel_after", std::to_string(error_after));
 }
