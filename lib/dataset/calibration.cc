@@ -152,4 +152,13 @@ KittiCalibration ReadKittiCalibrationOfSequence(const std::string& kitti_root,
   return ReadKittiCalibration(folder + "calib_cam_to_cam.txt", folder + "calib_velo_to_cam.txt");
 }
 
+const KittiCalibration& KittiCalibrationCache::OfSequence(const std::string& sequence) {
+  const std::string date = sequence.substr(0, sequence.find('/'));
+  auto found = by_date_.find(date);
+  if (found == by_date_.end()) {
+    found = by_date_.emplace(date, ReadKittiCalibrationOfSequence(root_, sequence)).first;
+  }
+  return found->second;
+}
+
 }  // namespace depth_hints

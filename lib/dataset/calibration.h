@@ -3,9 +3,11 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "dataset/image_id.h"
 
@@ -44,5 +46,17 @@ KittiCalibration ReadKittiCalibration(const std::string& cam_to_cam_path,
 // The calibration of a sequence "<date>/<date>_drive_XXXX_sync": the files in <root>/<date>/.
 KittiCalibration ReadKittiCalibrationOfSequence(const std::string& kitti_root,
                                                 const std::string& sequence);
+
+// The calibrations of a KITTI raw root, each recording day's read once, when first asked for.
+class KittiCalibrationCache {
+ public:
+  explicit KittiCalibrationCache(std::string kitti_root) : root_(std::move(kitti_root)) {}
+  // Of a sequence "<date>/<date>_drive_XXXX_sync"; throws as ReadKittiCalibrationOfSequence.
+  const KittiCalibration& OfSequence(const std::string& sequence);
+
+ private:
+  std::string root_;
+  std::map<std::string, KittiCalibration> by_date_;
+};
 
 }  // namespace depth_hints

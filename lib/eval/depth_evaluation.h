@@ -6,6 +6,7 @@
 // least one scored pixel.
 #pragma once
 
+#include <exception>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -30,6 +31,19 @@ struct ImageEvaluation {
   // One entry per source of the evaluation; nullopt where that source has no map for the image.
   std::vector<std::optional<DepthScore>> scores;
 };
+
+// Runs score(), which fills `image`; if it throws, `image` is failed with the exception's
+// message and keeps no scores. What the evaluators do with an input they cannot use.
+template <typename Score>
+void ScoreOrMarkFailed(ImageEvaluation& image, Score score) {
+  try {
+    score();
+  } catch (const std::exception& error) {
+    image.outcome = ImageOutcome::kFailed;
+    image.error = error.what();
+    image.scores.clear();
+  }
+}
 
 struct DepthEvaluation {
   std::string protocol;              // one line describing the ground truth and protocol

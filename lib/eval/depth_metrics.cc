@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "eval/disparity_metrics.h"
+#include "eval/masked_pixels.h"
 
 namespace depth_hints {
 namespace {
@@ -49,37 +50,32 @@ DepthMetrics ComputeDepthMetrics(const cv::Mat& predicted, const cv::Mat& ground
   }
   double abs_rel = 0.0, sq_rel = 0.0, squared = 0.0, squared_log = 0.0;
   int64_t pixels = 0, within[3] = {0, 0, 0};
-  for (int y = 0; y < mask.rows; ++y) {
-    const float* prediction = predicted.ptr<float>(y);
-    const float* truth = ground_truth.ptr<float>(y);
-    const uint8_t* inside = mask.ptr<uint8_t>(y);
-    for (int x = 0; x < mask.cols; ++x) {
-      if (!inside[x]) continue;
-      const double gt = truth[x];
-      double pred = prediction[x];
-      if (protocol.clamp_predictions) {
-        pred = std::clamp(pred, static_cast<double>(protocol.min_depth),
-                          static_cast<double>(protocol.max_depth));
-      }
-      if (!IsPositiveDepth(gt) || !IsPositiveDepth(pred)) {
-        throw std::invalid_argument(fmt::format(
-            "ComputeDepthMetrics: pixel ({}, {}) is in the mask but its ground truth {} or "
-            "prediction {} is not a positive depth",
-            x, y, gt, pred));
-      }
-      const double error = gt - pred;
-      abs_rel += std::abs(error) / gt;
-      sq_rel += error * error / gt;
-      squared += error * error;
-      const double log_error = std::log(gt) - std::log(pred);
-      squared_log += log_error * log_error;
-      const double ratio = std::max(gt / pred, pred / gt);
-      within[0] += ratio < 1.25;
-      within[1] += ratio < 1.25 * 1.25;
-      within[2] += ratio < 1.25 * 1.25 * 1.25;
-      ++pixels;
-    }
-  }
+  ForEachMaskedPixel(
+      predicted, ground_truth, mask, [&](int x, int y, float prediction, float truth) {
+        const double gt = truth;
+        double pred = prediction;
+        if (protocol.clamp_predictions) {
+          pred = std::clamp(pred, static_cast<double>(protocol.min_depth),
+                            static_cast<double>(protocol.max_depth));
+        }
+        if (!IsPositiveDepth(gt) || !IsPositiveDepth(pred)) {
+          throw std::invalid_argument(fmt::format(
+              "ComputeDepthMetrics: pixel ({}, {}) is in the mask but its ground truth {} or "
+              "prediction {} is not a positive depth",
+              x, y, gt, pred));
+        }
+        const double error = gt - pred;
+        abs_rel += std::abs(error) / gt;
+        sq_rel += error * error / gt;
+        squared += error * error;
+        const double log_error = std::log(gt) - std::log(pred);
+        squared_log += log_error * log_error;
+        const double ratio = std::max(gt / pred, pred / gt);
+        within[0] += ratio < 1.25;
+        within[1] += ratio < 1.25 * 1.25;
+        within[2] += ratio < 1.25 * 1.25 * 1.25;
+        ++pixels;
+      });
   if (pixels == 0) return {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
   const double n = static_cast<double>(pixels);
   return {abs_rel / n,

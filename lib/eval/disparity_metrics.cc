@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "eval/masked_pixels.h"
+
 namespace depth_hints {
 namespace {
 
@@ -53,17 +55,11 @@ double BadPixelShare(const cv::Mat& predicted, const cv::Mat& ground_truth, cons
   CheckSameFloatMaps(predicted, ground_truth, "BadPixelShare");
   CV_Assert(mask.type() == CV_8UC1 && mask.size() == predicted.size());
   int64_t pixels = 0, bad = 0;
-  for (int y = 0; y < mask.rows; ++y) {
-    const float* prediction = predicted.ptr<float>(y);
-    const float* truth = ground_truth.ptr<float>(y);
-    const uint8_t* inside = mask.ptr<uint8_t>(y);
-    for (int x = 0; x < mask.cols; ++x) {
-      if (!inside[x]) continue;
-      ++pixels;
-      const double error = std::abs(static_cast<double>(prediction[x]) - truth[x]);
-      if (error > rule.pixels && error > rule.relative * static_cast<double>(truth[x])) ++bad;
-    }
-  }
+  ForEachMaskedPixel(predicted, ground_truth, mask, [&](int, int, float prediction, float truth) {
+    ++pixels;
+    const double error = std::abs(static_cast<double>(prediction) - truth);
+    if (error > rule.pixels && error > rule.relative * static_cast<double>(truth)) ++bad;
+  });
   return pixels == 0 ? kNaN : static_cast<double>(bad) / static_cast<double>(pixels);
 }
 
@@ -77,14 +73,9 @@ DisparityScore ScoreDisparity(const cv::Mat& predicted, const cv::Mat& ground_tr
   score.scored_pixels = cv::countNonZero(both);
   score.coverage = Coverage(score.scored_pixels, score.gt_pixels);
   double error_sum = 0.0;
-  for (int y = 0; y < both.rows; ++y) {
-    const float* prediction = predicted.ptr<float>(y);
-    const float* truth = ground_truth.ptr<float>(y);
-    const uint8_t* inside = both.ptr<uint8_t>(y);
-    for (int x = 0; x < both.cols; ++x) {
-      if (inside[x]) error_sum += std::abs(static_cast<double>(prediction[x]) - truth[x]);
-    }
-  }
+  ForEachMaskedPixel(predicted, ground_truth, both, [&](int, int, float prediction, float truth) {
+    error_sum += std::abs(static_cast<double>(prediction) - truth);
+  });
   score.epe =
       score.scored_pixels == 0 ? kNaN : error_sum / static_cast<double>(score.scored_pixels);
   score.bad = BadPixelShare(predicted, ground_truth, both, rule);

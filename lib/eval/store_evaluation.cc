@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <map>
 #include <opencv2/imgproc.hpp>
 
 #include "dataset/calibration.h"
@@ -33,7 +32,8 @@ class StoreEvaluator {
       : store_(store),
         options_(options),
         root_(options.kitti_root.empty() ? store.attributes().source_root : options.kitti_root),
-        matcher_(store.attributes().sweep) {}
+        matcher_(store.attributes().sweep),
+        calibrations_(root_) {}
 
   std::vector<std::string> Sources() const {
     std::vector<std::string> sources = {"fused"};
@@ -55,14 +55,14 @@ class StoreEvaluator {
       image.error = record.error.empty() ? "not generated" : record.error;
       return image;
     }
-    try {
-      const KittiCalibration& calibration = Calibration(record.id.sequence);
+    ScoreOrMarkFailed(image, [&] {
+      const KittiCalibration& calibration = calibrations_.OfSequence(record.id.sequence);
       const std::optional<LidarGroundTruth> truth =
           LoadLidarGroundTruth(root_, record.id, calibration);
       if (!truth) {
         image.outcome = ImageOutcome::kNoGroundTruth;
         image.error = "no " + VelodyneScanPath(root_, record.id);
-        return image;
+        return;
       }
       const cv::Size size = truth->depth.size();
       if (size != cv::Size(record.source_width, record.source_height)) {
@@ -87,24 +87,11 @@ class StoreEvaluator {
       if (!options_.reference_hints_dir.empty()) {
         image.scores.push_back(ScoreReferenceHint(record.id, *truth));
       }
-    } catch (const std::exception& error) {
-      image.outcome = ImageOutcome::kFailed;
-      image.error = error.what();
-      image.scores.clear();
-    }
+    });
     return image;
   }
 
  private:
-  const KittiCalibration& Calibration(const std::string& sequence) {
-    const std::string date = sequence.substr(0, sequence.find('/'));
-    auto found = calibrations_.find(date);
-    if (found == calibrations_.end()) {
-      found = calibrations_.emplace(date, ReadKittiCalibrationOfSequence(root_, sequence)).first;
-    }
-    return found->second;
-  }
-
   std::optional<DepthScore> ScoreReferenceHint(const ImageId& id, const LidarGroundTruth& truth) {
     const std::string path = ReferenceHintPath(options_.reference_hints_dir, id);
     std::error_code error;
@@ -122,7 +109,7 @@ class StoreEvaluator {
   const StoreEvaluationOptions& options_;
   const std::string root_;
   const SweepMatcher matcher_;
-  std::map<std::string, KittiCalibration> calibrations_;
+  KittiCalibrationCache calibrations_;
 };
 
 }  // namespace

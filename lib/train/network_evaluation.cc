@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <map>
 #include <opencv2/imgcodecs.hpp>
 
 #include "dataset/calibration.h"
@@ -32,19 +31,13 @@ double Median(std::vector<float> values) {
 class NetworkEvaluator {
  public:
   NetworkEvaluator(const DepthPredictor& predictor, const NetworkEvaluationOptions& options)
-      : predictor_(predictor), options_(options) {}
+      : predictor_(predictor), options_(options), calibrations_(options.kitti_root) {}
 
   std::optional<Truth> LoadTruth(const ImageId& id) {
     Truth truth;
     if (options_.truth == GroundTruthSource::kLidar) {
-      const std::string date = id.sequence.substr(0, id.sequence.find('/'));
-      auto found = calibrations_.find(date);
-      if (found == calibrations_.end()) {
-        found = calibrations_
-                    .emplace(date, ReadKittiCalibrationOfSequence(options_.kitti_root, id.sequence))
-                    .first;
-      }
-      const auto lidar = LoadLidarGroundTruth(options_.kitti_root, id, found->second);
+      const auto lidar =
+          LoadLidarGroundTruth(options_.kitti_root, id, calibrations_.OfSequence(id.sequence));
       if (!lidar) return std::nullopt;
       truth.depth = lidar->depth;
       truth.focal_baseline = lidar->focal_baseline;
@@ -76,12 +69,12 @@ class NetworkEvaluator {
   ImageEvaluation Evaluate(const ImageId& id) {
     ImageEvaluation image;
     image.id = id;
-    try {
+    ScoreOrMarkFailed(image, [&] {
       const std::optional<Truth> truth = LoadTruth(id);
       if (!truth) {
         image.outcome = ImageOutcome::kNoGroundTruth;
         image.error = "no ground truth";
-        return image;
+        return;
       }
       const auto path = FindKittiImage(options_.kitti_root, id.sequence, id.frame, id.side);
       if (!path) {
@@ -100,11 +93,7 @@ class NetworkEvaluator {
         image.scores.push_back(
             ScoreDepth(depth, thin_truth, options_.protocol, truth->focal_baseline));
       }
-    } catch (const std::exception& error) {
-      image.outcome = ImageOutcome::kFailed;
-      image.error = error.what();
-      image.scores.clear();
-    }
+    });
     return image;
   }
 
@@ -125,7 +114,7 @@ class NetworkEvaluator {
 
   const DepthPredictor& predictor_;
   const NetworkEvaluationOptions& options_;
-  std::map<std::string, KittiCalibration> calibrations_;
+  KittiCalibrationCache calibrations_;
 };
 
 }  // namespace
