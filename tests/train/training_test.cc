@@ -18,9 +18,9 @@ double AbsRel(const torch::Tensor& predicted, const torch::Tensor& truth) {
 
 // Overfitting one pair with the Depth Hints loss. At the trainer's default learning rate (1e-4)
 // the full-resolution output of this pair stays near its initial depth for ~450 steps (the
-// coarser scales fit within 50) and then drops to the truth; at 1e-3 it gets there within ~100
-// steps, so the test uses 1e-3 (measured: abs rel 0.88 -> 0.09-0.32 over three pair/network
-// seeds, loss down by two thirds).
+// coarser scales fit within 90) and then drops to the truth; at 1e-3 it gets there within ~100
+// steps, so the test uses 1e-3 (measured over three pair/network seeds: abs rel 0.88 -> 0.10-0.32
+// from step 90 on; the loss more than halves).
 TEST(Training, StepsOnOneSyntheticPairDriveTheLossDownAndTheDepthTowardTheTruth) {
   SetTorchThreads(0);
   const int w = 128, h = 64;
