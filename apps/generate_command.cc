@@ -19,6 +19,7 @@ struct GenerateArgs {
   std::string root;
   std::string sides = "both";
   std::string sweep;
+  std::string holes = "reference";
   std::string shard;      // "K/N", "off", or empty: from the environment
   int shard_count = 0;    // for JOB_COMPLETION_INDEX
   double log_interval = 30.0;
@@ -137,6 +138,7 @@ int Run(GenerateArgs& args) {
   } else {
     options.sweep.settings = ParseSweepSettings(args.sweep);
   }
+  options.fusion.hole_rule = *ParseHoleRule(args.holes);  // checked by CLI11
   options.tool_version = DEPTH_HINTS_VERSION;
   options.shard = ChooseShard(args);
 
@@ -195,6 +197,13 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   command->add_option("--sweep", args->sweep,
                       "SGBM settings BLOCKxDISPARITIES,... (default: the reference's 12, their "
                       "disparity counts scaled by hint width / 1024)");
+  command
+      ->add_option("--holes", args->holes,
+                   "what a pixel gets where a candidate without a disparity reprojects best: "
+                   "'reference' no hint (as the reference), 'never-win' the best candidate with "
+                   "one (docs/hint-modes.md)")
+      ->check(CLI::IsMember({"reference", "never-win"}))
+      ->capture_default_str();
   command->add_option("--threads", o.threads, "worker threads (0: all cores)")
       ->capture_default_str();
   command->add_option("--in-flight", o.images_in_flight,

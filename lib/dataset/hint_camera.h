@@ -26,6 +26,13 @@ struct HintCamera {
 
   // Row-major 3x3 inverse of the intrinsics, each entry the float32 of the exact inverse.
   std::array<float, 9> InverseIntrinsics() const;
+
+  // The inverse the reference warps with: numpy's float32 pinv(K), whose LAPACK-dependent
+  // residues are known only for the reference camera at 1024x320 (numpy 1.24, netlib LAPACK:
+  // the run of ../shared/reference_hints); for that camera its bits, else the exact inverse.
+  std::array<float, 9> WarpInverseIntrinsics() const;
+  // Which one WarpInverseIntrinsics gives: "numpy-pinv-1024x320" or "exact".
+  const char* WarpInverseIntrinsicsName() const;
 };
 
 }  // namespace depth_hints

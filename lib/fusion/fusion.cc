@@ -323,6 +323,17 @@ void SpansThatDiffer(const cv::Mat& disparity, const cv::Mat& previous, int y,
 
 }  // namespace
 
+const char* HoleRuleName(HoleRule rule) {
+  return rule == HoleRule::kReference ? "reference" : "never-win";
+}
+
+std::optional<HoleRule> ParseHoleRule(const std::string& name) {
+  for (HoleRule rule : {HoleRule::kReference, HoleRule::kNeverWin}) {
+    if (name == HoleRuleName(rule)) return rule;
+  }
+  return std::nullopt;
+}
+
 struct FusionWorkspace::Buffers {
   PaddedPlanes base, lookup, warped;
   BaseStatistics stats;
@@ -386,6 +397,9 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
   sample_y.resize(width);
   b.column_differs.resize(width);
   std::vector<Span>& spans = b.spans;
+  // With holes competing too, the skip of SpansThatDiffer stays exact: a later candidate whose
+  // 3x3 window of disparities equals its predecessor's has the same loss and loses the tie.
+  const bool holes_compete = inputs.options.hole_rule == HoleRule::kReference;
   for (size_t k = 0; k < candidates.size(); ++k) {
     const cv::Mat& disparity = candidates[k].disparity;
     const cv::Mat* previous = k > 0 ? &candidates[k - 1].disparity : nullptr;
@@ -403,7 +417,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
         PhotometricLossRow(warped, base, stats, y, begin, end, width, ssim_term, l1_term,
                            loss.data());
         for (int x = begin; x < end; ++x) {
-          const bool wins = raw[x] > 0 && loss[x] < best[x];
+          const bool wins = (holes_compete || raw[x] > 0) && loss[x] < best[x];
           best[x] = wins ? loss[x] : best[x];
           index[x] = wins ? static_cast<uint8_t>(k) : index[x];
         }
@@ -420,7 +434,8 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
     int16_t* disparity = hint.disparity.ptr<int16_t>(y);
     uint8_t* setting = hint.setting.ptr<uint8_t>(y);
     for (int x = 0; x < width; ++x) {
-      if (index[x] == kHoleSetting) {
+      // A winning hole (reference rule) is no hint, as is a pixel no candidate won.
+      if (index[x] == kHoleSetting || candidates[index[x]].disparity.ptr<int16_t>(y)[x] <= 0) {
         disparity[x] = 0;
         setting[x] = kHoleSetting;
       } else {

@@ -1,7 +1,8 @@
 // Fuses the candidate disparities of a sweep into one hint: per pixel, the candidate whose
 // warp of the other image best reproduces the base image under 0.85*(1-SSIM)/2 + 0.15*L1,
 // with the reference's float32 arithmetic (grid_sample align_corners=True, border padding,
-// 3x3 SSIM with reflect-101 padding). A candidate without a disparity never wins a pixel.
+// 3x3 SSIM with reflect-101 padding). What a pixel gets when a candidate without a disparity
+// (a hole) has the lowest loss is the HoleRule's choice.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -9,6 +10,8 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "dataset/hint_camera.h"
@@ -18,6 +21,23 @@ namespace depth_hints {
 
 // The setting value of a pixel without a hint.
 constexpr uint8_t kHoleSetting = 255;
+
+// Candidates without a disparity at a pixel (raw <= 0, "holes") are warped as the reference
+// warps depth 0: to the lookup image's corner (row 0; column 0 for a left base image, W-1 for
+// a right one).
+enum class HoleRule {
+  kReference,  // holes compete with that corner loss, as in the reference; a winning hole = no hint
+  kNeverWin,   // holes never win; no hint only where no candidate has a disparity
+};
+
+// "reference", "never-win"; and back (nullopt for another name).
+const char* HoleRuleName(HoleRule rule);
+std::optional<HoleRule> ParseHoleRule(const std::string& name);
+
+// The choices of a fusion besides its inputs.
+struct FusionOptions {
+  HoleRule hole_rule = HoleRule::kReference;
+};
 
 struct FusionCandidate {
   cv::Mat disparity;  // CV_16SC1 raw SGBM output (1/16 px) in the base view; <= 0 = no disparity
@@ -36,6 +56,7 @@ struct FusionInputs {
   Side side = Side::kLeft;  // kLeft: the lookup camera is to the right of the base camera
   HintCamera camera;   // at the image size
   std::array<float, 9> inverse_intrinsics{};  // as HintCamera::InverseIntrinsics()
+  FusionOptions options;
 };
 
 // Buffers that FuseCandidates reuses between calls (fresh large allocations cost more than

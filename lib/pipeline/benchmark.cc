@@ -56,9 +56,9 @@ BenchmarkResult RunBenchmark(const BenchmarkOptions& options) {
     tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
     FusionWorkspace workspace;
     HintTimings timings;
-    MakeHint(pairs[0], images[0].side, matcher, camera, &workspace, &timings);  // warm-up
+    MakeHint(pairs[0], images[0].side, matcher, camera, {}, &workspace, &timings);  // warm-up
     timings = {};
-    MakeHint(pairs[0], images[0].side, matcher, camera, &workspace, &timings);
+    MakeHint(pairs[0], images[0].side, matcher, camera, {}, &workspace, &timings);
     result.sgbm_ms_per_image = 1e3 * timings.match;
     result.fuse_ms_per_image = 1e3 * timings.fuse;
   }

@@ -193,7 +193,8 @@ void ComputeImage(const GenerateOptions& options, const SweepMatcher& matcher,
           hint_size.height));
     }
     HintTimings timings;
-    const FusedHint hint = MakeHint(pair, id.side, matcher, camera, workspace, &timings);
+    const FusedHint hint =
+        MakeHint(pair, id.side, matcher, camera, options.fusion, workspace, &timings);
     task.seconds.match = timings.match;
     task.seconds.fuse = timings.fuse;
     const auto encode_start = Clock::now();
@@ -239,6 +240,8 @@ Job PlanJob(const GenerateOptions& options) {
       options.scale_sweep ? SweepForWidth(options.sweep, hint_size.width) : options.sweep;
   CheckSweepFits(attributes.sweep, hint_size.width);
   attributes.tool_version = options.tool_version;
+  attributes.hole_rule = options.fusion.hole_rule;
+  attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
   if (options.layout) {
     attributes.source_root = fs::absolute(options.layout_root).string();
     attributes.split_path = LayoutListing(*options.layout, attributes.source_root);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "dataset/stereo_manifest.h"
+#include "fusion/fusion.h"
 #include "pipeline/shard.h"
 #include "stereo/sweep_config.h"
 #include "store/hint_encoding.h"
@@ -44,6 +45,7 @@ struct GenerateOptions {
   // image must have (an image of another size fails, naming both sizes).
   bool native_size = false;
   SweepConfig sweep = SweepConfig::Reference();
+  FusionOptions fusion;  // the hole rule
   // Scale the sweep's disparity counts by hint width / 1024 (the width the reference sweep is
   // made for), rounded to multiples of 16; for a sweep that was not given explicitly.
   bool scale_sweep = false;

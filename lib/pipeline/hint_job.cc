@@ -54,8 +54,8 @@ StereoPair LoadStereoPair(const std::string& kitti_root, const ImageId& id, cv::
 }
 
 FusedHint MakeHint(const StereoPair& pair, Side side, const SweepMatcher& matcher,
-                   const HintCamera& camera, FusionWorkspace* workspace,
-                   HintTimings* timings) {
+                   const HintCamera& camera, const FusionOptions& fusion,
+                   FusionWorkspace* workspace, HintTimings* timings) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<cv::Mat> runs = matcher.MatchAll(pair.left, pair.right, side);
   const auto matched = std::chrono::steady_clock::now();
@@ -68,7 +68,8 @@ FusedHint MakeHint(const StereoPair& pair, Side side, const SweepMatcher& matche
   inputs.lookup_rgb = side == Side::kLeft ? pair.right : pair.left;
   inputs.side = side;
   inputs.camera = camera;
-  inputs.inverse_intrinsics = camera.InverseIntrinsics();
+  inputs.options = fusion;
+  inputs.inverse_intrinsics = camera.WarpInverseIntrinsics();
   FusedHint hint = FuseCandidates(inputs, candidates, workspace);
   if (timings != nullptr) {
     const auto fused = std::chrono::steady_clock::now();

@@ -37,10 +37,10 @@ struct HintTimings {
   double fuse = 0.0;
 };
 
-// The fused hint of `side` of a loaded pair, fused in `workspace` (one per thread); adds its
-// step times to `timings` if given.
+// The fused hint of `side` of a loaded pair, fused with `fusion` in `workspace` (one per
+// thread), warping with camera.WarpInverseIntrinsics(); adds its step times to `timings` if given.
 FusedHint MakeHint(const StereoPair& pair, Side side, const SweepMatcher& matcher,
-                   const HintCamera& camera, FusionWorkspace* workspace,
-                   HintTimings* timings = nullptr);
+                   const HintCamera& camera, const FusionOptions& fusion,
+                   FusionWorkspace* workspace, HintTimings* timings = nullptr);
 
 }  // namespace depth_hints

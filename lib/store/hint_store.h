@@ -1,7 +1,7 @@
 // What a hint store holds: one row per image of a split list or manifest, the attributes a
 // reader needs to interpret the rows, and the per-image hint itself.
 //
-// HDF5 layout (schema 2), readable with plain h5py and the HDF5 tools, no custom filters:
+// HDF5 layout (schema 3), readable with plain h5py and the HDF5 tools, no custom filters:
 //   /hints/disparity  int16 [N,H,W]  SGBM fixed point (1/16 px) in the base view; 0 = no hint
 //   /hints/setting    uint8 [N,H,W]  index into the sweep of the winning setting; 255 = no hint
 //   /index/...        one entry per row: sequence, frame, side, source size, coverage, status,
@@ -9,7 +9,10 @@
 // Every image is resized from its source size to the store's H x W. Chunks are one image
 // (1,H,W), filtered with shuffle + deflate. Root attributes: see StoreAttributes, plus
 // schema_version, disparity_scale, hole_setting, hole_disparity, align_corners ("true") and
-// created_utc. Schema 1 is schema 2 without the calibration columns; both are read.
+// created_utc. Schema 3 adds the root attributes hole_rule ("reference" | "never-win": see
+// HoleRule) and inverse_intrinsics (how the warp's inverse intrinsics were made: see
+// HintCamera::WarpInverseIntrinsics). Schema 2 is schema 3 without them (its holes never won,
+// its inverse was exact); schema 1 is schema 2 without the calibration columns. All are read.
 #pragma once
 
 #include <cstdint>
@@ -26,7 +29,7 @@
 
 namespace depth_hints {
 
-constexpr int kStoreSchemaVersion = 2;
+constexpr int kStoreSchemaVersion = 3;
 constexpr int kOldestReadableSchemaVersion = 1;
 
 enum class ImageStatus : int8_t { kPending = 0, kDone = 1, kFailed = 2 };
@@ -52,6 +55,9 @@ struct StoreAttributes {
   std::string source_root;   // the KITTI root (layout root, manifest folder) of the images
   std::string split_path;    // the split list or manifest; for a layout, what was scanned
   std::string split_sha256;  // hex SHA-256 of its bytes (of a layout: of the listing found)
+  // Schema 3; what a schema 1 or 2 store was made with: holes never won, exact inverse.
+  HoleRule hole_rule = HoleRule::kNeverWin;
+  std::string inverse_intrinsics = "exact";  // HintCamera::WarpInverseIntrinsicsName()
 };
 
 // An I/O or format problem with a store; the message names the file.

@@ -21,7 +21,9 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
           {"tool_version", a.tool_version},
           {"source_root", a.source_root},
           {"split_path", a.split_path},
-          {"split_sha256", a.split_sha256}};
+          {"split_sha256", a.split_sha256},
+          {"hole_rule", HoleRuleName(a.hole_rule)},
+          {"inverse_intrinsics", a.inverse_intrinsics}};
 }
 
 std::string AttributeDifference(const StoreAttributes& a, const StoreAttributes& b) {

@@ -53,6 +53,8 @@ constexpr SchemaConstant kSchemaConstants[] = {{"disparity_scale", kDisparitySca
                                                {"hole_disparity", kHoleDisparity}};
 
 constexpr char kSchemaVersion[] = "schema_version";
+constexpr char kHoleRule[] = "hole_rule";
+constexpr char kInverseIntrinsics[] = "inverse_intrinsics";
 
 // The calibration columns of schema 2: where a record keeps each value, where the index keeps
 // each dataset.
@@ -118,6 +120,8 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
     hdf5::WriteAttribute(file, field.name, attributes.*field.member, path);
   }
   hdf5::WriteAttribute(file, "align_corners", std::string("true"), path);
+  hdf5::WriteAttribute(file, kHoleRule, std::string(HoleRuleName(attributes.hole_rule)), path);
+  hdf5::WriteAttribute(file, kInverseIntrinsics, attributes.inverse_intrinsics, path);
   hdf5::WriteAttribute(file, "created_utc", UtcNow(), path);
 }
 
@@ -162,6 +166,15 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
   }
   for (const TextField& field : kTextFields) {
     attributes.*field.member = hdf5::ReadStringAttribute(file, field.name, path);
+  }
+  if (version >= 3) {
+    const std::string rule = hdf5::ReadStringAttribute(file, kHoleRule, path);
+    const std::optional<HoleRule> hole_rule = ParseHoleRule(rule);
+    if (!hole_rule) {
+      throw StoreError(fmt::format("{}: bad hint store: unknown {} '{}'", path, kHoleRule, rule));
+    }
+    attributes.hole_rule = *hole_rule;
+    attributes.inverse_intrinsics = hdf5::ReadStringAttribute(file, kInverseIntrinsics, path);
   }
   return attributes;
 }

@@ -57,11 +57,10 @@ class EvaluateCommand : public ::testing::Test {
 
 fs::path* EvaluateCommand::store_ = nullptr;
 
-// Measured on this store: fused coverage 0.960, abs rel 0.0825, sq rel 0.95, RMSE 4.08,
-// delta<1.25 0.939, D1 0.108 over the 22 images (drive 0001: abs rel 0.064, delta 0.959; drive
-// 0005's one frame has a specular road the matchers get wrong: abs rel 0.27). Single settings
-// cover 77-93% of the LiDAR pixels at abs rel 0.075-0.083; the reference's hints 0.934 at 0.076
-// (they let holes win over poor candidates, so cover less).
+// The store is made with the default hole rule, the reference's, so that its hints are the
+// reference's: coverage 0.934, abs rel 0.076 over the 22 images (with --holes never-win: 0.960 at
+// 0.0825). Drive 0005's one frame has a specular road the matchers get wrong. Single settings
+// cover 77-93% of the LiDAR pixels at abs rel 0.075-0.083.
 TEST_F(EvaluateCommand, ScoresFusedHintsEachSettingAndTheReference) {
   std::string output;
   ASSERT_EQ(RunDepthHints("evaluate " + store_->string() +
@@ -83,8 +82,8 @@ TEST_F(EvaluateCommand, ScoresFusedHintsEachSettingAndTheReference) {
 
   const nlohmann::json fused = Summary(json["overall"], "overall", "fused");
   EXPECT_EQ(fused["images"], 22);
-  EXPECT_GT(fused["coverage"].get<double>(), 0.94);
-  EXPECT_LT(fused["coverage"].get<double>(), 0.98);
+  EXPECT_GT(fused["coverage"].get<double>(), 0.92);
+  EXPECT_LT(fused["coverage"].get<double>(), 0.95);
   EXPECT_GT(fused["abs_rel"].get<double>(), 0.06);
   EXPECT_LT(fused["abs_rel"].get<double>(), 0.10);
   EXPECT_GT(fused["a1"].get<double>(), 0.92);
@@ -103,10 +102,10 @@ TEST_F(EvaluateCommand, ScoresFusedHintsEachSettingAndTheReference) {
     EXPECT_LT(std::abs(fused["abs_rel"].get<double>() - single["abs_rel"].get<double>()), 0.02)
         << sources[source];
   }
-  // Our fusion is the reference's (never letting holes win): the same accuracy, more coverage.
-  const nlohmann::json reference = Summary(json["sequences"], kDrive0001, "reference");
-  EXPECT_NEAR(drive["abs_rel"].get<double>(), reference["abs_rel"].get<double>(), 0.005);
-  EXPECT_GT(drive["coverage"].get<double>(), reference["coverage"].get<double>());
+  // Under the reference hole rule our hints are the reference's: the same pixels, the same scores.
+  const nlohmann::json reference = Summary(json["overall"], "overall", "reference");
+  EXPECT_NEAR(fused["abs_rel"].get<double>(), reference["abs_rel"].get<double>(), 1e-9);
+  EXPECT_NEAR(fused["coverage"].get<double>(), reference["coverage"].get<double>(), 1e-9);
 }
 
 TEST_F(EvaluateCommand, TextAndCsvAreStableAcrossRuns) {

@@ -1,4 +1,4 @@
-// Parity with the reference implementation's hints on real KITTI frames.
+// Parity with the reference implementation's hints on real KITTI frames, for each hole rule.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -12,28 +12,38 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(Parity, ExportedDepthEqualsTheReferenceHints) {
-  DEPTH_HINTS_REQUIRE_SHARED();
+// Pixel counts of our exported hints against the reference's, over all images.
+struct Agreement {
+  int images = 0;
+  double pixels = 0;
+  double agree = 0;            // both without a hint, or both with the same float32 bits
+  double both = 0, equal = 0;  // both with a hint; of those, bit-equal
+  double reference_only = 0, ours_only = 0;
+  double reference_filled = 0, ours_filled = 0;
+};
+
+// generate (with `holes`) + export of the 22 shared reference images, compared with the
+// reference's .npy files.
+Agreement CompareWithReference(const std::string& holes) {
   const fs::path reference = testing::SharedDir() / "reference_hints";
-  const fs::path dir = testing::MakeScratchDir("parity");
+  const fs::path dir = testing::MakeScratchDir("parity-" + holes);
   std::string output;
-  ASSERT_EQ(testing::RunDepthHints("generate --quiet --kitti-root " +
+  Agreement agreement;
+  EXPECT_EQ(testing::RunDepthHints("generate --quiet --holes " + holes + " --kitti-root " +
                                        (testing::SharedDir() / "data/kitti_raw").string() +
                                        " --split " + (reference / "files.txt").string() +
                                        " --out " + (dir / "hints.h5").string(),
                                    &output),
             0)
       << output;
-  ASSERT_EQ(testing::RunDepthHints(
+  EXPECT_EQ(testing::RunDepthHints(
                 "export --format npy " + (dir / "hints.h5").string() + " " + (dir / "npy").string(),
                 &output),
             0)
       << output;
-
   std::ifstream files(reference / "files.txt");
   std::string sequence, side;
-  int frame = 0, images = 0;
-  double both = 0, equal = 0, reference_filled = 0, ours_filled = 0;
+  int frame = 0;
   while (files >> sequence >> frame >> side) {
     char stem[16];
     std::snprintf(stem, sizeof(stem), "%010d", frame);
@@ -41,30 +51,52 @@ TEST(Parity, ExportedDepthEqualsTheReferenceHints) {
         fs::path(sequence) / (side == "l" ? "image_02" : "image_03") / (std::string(stem) + ".npy");
     const cv::Mat theirs = testing::ReadNpyFloat(reference / file, 320, 1024);
     const cv::Mat ours = testing::ReadNpyFloat(dir / "npy" / file, 320, 1024);
-    long missed = 0;
     for (int y = 0; y < 320; ++y) {
       for (int x = 0; x < 1024; ++x) {
         const float a = theirs.at<float>(y, x), b = ours.at<float>(y, x);
-        reference_filled += a > 0;
-        ours_filled += b > 0;
-        if (a > 0 && b > 0) {
-          ++both;
-          equal += std::memcmp(&a, &b, sizeof(float)) == 0;
-        }
-        // A reference hint always comes from a candidate with a disparity: we must have one.
-        missed += a > 0 && !(b > 0);
+        const bool has_a = a > 0, has_b = b > 0;
+        const bool same = has_a && has_b && std::memcmp(&a, &b, sizeof(float)) == 0;
+        agreement.reference_filled += has_a;
+        agreement.ours_filled += has_b;
+        agreement.both += has_a && has_b;
+        agreement.equal += same;
+        agreement.reference_only += has_a && !has_b;
+        agreement.ours_only += has_b && !has_a;
+        agreement.agree += same || (!has_a && !has_b);
       }
     }
-    EXPECT_EQ(missed, 0) << file;
-    ++images;
+    ++agreement.images;
   }
-  ASSERT_EQ(images, 22);
-  const double equal_share = equal / both;
+  agreement.pixels = agreement.images * 327680.0;
   std::printf(
-      "parity: %.5f%% bit-equal where both have a hint; coverage ours %.4f, reference %.4f\n",
-      100 * equal_share, ours_filled / (images * 327680.0), reference_filled / (images * 327680.0));
-  EXPECT_GE(equal_share, 0.995);
-  EXPECT_GE(ours_filled, reference_filled);
+      "parity --holes %s: %.4f%% of all pixels agree, %.4f%% bit-equal where both have a hint; "
+      "only the reference has a hint at %.0f pixels, only we at %.0f; coverage ours %.4f, "
+      "reference %.4f\n",
+      holes.c_str(), 100 * agreement.agree / agreement.pixels,
+      100 * agreement.equal / agreement.both, agreement.reference_only, agreement.ours_only,
+      agreement.ours_filled / agreement.pixels, agreement.reference_filled / agreement.pixels);
+  return agreement;
+}
+
+// The default: hole candidates compete as in the reference, so that hint and no hint, and the
+// value, are the reference's on (nearly) every pixel.
+TEST(Parity, ReferenceRuleEqualsTheReferenceHintsOnAllPixels) {
+  DEPTH_HINTS_REQUIRE_SHARED();
+  const Agreement agreement = CompareWithReference("reference");
+  ASSERT_EQ(agreement.images, 22);
+  EXPECT_GE(agreement.agree / agreement.pixels, 0.999);
+  EXPECT_GE(agreement.equal / agreement.both, 0.999);
+}
+
+// Holes never winning: every reference hint is there with the reference's value (nearly
+// always), and more pixels have one.
+TEST(Parity, NeverWinRuleKeepsEveryReferenceHintAndFillsMore) {
+  DEPTH_HINTS_REQUIRE_SHARED();
+  const Agreement agreement = CompareWithReference("never-win");
+  ASSERT_EQ(agreement.images, 22);
+  EXPECT_EQ(agreement.reference_only, 0);
+  EXPECT_GE(agreement.equal / agreement.both, 0.995);
+  EXPECT_GT(agreement.ours_filled, agreement.reference_filled);
 }
 
 }  // namespace

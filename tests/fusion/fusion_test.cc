@@ -12,8 +12,8 @@ namespace depth_hints {
 namespace {
 
 // A plain transcription of the reference, one pixel at a time: warp every candidate, score
-// 0.85 * SSIM term + 0.15 * L1 on 3x3 reflect-101 windows, take the first minimum among the
-// candidates that have a disparity.
+// 0.85 * SSIM term + 0.15 * L1 on 3x3 reflect-101 windows, take the first minimum (among the
+// candidates that have a disparity for the never-win rule); a winning hole is no hint.
 class PlainFusion {
  public:
   explicit PlainFusion(const FusionInputs& in) : in_(in) {}
@@ -30,11 +30,12 @@ class PlainFusion {
         float best = std::numeric_limits<float>::infinity();
         int winner = -1;
         for (size_t k = 0; k < candidates.size(); ++k) {
-          if (candidates[k].disparity.at<int16_t>(y, x) <= 0) continue;
+          const bool hole = candidates[k].disparity.at<int16_t>(y, x) <= 0;
+          if (hole && in_.options.hole_rule == HoleRule::kNeverWin) continue;
           const float loss = Loss(warped[k], x, y);
           if (loss < best) best = loss, winner = static_cast<int>(k);
         }
-        if (winner < 0) continue;
+        if (winner < 0 || candidates[winner].disparity.at<int16_t>(y, x) <= 0) continue;
         hint.disparity.at<int16_t>(y, x) = candidates[winner].disparity.at<int16_t>(y, x);
         hint.setting.at<uint8_t>(y, x) = candidates[winner].setting;
         ++filled;
@@ -160,8 +161,10 @@ std::vector<FusionCandidate> RandomCandidates(int w, int h, int count, std::mt19
   return candidates;
 }
 
-FusionInputs MakeInputs(const cv::Mat& base, const cv::Mat& lookup, Side side) {
+FusionInputs MakeInputs(const cv::Mat& base, const cv::Mat& lookup, Side side,
+                        HoleRule rule = HoleRule::kNeverWin) {
   FusionInputs inputs;
+  inputs.options.hole_rule = rule;
   inputs.base_rgb = base;
   inputs.lookup_rgb = lookup;
   inputs.side = side;
@@ -183,9 +186,35 @@ TEST(Fusion, EqualsPlainImplementationOnRandomImages) {
       const cv::Mat base = RandomImage(size.width, size.height, rng);
       const cv::Mat lookup = RandomImage(size.width, size.height, rng);
       const auto candidates = RandomCandidates(size.width, size.height, 6, rng);
-      const FusionInputs inputs = MakeInputs(base, lookup, side);
-      ExpectSameHint(FuseCandidates(inputs, candidates), PlainFusion(inputs).Fuse(candidates));
+      for (HoleRule rule : {HoleRule::kReference, HoleRule::kNeverWin}) {
+        const FusionInputs inputs = MakeInputs(base, lookup, side, rule);
+        ExpectSameHint(FuseCandidates(inputs, candidates), PlainFusion(inputs).Fuse(candidates));
+      }
     }
+  }
+}
+
+// Under the reference rule a hole competes with the colour of the lookup image's corner
+// (row 0; column 0 seen from the left image, W-1 from the right): where the base image has that
+// colour and the valid candidate warps to another one, the hole wins and the pixel has no hint.
+TEST(Fusion, AHoleWinsWhereTheCornerColourFitsBetterUnderTheReferenceRule) {
+  const int w = 40, h = 12;
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    cv::Mat lookup(h, w, CV_8UC3, cv::Scalar(200, 200, 200));
+    const int corner_x = side == Side::kLeft ? 0 : w - 1;
+    lookup.at<cv::Vec3b>(0, corner_x) = cv::Vec3b(10, 20, 30);
+    const cv::Mat base(h, w, CV_8UC3, cv::Scalar(10, 20, 30));
+    cv::Mat valid(h, w, CV_16SC1, cv::Scalar(2 * kDisparityScale));
+    cv::Mat holes(h, w, CV_16SC1, cv::Scalar(-16));
+    const std::vector<FusionCandidate> candidates = {{valid, 0}, {holes, 1}};
+    const FusedHint reference =
+        FuseCandidates(MakeInputs(base, lookup, side, HoleRule::kReference), candidates);
+    EXPECT_EQ(reference.coverage, 0.0);
+    EXPECT_EQ(cv::countNonZero(reference.setting != kHoleSetting), 0);
+    const FusedHint never_win =
+        FuseCandidates(MakeInputs(base, lookup, side, HoleRule::kNeverWin), candidates);
+    EXPECT_EQ(never_win.coverage, 1.0);
+    EXPECT_EQ(cv::countNonZero(never_win.disparity != 2 * kDisparityScale), 0);
   }
 }
 

@@ -60,7 +60,7 @@ rows = [
 {rows}]
 f = h5py.File('hints.h5', 'r')
 a = f.attrs
-for name, value in [('schema_version', 2), ('width', W), ('height', H), ('disparity_scale', 16),
+for name, value in [('schema_version', 3), ('width', W), ('height', H), ('disparity_scale', 16),
                     ('hole_setting', 255), ('hole_disparity', 0), ('sgbm_p1', {p1}),
                     ('sgbm_p2', {p2}), ('sgbm_speckle_range', {speckle_range}),
                     ('sgbm_speckle_window_size', {speckle_window_size})]:
@@ -74,7 +74,8 @@ for name, values in [('sweep_block_size', {block_sizes}),
     assert a[name].tolist() == values, (name, a[name])
 for name, value in [('tool_version', {tool_version}), ('source_root', {source_root}),
                     ('split_path', {split_path}), ('split_sha256', {split_sha256}),
-                    ('align_corners', 'true')]:
+                    ('align_corners', 'true'), ('hole_rule', {hole_rule}),
+                    ('inverse_intrinsics', {inverse_intrinsics})]:
     assert isinstance(a[name], str) and a[name] == value, (name, a[name])
 assert re.fullmatch(r'\d{{4}}-\d\d-\d\dT\d\d:\d\d:\d\dZ', a['created_utc']), a['created_utc']
 
@@ -124,7 +125,9 @@ print('h5py read', len(rows), 'rows')
       fmt::arg("tool_version", PyString(attributes.tool_version)),
       fmt::arg("source_root", PyString(attributes.source_root)),
       fmt::arg("split_path", PyString(attributes.split_path)),
-      fmt::arg("split_sha256", PyString(attributes.split_sha256)));
+      fmt::arg("split_sha256", PyString(attributes.split_sha256)),
+      fmt::arg("hole_rule", PyString(HoleRuleName(attributes.hole_rule))),
+      fmt::arg("inverse_intrinsics", PyString(attributes.inverse_intrinsics)));
   std::string output;
   ASSERT_EQ(RunPython(dir, script, &output), 0) << output;
   EXPECT_NE(output.find("h5py read 15 rows"), std::string::npos) << output;

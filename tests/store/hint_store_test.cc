@@ -270,7 +270,7 @@ TEST(HintStoreTest, ReaderRejectsOtherHdf5FilesAndSchemaVersions) {
 import h5py, numpy as np
 h5py.File('plain.h5', 'w').create_dataset('x', data=np.arange(3))
 with h5py.File('hints.h5', 'r+') as f:
-    f.attrs['schema_version'] = np.int32(3)
+    f.attrs['schema_version'] = np.int32(4)
 )",
                       &output),
             0)
@@ -283,7 +283,7 @@ with h5py.File('hints.h5', 'r+') as f:
 
   const std::string version_message = StoreErrorMessage([&] { HintStoreReader{store.path}; });
   EXPECT_NE(version_message.find(store.path), std::string::npos) << version_message;
-  EXPECT_NE(version_message.find("schema_version 3"), std::string::npos) << version_message;
+  EXPECT_NE(version_message.find("schema_version 4"), std::string::npos) << version_message;
 }
 
 TEST(HintStoreTest, ReadsSchema1StoresWithoutCalibration) {
@@ -309,6 +309,27 @@ with h5py.File('hints.h5', 'r+') as f:
   EXPECT_TRUE(SameImage(reader.ReadHint(0).disparity, store.hints[0].disparity));
   const std::string message = StoreErrorMessage([&] { reader.ReadMetricDepth(0); });
   EXPECT_NE(message.find("has no calibration"), std::string::npos) << message;
+  // Before schema 3 holes never won and the inverse intrinsics were exact.
+  EXPECT_EQ(reader.attributes().hole_rule, HoleRule::kNeverWin);
+  EXPECT_EQ(reader.attributes().inverse_intrinsics, "exact");
+}
+
+TEST(HintStoreTest, Schema3AttributesRoundTripAndAnUnknownHoleRuleIsRefused) {
+  const auto dir = MakeScratchDir("schema3");
+  const TestStore store = WriteTestStore(dir, {16, 8}, 2, 11);
+  EXPECT_EQ(HintStoreReader(store.path).attributes().hole_rule, store.attributes.hole_rule);
+  std::string output;
+  ASSERT_EQ(RunPython(dir, R"(
+import h5py
+with h5py.File('hints.h5', 'r+') as f:
+    assert f.attrs['hole_rule'] in ('reference', 'never-win'), f.attrs['hole_rule']
+    f.attrs['hole_rule'] = 'sometimes'
+)",
+                      &output),
+            0)
+      << output;
+  const std::string message = StoreErrorMessage([&] { HintStoreReader{store.path}; });
+  EXPECT_NE(message.find("unknown hole_rule 'sometimes'"), std::string::npos) << message;
 }
 
 TEST(HintStoreTest, MetricDepthFromTheRowsCalibrationAtTheSourceSize) {
