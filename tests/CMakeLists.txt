@@ -9,6 +9,48 @@ target_compile_definitions(dh_test_support PRIVATE
   DEPTH_HINTS_BINARY="$<TARGET_FILE:depth-hints>"
   DEPTH_HINTS_SYSTEM_PYTHON="/usr/bin/python3")
 
+# ctest labels (docs/testing.md): every test is `unit`, `integration` (runs the depth-hints
+# binary, or a stage chain end to end on real data) or `system` (needs Slurm daemons, Chromium,
+# Python or qemu). A test gets its folder's label (apps: integration, the rest: unit) unless it
+# matches a gtest pattern below; system wins over integration.
+set(system_tests
+  Slurm.*                                               # munged, slurmctld, slurmd
+  InspectTest.ThePicturePageRendersInHeadlessChromium   # chromium
+  # /usr/bin/python3 with h5py, numpy, PIL:
+  Readers.* PillowReferenceTest.* H5pyCompatTest.* NpyExportTest.WritesWhatNumpySaveWrites
+  HintEncodingTest.ChunksAreTheOnesHdf5WritesThroughItsFilters
+  HintStoreTest.ReaderRejectsOtherHdf5FilesAndSchemaVersions
+  HintStoreTest.ReadsSchema1StoresWithoutCalibration
+  VerifyTest.ACorruptChunkNamesItsImage VerifyTest.AnIndexThatDisagreesWithTheDataNamesEachImage
+  VerifyTest.AMissingChunkOrAMissingAttributeIsDamage VerifyTest.AFileThatIsNotAStoreIsDamaged
+  VerifyTest.FailedImagesAreListedWithTheirReason VerifyTest.APartialStoreWithPendingRowsIsIncomplete
+)
+set(integration_tests
+  StereoCorpusTest.*         # depth-hints generate/verify/inspect/evaluate on KITTI 2015, Middlebury
+  DisparityBenchmarkTest.*   # sweep + fusion + scores on the shared KITTI 2015 / Middlebury frames
+  # The trainer's loop end to end (hundreds of steps; minutes on 2 cores):
+  Training.StepsOnOneSyntheticPairDriveTheLossDownAndTheDepthTowardTheTruth
+  Training.CheckpointResumeGivesTheSameNextStep
+)
+
+# Which tests of `target` get `label`: gtest_discover_tests once per label, with a filter.
+function(dh_discover_tests target default_label)
+  list(JOIN system_tests ":" system_filter)
+  list(JOIN integration_tests ":" integration_filter)
+  set(extra ${ARGN})
+  if(default_label STREQUAL "integration")
+    set(filters system "${system_filter}" integration "-${system_filter}")
+  else()
+    set(filters system "${system_filter}" integration "${integration_filter}-${system_filter}"
+      unit "-${system_filter}:${integration_filter}")
+  endif()
+  while(filters)
+    list(POP_FRONT filters label filter)
+    gtest_discover_tests(${target} TEST_FILTER "${filter}" DISCOVERY_TIMEOUT 120
+      PROPERTIES TIMEOUT 1200 LABELS ${label} ${extra})
+  endwhile()
+endfunction()
+
 # One test binary per folder; the folders mirror lib/ (and apps/ for the command line).
 foreach(stage dataset image stereo fusion store pipeline report eval apps)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cc)
@@ -22,11 +64,12 @@ foreach(stage dataset image stereo fusion store pipeline report eval apps)
   if(stage STREQUAL "apps")
     target_link_libraries(${stage}_tests PRIVATE dh_pipeline nlohmann_json::nlohmann_json)
     add_dependencies(${stage}_tests depth-hints)
+    dh_discover_tests(${stage}_tests integration)
   else()
     target_link_libraries(${stage}_tests PRIVATE dh_${stage})
+    dh_discover_tests(${stage}_tests unit)
   endif()
   target_link_libraries(${stage}_tests PRIVATE dh_test_support GTest::gtest_main)
-  gtest_discover_tests(${stage}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
 endforeach()
 
 # The trainer's tests, only when the trainer is built (LibTorch).
@@ -36,8 +79,7 @@ if(DEPTH_HINTS_BUILD_TRAINER)
   target_link_libraries(train_tests PRIVATE dh_train dh_pipeline dh_test_support GTest::gtest_main)
   # As depth-hints-train does with mallopt: keep freed heap for torch's per-step blocks
   # (without it the training tests spend most of their time faulting pages back in).
-  gtest_discover_tests(train_tests DISCOVERY_TIMEOUT 120
-    PROPERTIES TIMEOUT 1200 ENVIRONMENT MALLOC_TOP_PAD_=1073741824)
+  dh_discover_tests(train_tests unit ENVIRONMENT MALLOC_TOP_PAD_=1073741824)
 endif()
 
 # The Python store reader (pipelines/python) on one store of the shared KITTI frames and its
@@ -48,12 +90,12 @@ add_test(NAME python_reader.make_store
     ${PROJECT_SOURCE_DIR}/../shared/data/kitti_raw
     ${PROJECT_SOURCE_DIR}/data_manifests/kitti_raw_reference_hints.txt ${python_reader_dir})
 set_tests_properties(python_reader.make_store PROPERTIES
-  FIXTURES_SETUP python_reader_store SKIP_RETURN_CODE 77 TIMEOUT 600)
+  FIXTURES_SETUP python_reader_store SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS system)
 foreach(script reader_parity_test reader_dataloader_test)
   add_test(NAME python_reader.${script}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}.py ${python_reader_dir})
   set_tests_properties(python_reader.${script} PROPERTIES
-    FIXTURES_REQUIRED python_reader_store SKIP_RETURN_CODE 77 TIMEOUT 600
+    FIXTURES_REQUIRED python_reader_store SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS system
     ENVIRONMENT PYTHONPATH=${PROJECT_SOURCE_DIR}/pipelines/python)
 endforeach()
 
