@@ -72,6 +72,27 @@ foreach(stage dataset image stereo fusion store pipeline report eval apps)
   target_link_libraries(${stage}_tests PRIVATE dh_test_support GTest::gtest_main)
 endforeach()
 
+# Kernel micro-benchmarks (Google Benchmark): tests/<stage>/*_benchmark.cc, one binary per
+# stage (<stage>_benchmarks), built with the tests but not run by ctest (docs/testing.md).
+option(DEPTH_HINTS_BUILD_BENCHMARKS "Build the micro-benchmarks (needs libbenchmark-dev)" ON)
+if(DEPTH_HINTS_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(NOT benchmark_FOUND)
+    message(FATAL_ERROR "The benchmarks need Google Benchmark (libbenchmark-dev): run "
+      "./setup.sh test, or configure with -DDEPTH_HINTS_BUILD_BENCHMARKS=OFF")
+  endif()
+  if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
+    message(WARNING "Benchmarks in a ${CMAKE_BUILD_TYPE} build measure unoptimised code")
+  endif()
+  foreach(stage dataset image stereo fusion store pipeline report eval)
+    file(GLOB benchmark_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_benchmark.cc)
+    if(benchmark_sources)
+      add_executable(${stage}_benchmarks ${benchmark_sources})
+      target_link_libraries(${stage}_benchmarks PRIVATE dh_${stage} benchmark::benchmark_main)
+    endif()
+  endforeach()
+endif()
+
 # The trainer's tests, only when the trainer is built (LibTorch).
 if(DEPTH_HINTS_BUILD_TRAINER)
   file(GLOB train_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/train/*_test.cc)

@@ -1,9 +1,7 @@
-// PillowLanczosResize's arguments, layout and speed; its pixels against Pillow are in
-// pillow_reference_test.cc.
+// PillowLanczosResize's arguments and layout; its pixels against Pillow are in
+// pillow_reference_test.cc, its speed in pillow_resize_benchmark.cc.
 #include "image/pillow_resize.h"
 
-#include <chrono>
-#include <iostream>
 #include <stdexcept>
 
 #include "test_support.h"
@@ -49,21 +47,6 @@ TEST(PillowLanczosResizeTest, ConstantImageStaysConstant) {
     const cv::Mat out = PillowLanczosResize(image, size);
     EXPECT_EQ(cv::norm(out, cv::Mat(size, CV_8UC3, cv::Scalar(0, 128, 255)), cv::NORM_INF), 0);
   }
-}
-
-// The pipeline's case: KITTI's 1242x375 to the 1024x320 training size.
-TEST(PillowLanczosResizeTest, KittiToTrainingSizeTiming) {
-  const cv::Mat image = RandomImage({1242, 375}, 4);
-  const cv::Size size(1024, 320);
-  PillowLanczosResize(image, size);
-  constexpr int kRepeats = 100;
-  const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < kRepeats; ++i) PillowLanczosResize(image, size);
-  const std::chrono::duration<double, std::milli> elapsed =
-      std::chrono::steady_clock::now() - start;
-  const double ms = elapsed.count() / kRepeats;
-  std::cout << "PillowLanczosResize 1242x375 -> 1024x320: " << ms << " ms per image\n";
-  RecordProperty("ms_per_image", std::to_string(ms));
 }
 
 }  // namespace
