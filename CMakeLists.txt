@@ -21,6 +21,7 @@ if(DEPTH_HINTS_BUILD_TRAINER AND NOT Torch_FOUND)
   message(FATAL_ERROR "DEPTH_HINTS_BUILD_TRAINER needs LibTorch: install libtorch-dev (./setup.sh)")
 endif()
 option(DEPTH_HINTS_PORTABLE "Do not enable this CPU's AVX2/FMA instructions" OFF)
+option(DEPTH_HINTS_WERROR "Treat compiler warnings as errors (CI and ./setup.sh test)" OFF)
 
 include(cmake/CompilerOptions.cmake)
 
@@ -35,8 +36,14 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(lib)
 add_subdirectory(apps)
+include(cmake/Packaging.cmake)
 
 if(DEPTH_HINTS_BUILD_TESTS)
+  find_package(GTest QUIET)
+  if(NOT GTest_FOUND)
+    message(FATAL_ERROR "The tests need GoogleTest (libgtest-dev): run ./setup.sh test, or "
+      "configure with -DDEPTH_HINTS_BUILD_TESTS=OFF to build only the tool")
+  endif()
   enable_testing()
   add_subdirectory(tests)
 endif()

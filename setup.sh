@@ -1,20 +1,31 @@
 #!/usr/bin/env bash
-# Sets up depth-hints on Debian: installs the packages it needs (idempotent: only what is
-# missing), and optionally builds and runs it.
-#   ./setup.sh          install the packages
-#   ./setup.sh demo     install, build, make hints for the built-in synthetic sample, draw one
-#   ./setup.sh test     install, build, run every test (what CI runs)
+# Sets up depth-hints on Debian 12: installs the packages it needs (idempotent: only what is
+# missing), and optionally builds and runs it (docs/install.md lists what each mode installs).
+#   ./setup.sh          install what building and running the tool needs
+#   ./setup.sh demo     that, build, make hints for the built-in synthetic sample, draw one
+#   ./setup.sh test     that plus what the tests need, build, run every
+#                       test (what CI runs)
 set -euo pipefail
 cd "$(dirname "$0")"
 
+# Building and running both binaries (depth-hints-train needs LibTorch; OpenBLAS's threaded
+# build is the BLAS LibTorch runs fastest with here).
 packages=(
   build-essential cmake pkg-config
-  libopencv-dev libtbb-dev libhdf5-dev hdf5-tools
-  libcli11-dev libfmt-dev libgtest-dev libssl-dev zlib1g-dev nlohmann-json3-dev libxtensor-dev
-  python3-pil python3-numpy python3-h5py python3-opencv
-  libtorch-dev python3-torch libopenblas0-pthread
-  slurm-wlm munge clang libfuzzer-14-dev
-  chromium
+  libopencv-dev libtbb-dev libhdf5-dev libcli11-dev libfmt-dev libssl-dev zlib1g-dev
+  nlohmann-json3-dev libxtensor-dev
+  libtorch-dev libopenblas0-pthread
+)
+# The tests, benchmarks, fuzzers and CI's package test on top (docs/testing.md says which
+# tests need what).
+test_packages=(
+  libgtest-dev libbenchmark-dev hdf5-tools            # GoogleTest, Google Benchmark, h5dump
+  python3-pil python3-numpy python3-h5py python3-opencv python3-torch   # /usr/bin/python3 checks
+  python3-venv python3-setuptools                     # pip install of the Python reader
+  slurm-wlm munge                                     # Slurm.* runs a one-node cluster
+  chromium                                            # renders the inspect HTML page
+  clang libfuzzer-14-dev                              # tests/fuzz
+  file                                                # cpack's runtime dependency scan
 )
 
 install_packages() {
@@ -33,8 +44,9 @@ install_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# build [CMAKE_OPTIONS...]
 build() {
-  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@"
   cmake --build build -j"$(nproc)"
 }
 
@@ -51,10 +63,12 @@ run_tests() {
   (cd build && ctest --output-on-failure -j"$(nproc)" --timeout 1500)
 }
 
-install_packages
 case "${1:-}" in
-  "") ;;
-  demo) build && demo ;;
-  test) build && run_tests ;;
+  "") install_packages ;;
+  demo) install_packages && build -DDEPTH_HINTS_BUILD_TESTS=OFF && demo ;;
+  test)
+    packages+=("${test_packages[@]}")
+    install_packages && build -DDEPTH_HINTS_BUILD_TESTS=ON && run_tests
+    ;;
   *) echo "usage: $0 [demo|test]" >&2; exit 2 ;;
 esac

@@ -33,7 +33,7 @@ int HandOverToTrainer(char** argv) {
   execv(trainer.c_str(), args.data());
   fmt::print(stderr,
              "depth-hints: error: '{}' needs the trainer, {}: {} (it is built when LibTorch, "
-             "Debian's libtorch-dev, is installed)\n",
+             "Debian's libtorch-dev, is installed, and packaged as depth-hints-train)\n",
              argv[1], trainer, std::strerror(errno));
   return kExitError;
 }

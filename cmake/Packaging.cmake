@@ -1,0 +1,50 @@
+# Install rules and the Debian package (docs/install.md). Two components: depth-hints (the
+# tool, the Python store reader's source and the Slurm scripts) and, with the trainer,
+# depth-hints-train (the LibTorch binary, which depth-hints runs from beside itself).
+include(GNUInstallDirs)
+
+install(TARGETS depth-hints RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT depth-hints)
+if(DEPTH_HINTS_BUILD_TRAINER)
+  install(TARGETS depth-hints-train RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+    COMPONENT depth-hints-train)
+endif()
+set(depth_hints_share ${CMAKE_INSTALL_DATADIR}/depth-hints)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/pipelines/python/ DESTINATION ${depth_hints_share}/python
+  COMPONENT depth-hints
+  PATTERN __pycache__ EXCLUDE PATTERN *.egg-info EXCLUDE PATTERN build EXCLUDE)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/pipelines/slurm/ DESTINATION ${depth_hints_share}/slurm
+  COMPONENT depth-hints USE_SOURCE_PERMISSIONS)
+
+set(CPACK_PACKAGE_NAME depth-hints)
+set(CPACK_PACKAGE_VENDOR "depth-hints")
+set(CPACK_PACKAGE_CONTACT "depth-hints maintainers <depth-hints@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "Fused-SGM Depth Hints for KITTI-style stereo corpora, stored in HDF5")
+set(CPACK_PACKAGE_INSTALL_DIRECTORY depth-hints)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL depth-hints)
+if(DEPTH_HINTS_BUILD_TRAINER)
+  list(APPEND CPACK_COMPONENTS_ALL depth-hints-train)
+endif()
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# Runtime dependencies from the binaries' shared libraries (dpkg-shlibdeps: libopencv-*406,
+# libtbb12, libhdf5-103-1, libfmt9, libssl3, libtorch1.13, ...), not a hand-kept list.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_DEPTH-HINTS_PACKAGE_NAME depth-hints)
+set(CPACK_DEBIAN_DEPTH-HINTS_DESCRIPTION
+  "Fused-SGM Depth Hints for KITTI-style stereo corpora, stored in HDF5
+ depth-hints turns rectified stereo pairs (KITTI raw, KITTI 2015, Middlebury 2014 or a CSV
+ manifest) into the Depth Hints of Watson et al. (ICCV 2019) in one HDF5 store, and checks,
+ shards, merges, inspects and evaluates such stores. The Python store reader's source is in
+ /usr/share/depth-hints/python, the Slurm scripts in /usr/share/depth-hints/slurm.")
+set(CPACK_DEBIAN_DEPTH-HINTS_PACKAGE_SUGGESTS "python3-h5py, python3-numpy, slurm-client")
+set(CPACK_DEBIAN_DEPTH-HINTS-TRAIN_PACKAGE_NAME depth-hints-train)
+set(CPACK_DEBIAN_DEPTH-HINTS-TRAIN_DESCRIPTION
+  "LibTorch trainer of depth-hints (train, predict, evaluate --checkpoint)
+ A monodepth2-style depth network trained with the Depth Hints loss on depth-hints stores;
+ depth-hints hands its train, predict and evaluate --checkpoint commands to this binary.")
+set(CPACK_DEBIAN_DEPTH-HINTS-TRAIN_PACKAGE_DEPENDS "depth-hints (= ${PROJECT_VERSION})")
+include(CPack)
