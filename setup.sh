@@ -3,7 +3,7 @@
 # missing), and optionally builds and runs it (docs/install.md lists what each mode installs).
 #   ./setup.sh          install what building and running the tool needs
 #   ./setup.sh demo     that, build, make hints for the built-in synthetic sample, draw one
-#   ./setup.sh test     that plus what the tests need, build, run every
+#   ./setup.sh test     that plus what the tests need, build with warnings as errors, run every
 #                       test (what CI runs)
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -68,7 +68,7 @@ case "${1:-}" in
   demo) install_packages && build -DDEPTH_HINTS_BUILD_TESTS=OFF && demo ;;
   test)
     packages+=("${test_packages[@]}")
-    install_packages && build -DDEPTH_HINTS_BUILD_TESTS=ON && run_tests
+    install_packages && build -DDEPTH_HINTS_BUILD_TESTS=ON -DDEPTH_HINTS_WERROR=ON && run_tests
     ;;
   *) echo "usage: $0 [demo|test]" >&2; exit 2 ;;
 esac

@@ -2,6 +2,9 @@
 # FMA except where the code calls std::fma explicitly, and no value-changing optimisations
 # (-fno-trapping-math changes no value; it lets loops with comparisons vectorise).
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math -fno-trapping-math)
+if(DEPTH_HINTS_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 # std::fma must be a single instruction to be fast; enable the instruction sets this machine has.
 include(CheckCXXCompilerFlag)

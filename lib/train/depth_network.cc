@@ -23,9 +23,11 @@ nn::Conv2d Conv(int in, int out, int kernel, int stride, int padding, bool bias)
 class BasicBlockImpl : public nn::Module {
  public:
   BasicBlockImpl(int in, int out, int stride)
+      // In declaration order, the order they are made and registered in (the checkpoints'
+      // parameter order and the random initialisation depend on it).
       : conv1_(register_module("conv1", Conv(in, out, 3, stride, 1, false))),
-        bn1_(register_module("bn1", nn::BatchNorm2d(out))),
         conv2_(register_module("conv2", Conv(out, out, 3, 1, 1, false))),
+        bn1_(register_module("bn1", nn::BatchNorm2d(out))),
         bn2_(register_module("bn2", nn::BatchNorm2d(out))) {
     if (stride != 1 || in != out) {
       downsample_ = register_module(
