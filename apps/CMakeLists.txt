@@ -19,7 +19,8 @@ add_executable(depth-hints
   verify_command.cc
 )
 target_include_directories(depth-hints PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(depth-hints PRIVATE dh_pipeline dh_report dh_eval CLI11::CLI11 fmt::fmt)
+target_link_libraries(depth-hints PRIVATE dh_pipeline dh_report dh_eval dh_util CLI11::CLI11
+  fmt::fmt)
 target_compile_definitions(depth-hints PRIVATE DEPTH_HINTS_VERSION="${PROJECT_VERSION}")
 
 # The trainer's commands, in a binary of their own because LibTorch takes seconds to load;
@@ -33,7 +34,7 @@ if(DEPTH_HINTS_BUILD_TRAINER)
     trainer_main.cc
   )
   target_include_directories(depth-hints-train PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(depth-hints-train PRIVATE dh_train dh_pipeline dh_report dh_eval
+  target_link_libraries(depth-hints-train PRIVATE dh_train dh_pipeline dh_report dh_eval dh_util
     CLI11::CLI11 fmt::fmt)
   target_compile_definitions(depth-hints-train PRIVATE DEPTH_HINTS_VERSION="${PROJECT_VERSION}"
     DEPTH_HINTS_WITH_TRAINER)

@@ -6,7 +6,7 @@
 #include "commands.h"
 #include "dataset/stereo_manifest.h"
 #include "pipeline/generate_pipeline.h"
-#include "pipeline/progress.h"
+#include "util/progress.h"
 #include "pipeline/stop_signals.h"
 
 namespace depth_hints::cli {

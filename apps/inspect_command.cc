@@ -5,7 +5,7 @@
 
 #include "commands.h"
 #include "dataset/split_list.h"
-#include "pipeline/progress.h"
+#include "util/progress.h"
 #include "report/inspection_pictures.h"
 #include "report/inspection_report.h"
 #include "report/store_inspection.h"

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "commands.h"
-#include "pipeline/progress.h"
+#include "util/progress.h"
 #include "train/trainer.h"
 
 namespace depth_hints::cli {

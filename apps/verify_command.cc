@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "commands.h"
-#include "pipeline/progress.h"
+#include "util/progress.h"
 #include "store/store_verify.h"
 
 namespace depth_hints::cli {

@@ -1,5 +1,7 @@
-# One static library per pipeline stage; data flows one way:
-# dataset -> image -> stereo -> fusion -> store -> pipeline; report reads stores.
+# One static library per pipeline stage, each linking exactly the lib/ folders it includes
+# (tests/lib_graph_test.sh checks both): data flows dataset -> image -> stereo -> fusion -> store
+# -> report / eval; pipeline composes them; train reads stores; util serves every stage.
+add_subdirectory(util)
 add_subdirectory(dataset)
 add_subdirectory(image)
 add_subdirectory(stereo)

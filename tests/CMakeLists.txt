@@ -51,7 +51,10 @@ function(dh_discover_tests target default_label)
   endwhile()
 endfunction()
 
-# One test binary per folder; the folders mirror lib/ (and apps/ for the command line).
+# One test binary per folder; the folders mirror lib/ (and apps/ for the command line). Some
+# tests make their inputs with later stages: fusion's with the sweep, eval's with the pipeline.
+set(fusion_test_links dh_stereo dh_image)
+set(eval_test_links dh_pipeline)
 foreach(stage dataset image stereo fusion store pipeline report eval apps)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cc)
   if(NOT stage_sources)
@@ -66,7 +69,7 @@ foreach(stage dataset image stereo fusion store pipeline report eval apps)
     add_dependencies(${stage}_tests depth-hints)
     dh_discover_tests(${stage}_tests integration)
   else()
-    target_link_libraries(${stage}_tests PRIVATE dh_${stage})
+    target_link_libraries(${stage}_tests PRIVATE dh_${stage} ${${stage}_test_links})
     dh_discover_tests(${stage}_tests unit)
   endif()
   target_link_libraries(${stage}_tests PRIVATE dh_test_support GTest::gtest_main)
@@ -102,6 +105,14 @@ if(DEPTH_HINTS_BUILD_TRAINER)
   # (without it the training tests spend most of their time faulting pages back in).
   dh_discover_tests(train_tests unit ENVIRONMENT MALLOC_TOP_PAD_=1073741824)
 endif()
+
+# The include graph of lib/ and the CMake links that must match it (docs/testing.md).
+add_test(NAME LibGraph.IncludesAndLinksFollowTheStageOrder
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lib_graph_test.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME LibGraph.TheCheckFailsOnEachKindOfViolation
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lib_graph_selftest.sh)
+set_tests_properties(LibGraph.IncludesAndLinksFollowTheStageOrder
+  LibGraph.TheCheckFailsOnEachKindOfViolation PROPERTIES LABELS unit TIMEOUT 60)
 
 # The Python store reader (pipelines/python) on one store of the shared KITTI frames and its
 # .npy export, made once per test run by the fixture test; all skip (77) without ../shared.

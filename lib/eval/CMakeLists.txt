@@ -11,5 +11,6 @@ add_library(dh_eval STATIC
   report_fields.cc
   store_evaluation.cc
 )
-target_link_libraries(dh_eval PUBLIC dh_pipeline dh_dataset fmt::fmt nlohmann_json::nlohmann_json
-  ${OpenCV_LIBS} PRIVATE xtensor)
+target_include_directories(dh_eval PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(dh_eval PUBLIC dh_store dh_stereo dh_image dh_dataset dh_util fmt::fmt
+  nlohmann_json::nlohmann_json ${OpenCV_LIBS} PRIVATE xtensor)

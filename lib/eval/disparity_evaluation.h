@@ -11,7 +11,7 @@
 #include "dataset/stereo_manifest.h"
 #include "eval/depth_evaluation.h"
 #include "eval/disparity_metrics.h"
-#include "pipeline/progress.h"
+#include "util/progress.h"
 #include "store/hint_store_reader.h"
 
 namespace depth_hints {

@@ -9,7 +9,7 @@
 #include "eval/ground_truth_error.h"
 #include "eval/hint_depth.h"
 #include "eval/lidar_ground_truth.h"
-#include "pipeline/hint_job.h"
+#include "image/stereo_pair.h"
 #include "stereo/sgbm_sweep.h"
 
 namespace depth_hints {

@@ -7,7 +7,7 @@
 
 #include "eval/depth_evaluation.h"
 #include "eval/depth_metrics.h"
-#include "pipeline/progress.h"
+#include "util/progress.h"
 #include "store/hint_store_reader.h"
 
 namespace depth_hints {

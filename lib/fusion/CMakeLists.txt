@@ -1,4 +1,5 @@
 add_library(dh_fusion STATIC
   fusion.cc
 )
-target_link_libraries(dh_fusion PUBLIC dh_stereo ${OpenCV_LIBS})
+target_include_directories(dh_fusion PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(dh_fusion PUBLIC dh_dataset ${OpenCV_LIBS})

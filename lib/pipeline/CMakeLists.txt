@@ -2,9 +2,9 @@ add_library(dh_pipeline STATIC
   benchmark.cc
   generate_pipeline.cc
   hint_job.cc
-  progress.cc
   shard.cc
   stop_signals.cc
 )
-target_link_libraries(dh_pipeline PUBLIC dh_store dh_fusion dh_stereo dh_image dh_dataset TBB::tbb
-  PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(dh_pipeline PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(dh_pipeline PUBLIC dh_store dh_fusion dh_stereo dh_image dh_dataset dh_util
+  TBB::tbb PRIVATE nlohmann_json::nlohmann_json)

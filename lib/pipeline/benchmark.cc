@@ -12,15 +12,13 @@
 #include "dataset/split_list.h"
 #include "pipeline/generate_pipeline.h"
 #include "pipeline/hint_job.h"
+#include "util/memory.h"
+#include "util/timing.h"
 
 namespace depth_hints {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 }  // namespace
 

@@ -1,7 +1,6 @@
 #include "pipeline/generate_pipeline.h"
 
 #include <fmt/format.h>
-#include <sys/resource.h>
 #include <sys/statvfs.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
@@ -27,6 +26,8 @@
 #include "store/hint_store_reader.h"
 #include "store/hint_store_writer.h"
 #include "store/store_identity.h"
+#include "util/memory.h"
+#include "util/timing.h"
 
 namespace depth_hints {
 namespace {
@@ -37,10 +38,6 @@ using Clock = std::chrono::steady_clock;
 // How often the journal is made durable against a crash of the machine (a killed process
 // loses nothing written before it died).
 constexpr double kJournalSyncSeconds = 10.0;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // The images of a row's stereo pair; empty for a row that failed before any image was read.
 struct PairFiles {
@@ -391,12 +388,6 @@ void WriteSummary(const GenerateSummary& summary) {
 }
 
 }  // namespace
-
-double PeakMemoryMiB() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
-}
 
 std::string SummaryPath(const std::string& store_path) {
   return fs::path(store_path).replace_extension(".summary.json").string();

@@ -102,7 +102,4 @@ std::string SummaryPath(const std::string& store_path);
 // The summary as a JSON document.
 std::string SummaryToJson(const GenerateSummary& summary);
 
-// Peak resident memory of this process in MiB.
-double PeakMemoryMiB();
-
 }  // namespace depth_hints

@@ -9,7 +9,7 @@
 #include "dataset/image_id.h"
 #include "eval/depth_evaluation.h"
 #include "eval/depth_metrics.h"
-#include "pipeline/progress.h"
+#include "util/progress.h"
 #include "train/depth_predictor.h"
 
 namespace depth_hints {

@@ -12,16 +12,13 @@
 #include <stdexcept>
 #include <thread>
 
-#include "pipeline/progress.h"
+#include "util/progress.h"
+#include "util/timing.h"
 
 namespace depth_hints {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 constexpr int kShareWindowSteps = 10;  // steps averaged for the start / end hint-used share
 

@@ -2,10 +2,9 @@
 // size, with as many candidates as the reference's sweep has distinct runs (8) and fewer.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -59,8 +58,12 @@ void BM_FuseCandidates(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_FuseCandidates)->ArgName("candidates")->Arg(8)->Arg(4)->Arg(1)->Unit(
-    benchmark::kMillisecond);
+BENCHMARK(BM_FuseCandidates)
+    ->ArgName("candidates")
+    ->Arg(8)
+    ->Arg(4)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace depth_hints
