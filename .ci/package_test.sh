@@ -6,7 +6,7 @@
 # Usage: .ci/package_test.sh [BUILD_DIR]   (run as root; BUILD_DIR defaults to build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=${1:-build}
+build=$(realpath "${1:-build}")
 fail() { echo "package_test: $*" >&2; exit 1; }
 
 rm -f "$build"/depth-hints*.deb
@@ -23,8 +23,8 @@ for lib in libopencv-core libopencv-imgproc libopencv-imgcodecs libopencv-calib3
   [[ "$depends" == *"$lib"* ]] || fail "$core does not depend on $lib: $depends"
 done
 
-DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-  "${debs[@]/#/./}" > "$build/package_install.log"
+DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${debs[@]}" \
+  > "$build/package_install.log"
 [[ "$(command -v depth-hints)" == /usr/bin/depth-hints ]] || fail "depth-hints is not /usr/bin"
 
 work=$(mktemp -d)
@@ -40,7 +40,7 @@ grep -q ": whole: 8 images (8 done, 0 failed, 0 pending)" verify.txt ||
   fail "the installed binary's store is not whole with 8 done images"
 
 # The same job with the build tree's binary gives the same hints, bit for bit.
-"$OLDPWD/$build/apps/depth-hints" generate --quiet --kitti-root kitti --split "$split" \
+"$build/apps/depth-hints" generate --quiet --kitti-root kitti --split "$split" \
   --out built.h5 --size 256x80 --sweep 1x32,3x32,3x48
 depth-hints export --format npy installed.h5 npy-installed > /dev/null
 depth-hints export --format npy built.h5 npy-built > /dev/null
