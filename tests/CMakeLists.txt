@@ -21,6 +21,7 @@ set(system_tests
   HintEncodingTest.ChunksAreTheOnesHdf5WritesThroughItsFilters
   HintStoreTest.ReaderRejectsOtherHdf5FilesAndSchemaVersions
   HintStoreTest.ReadsSchema1StoresWithoutCalibration
+  HintStoreTest.Schema3AttributesRoundTripAndAnUnknownHoleRuleIsRefused
   VerifyTest.ACorruptChunkNamesItsImage VerifyTest.AnIndexThatDisagreesWithTheDataNamesEachImage
   VerifyTest.AMissingChunkOrAMissingAttributeIsDamage VerifyTest.AFileThatIsNotAStoreIsDamaged
   VerifyTest.FailedImagesAreListedWithTheirReason VerifyTest.APartialStoreWithPendingRowsIsIncomplete
@@ -32,6 +33,9 @@ set(integration_tests
   Training.StepsOnOneSyntheticPairDriveTheLossDownAndTheDepthTowardTheTruth
   Training.CheckpointResumeGivesTheSameNextStep
 )
+
+# tests/labels_test.sh (ctest Labels.*) fails when a test body starts the binary but is unit,
+# or starts Python, Chromium or Slurm but is not system.
 
 # Which tests of `target` get `label`: gtest_discover_tests once per label, with a filter.
 function(dh_discover_tests target default_label)
@@ -113,6 +117,11 @@ add_test(NAME LibGraph.TheCheckFailsOnEachKindOfViolation
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lib_graph_selftest.sh)
 set_tests_properties(LibGraph.IncludesAndLinksFollowTheStageOrder
   LibGraph.TheCheckFailsOnEachKindOfViolation PROPERTIES LABELS unit TIMEOUT 60)
+
+add_test(NAME Labels.EveryTestThatStartsAProgramHasItsLabel
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/labels_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(Labels.EveryTestThatStartsAProgramHasItsLabel PROPERTIES LABELS unit
+  TIMEOUT 60)
 
 # The Python store reader (pipelines/python) on one store of the shared KITTI frames and its
 # .npy export, made once per test run by the fixture test; all skip (77) without ../shared.
