@@ -2,6 +2,7 @@ add_library(dh_dataset STATIC
   calibration.cc
   hint_camera.cc
   image_id.cc
+  input_text.cc
   kitti_layout.cc
   split_list.cc
   stereo_manifest.cc

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <tuple>
@@ -28,7 +30,14 @@ std::set<int> FramesIn(const fs::path& data_dir) {
         !std::all_of(stem.begin(), stem.end(), ::isdigit)) {
       continue;
     }
-    frames.insert(std::stoi(stem));
+    int frame = 0;
+    const auto [end, parsed] = std::from_chars(stem.data(), stem.data() + stem.size(), frame);
+    if (parsed != std::errc() || end != stem.data() + stem.size()) {
+      throw std::runtime_error(fmt::format(
+          "{}: frame number {} is beyond the largest this tool handles ({}); rename or remove it",
+          entry.path().string(), stem, std::numeric_limits<int>::max()));
+    }
+    frames.insert(frame);
   }
   return frames;
 }

@@ -19,7 +19,8 @@ std::optional<std::string> FindKittiImage(const std::string& root, const std::st
                                           int frame, Side camera);
 
 // Every frame of the tree that has both a left and a right image, both sides, sorted by
-// sequence and frame. Throws std::runtime_error when `root` is not a readable folder.
+// sequence and frame. Throws std::runtime_error when `root` is not a readable folder or an image
+// file's frame number does not fit an int (naming the file).
 std::vector<ImageId> ScanKittiRaw(const std::string& root);
 
 }  // namespace depth_hints

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "dataset/input_text.h"
+
 namespace depth_hints {
 namespace {
 
@@ -29,9 +31,9 @@ std::vector<std::string_view> SplitOnWhitespace(std::string_view text) {
 
 bool IsBlank(std::string_view text) { return SplitOnWhitespace(text).empty(); }
 
-SplitLine Malformed(SplitLine line, std::string reason) {
-  line.error = fmt::format("malformed split line {}: '{}': {}", line.line_number, line.text,
-                           reason);
+SplitLine Malformed(SplitLine line, std::string_view text, std::string reason) {
+  line.error =
+      fmt::format("malformed split line {}: '{}': {}", line.line_number, ShortText(text), reason);
   return line;
 }
 
@@ -40,11 +42,13 @@ SplitLine Malformed(SplitLine line, std::string reason) {
 SplitLine ParseSplitLine(std::string_view text, int line_number) {
   SplitLine line;
   line.line_number = line_number;
-  line.text = std::string(text);
+  line.text = EscapeText(text);
   const std::vector<std::string_view> fields = SplitOnWhitespace(text);
   if (fields.size() != 3) {
-    return Malformed(std::move(line), fmt::format("expected '<sequence> <frame> <l|r>', got {} "
-                                                  "field(s)", fields.size()));
+    return Malformed(std::move(line), text,
+                     fmt::format("expected '<sequence> <frame> <l|r>', got {} "
+                                 "field(s)",
+                                 fields.size()));
   }
   const std::string_view frame_text = fields[1];
   int frame = -1;
@@ -52,11 +56,19 @@ SplitLine ParseSplitLine(std::string_view text, int line_number) {
       std::from_chars(frame_text.data(), frame_text.data() + frame_text.size(), frame);
   if (error != std::errc() || end != frame_text.data() + frame_text.size() || frame < 0 ||
       frame_text.size() > 10) {
-    return Malformed(std::move(line),
-                     fmt::format("frame '{}' is not a non-negative integer", frame_text));
+    return Malformed(
+        std::move(line), text,
+        fmt::format("frame '{}' is not a non-negative integer", ShortText(frame_text)));
   }
   if (fields[2] != "l" && fields[2] != "r") {
-    return Malformed(std::move(line), fmt::format("side '{}' is not 'l' or 'r'", fields[2]));
+    return Malformed(std::move(line), text,
+                     fmt::format("side '{}' is not 'l' or 'r'", ShortText(fields[2])));
+  }
+  const std::string unsafe = UnsafeNameReason(fields[0]);
+  if (!unsafe.empty()) {
+    return Malformed(
+        std::move(line), text,
+        fmt::format("sequence '{}' cannot be a folder name: {}", ShortText(fields[0]), unsafe));
   }
   line.id = ImageId{std::string(fields[0]), frame, fields[2] == "l" ? Side::kLeft : Side::kRight};
   return line;
@@ -77,7 +89,10 @@ SplitList ReadSplitList(const std::string& path) {
   list.path = path;
   list.sha256 = Sha256Hex(bytes);
   std::map<std::tuple<std::string, int, Side>, int> first_line_of;
-  std::istringstream lines(bytes);
+  constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+  std::istringstream lines(bytes.compare(0, kByteOrderMark.size(), kByteOrderMark) == 0
+                               ? bytes.substr(kByteOrderMark.size())
+                               : bytes);
   std::string text;
   for (int line_number = 1; std::getline(lines, text); ++line_number) {
     if (!text.empty() && text.back() == '\r') text.pop_back();
@@ -87,8 +102,8 @@ SplitList ReadSplitList(const std::string& path) {
       const auto key = std::make_tuple(line.id->sequence, line.id->frame, line.id->side);
       const auto [it, inserted] = first_line_of.emplace(key, line_number);
       if (!inserted) {
-        line.error = fmt::format("split line {}: '{}' lists the same image as line {}",
-                                 line_number, line.text, it->second);
+        line.error = fmt::format("split line {}: '{}' lists the same image as line {}", line_number,
+                                 ShortText(line.text), it->second);
         line.id.reset();
       }
     }

@@ -13,23 +13,24 @@ namespace depth_hints {
 
 struct SplitLine {
   int line_number = 0;        // 1-based line in the file
-  std::string text;           // the line without its line ending
+  std::string text;           // the line without its line ending, as EscapeText shows it
   std::optional<ImageId> id;  // empty when the line is malformed or a duplicate
   std::string error;          // why `id` is empty
 };
 
 struct SplitList {
   std::string path;
-  std::string sha256;  // hex SHA-256 of the file's bytes
+  std::string sha256;            // hex SHA-256 of the file's bytes
   std::vector<SplitLine> lines;  // every non-blank line, in file order
 };
 
-// Parses one line; on failure returns a SplitLine without id and with the reason.
+// Parses one line; on failure returns a SplitLine without id and with the reason (a sequence
+// that UnsafeNameReason refuses is malformed).
 SplitLine ParseSplitLine(std::string_view text, int line_number);
 
-// Reads a split list. Malformed lines and repeats of an image are kept with their error, so
-// that they are reported; blank lines are skipped. Throws std::runtime_error naming the file
-// when it cannot be read.
+// Reads a split list (a UTF-8 byte order mark is ignored). Malformed lines and repeats of an image
+// are kept with their error, so that they are reported; blank lines are skipped. Throws
+// std::runtime_error naming the file when it cannot be read.
 SplitList ReadSplitList(const std::string& path);
 
 // Writes one "<sequence> <frame> <l|r>" line per image. Throws std::runtime_error on failure.

@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "dataset/calibration.h"
+#include "dataset/input_text.h"
 #include "dataset/kitti_layout.h"
 
 namespace depth_hints {
@@ -114,7 +115,7 @@ std::vector<Column> ParseHeader(const std::vector<std::string>& names, const std
       throw std::runtime_error(fmt::format(
           "{}:{}: unknown column '{}' in the header (the columns are id, left, right and "
           "optionally fx, baseline, doffs)",
-          path, line_number, name));
+          path, line_number, ShortText(name)));
     }
     if (std::find(columns.begin(), columns.end(), known->second) != columns.end()) {
       throw std::runtime_error(
@@ -136,6 +137,9 @@ std::vector<Column> ParseHeader(const std::vector<std::string>& names, const std
 std::string UnreadableReason(const char* side, const std::string& path) {
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
+  if (error && error != std::errc::no_such_file_or_directory) {
+    return fmt::format("{} image {} cannot be read: {}", side, path, error.message());
+  }
   if (!fs::exists(status)) return fmt::format("missing {} image {}", side, path);
   if (!fs::is_regular_file(status)) return fmt::format("{} image {} is not a file", side, path);
   if (::access(path.c_str(), R_OK) != 0) {
@@ -188,6 +192,11 @@ std::optional<std::optional<StereoCalibration>> ParseCalibration(const std::stri
     }
     calibration.doffs = *value;
   }
+  const std::string problem = CalibrationProblem(calibration);
+  if (!problem.empty()) {
+    *error = fmt::format("fx '{}', baseline '{}', doffs '{}': {}", fx, baseline, doffs, problem);
+    return std::nullopt;
+  }
   return std::optional<StereoCalibration>(calibration);
 }
 
@@ -213,7 +222,7 @@ ManifestLine MakeLine(int line_number, std::string text, std::optional<ManifestP
                       std::string error) {
   ManifestLine line;
   line.line_number = line_number;
-  line.text = std::move(text);
+  line.text = EscapeText(text);
   line.pair = std::move(pair);
   line.error = std::move(error);
   return line;
@@ -221,7 +230,10 @@ ManifestLine MakeLine(int line_number, std::string text, std::optional<ManifestP
 
 // A scanned pair, bad when an image cannot be read.
 ManifestLine ScannedLine(ManifestPair pair) {
-  std::string error = CheckImagesReadable(pair);
+  const std::string unsafe = UnsafeNameReason(pair.sequence);
+  std::string error = unsafe.empty() ? CheckImagesReadable(pair)
+                                     : fmt::format("{}: the name cannot be a folder name: {}",
+                                                   pair.left_path, unsafe);
   std::string name = pair.sequence;
   return MakeLine(0, std::move(name), std::move(pair), std::move(error));
 }
@@ -275,9 +287,10 @@ StereoCalibration ReadMiddleburyCalibration(const std::string& path) {
   calibration.fx = number("cam0 focal length", camera.substr(0, camera.find_first_of(" \t;]")));
   calibration.baseline = number("baseline", value("baseline")) / 1000.0;
   calibration.doffs = number("doffs", value("doffs"));
-  if (calibration.fx <= 0.0 || calibration.baseline <= 0.0) {
-    throw std::runtime_error(fmt::format("{}: focal length {} and baseline {} mm must be positive",
-                                         path, calibration.fx, calibration.baseline * 1000.0));
+  if (!CalibrationProblem(calibration).empty()) {
+    throw std::runtime_error(fmt::format("{}: focal length {}, baseline {} mm, doffs {}: {}", path,
+                                         calibration.fx, calibration.baseline * 1000.0,
+                                         calibration.doffs, CalibrationProblem(calibration)));
   }
   return calibration;
 }
@@ -294,6 +307,11 @@ std::optional<StereoCalibration> ReadKittiStereoCalibration(const fs::path& cam_
   calibration.fx = kitti.FocalLength(Side::kLeft);
   calibration.baseline = kitti.Baseline();
   calibration.doffs = kitti.Projection(Side::kRight)(0, 2) - kitti.Projection(Side::kLeft)(0, 2);
+  const std::string problem = CalibrationProblem(calibration);
+  if (!problem.empty()) {
+    throw CalibrationError(fmt::format("{}: the colour pair's calibration cannot be used: {}",
+                                       cam_to_cam.string(), problem));
+  }
   return calibration;
 }
 
@@ -317,6 +335,13 @@ StereoManifest ReadStereoManifest(const std::string& path) {
     if (!text.empty() && text.back() == '\r') text.pop_back();
     if (TrimBlanks(text).empty()) continue;
     std::string error;
+    const size_t nul = text.find('\0');
+    if (nul != std::string::npos && !columns.empty()) {
+      manifest.lines.push_back(MakeLine(
+          line_number, text, std::nullopt,
+          fmt::format("{}:{}: the line holds a NUL byte (column {})", path, line_number, nul + 1)));
+      continue;
+    }
     const std::optional<std::vector<std::string>> fields = SplitCsvRecord(text, &error);
     if (columns.empty()) {
       if (!fields) {
@@ -349,9 +374,14 @@ StereoManifest ReadStereoManifest(const std::string& path) {
       bad("empty 'id'");
       continue;
     }
+    const std::string unsafe = UnsafeNameReason(id);
+    if (!unsafe.empty()) {
+      bad(fmt::format("id '{}' cannot be a folder name: {}", ShortText(id), unsafe));
+      continue;
+    }
     const auto [previous, is_new] = line_of_id.emplace(id, line_number);
     if (!is_new) {
-      bad(fmt::format("id '{}' is already used on line {}", id, previous->second));
+      bad(fmt::format("id '{}' is already used on line {}", ShortText(id), previous->second));
       continue;
     }
     pair.emplace();
@@ -450,7 +480,16 @@ StereoManifest KittiRawManifest(const std::string& root, const SplitList& split)
     for (const Side camera : {Side::kLeft, Side::kRight}) {
       const std::optional<std::string> found = FindKittiImage(root, id.sequence, id.frame, camera);
       const std::string stem = KittiImageStem(root, id.sequence, id.frame, camera);
-      if (!found && error.empty()) error = fmt::format("missing image {}.png (nor .jpg)", stem);
+      if (!found && error.empty()) {
+        error = fmt::format("missing image {}.png (nor .jpg)", stem);
+        for (const char* extension : {".png", ".jpg"}) {  // a link to nothing, or a loop
+          std::error_code link_error;
+          if (fs::is_symlink(fs::symlink_status(stem + extension, link_error))) {
+            error = UnreadableReason(camera == Side::kLeft ? "left" : "right", stem + extension);
+            break;
+          }
+        }
+      }
       (camera == Side::kLeft ? pair.left_path : pair.right_path) =
           AbsoluteNormal(found ? *found : stem + ".png");
     }
@@ -472,8 +511,8 @@ StereoManifest KittiRawManifest(const std::string& root, const SplitList& split)
       pair.calibration = day_calibration.calibration;
     }
     if (!error.empty()) {
-      error = fmt::format("{}:{}: '{}': {}", split.path, split_line.line_number, split_line.text,
-                          error);
+      error = fmt::format("{}:{}: '{}': {}", split.path, split_line.line_number,
+                          ShortText(split_line.text), error);
     }
     manifest.lines.push_back(
         MakeLine(split_line.line_number, split_line.text, std::move(pair), std::move(error)));

@@ -3,12 +3,13 @@
 //
 // CSV manifest: a header row naming the columns (any order), then one pair per line:
 //   id,left,right[,fx,baseline[,doffs]]
-// id: the pair's unique name. left, right: image paths, relative to the manifest's folder unless
-// absolute. fx: focal length in pixels of the images as stored; baseline: metres between the
-// cameras; doffs: x offset in pixels between the right and left principal points (Middlebury's
-// doffs; 0 when empty), so that depth = fx * baseline / (disparity + doffs). fx and baseline
-// come together or not at all. Fields may be double-quoted ("" is a quote inside quotes; a field
-// cannot span lines). Blank lines are skipped; a UTF-8 byte order mark is ignored.
+// id: the pair's unique name, a relative folder path that stays inside any folder it is joined
+// to (UnsafeNameReason; a line with a NUL byte is bad). left, right: image paths, relative to the
+// manifest's folder unless absolute. fx: focal length in pixels of the images as stored; baseline:
+// metres between the cameras; doffs: x offset in pixels between the right and left principal points
+// (Middlebury's doffs; 0 when empty), so that depth = fx * baseline / (disparity + doffs). fx and
+// baseline come together or not at all. Fields may be double-quoted ("" is a quote inside quotes; a
+// field cannot span lines). Blank lines are skipped; a UTF-8 byte order mark is ignored.
 #pragma once
 
 #include <optional>
@@ -35,7 +36,7 @@ struct ManifestPair {
 
 struct ManifestLine {
   int line_number = 0;  // 1-based line of the manifest or split list; 0 if scanned
-  std::string text;     // the line as written; for a scanned pair, its name
+  std::string text;     // the line as written (as EscapeText shows it); a scanned pair's name
   // The pair the line names; unset when a bad line names none (unparsable, a repeated id).
   std::optional<ManifestPair> pair;
   std::string error;  // why the line is bad: names the manifest (or file), line and problem

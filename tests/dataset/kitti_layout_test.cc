@@ -41,6 +41,21 @@ TEST(KittiLayout, ScanListsFramesWithBothCameras) {
   EXPECT_THROW(ScanKittiRaw((root / "missing").string()), std::runtime_error);
 }
 
+// A file named with a frame number beyond int gets a message naming it, not a bare "stoi".
+TEST(KittiLayout, AFrameNumberBeyondIntIsNamed) {
+  const auto root = testing::MakeScratchDir("kitti_layout_big");
+  const fs::path big = root / "d/d_drive_0001_sync/image_02/data/9999999999.png";
+  Touch(big);
+  try {
+    ScanKittiRaw(root.string());
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find(big.string() + ": frame number 9999999999 is beyond"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(KittiLayout, ScansTheSharedKittiFrames) {
   DEPTH_HINTS_REQUIRE_SHARED();
   const auto images = ScanKittiRaw((testing::SharedDir() / "data/kitti_raw").string());

@@ -47,6 +47,49 @@ TEST(SplitList, ReadsFileWithBlankLinesCrlfAndDuplicates) {
   EXPECT_EQ(list.sha256.size(), 64u);
 }
 
+// A sequence is a folder under the KITTI root and under export's output: it must name exactly
+// one folder inside them. NUL bytes and bytes that are not UTF-8 are refused too.
+TEST(SplitList, RefusesSequencesThatAreNotAFolderInside) {
+  const std::pair<std::string, std::string> cases[] = {{"../../esc 1 l", "'..' path part"},
+                                                       {"/abs/x 1 l", "absolute path"},
+                                                       {"a/./b 1 l", "'.' path part"},
+                                                       {"a//b 1 l", "empty path part"},
+                                                       {std::string("a\0x 1 l", 7), "NUL byte"},
+                                                       {"a\xff 1 l", "not valid UTF-8"},
+                                                       {"a\\b 1 l", "backslash"}};
+  for (const auto& [text, reason] : cases) {
+    const SplitLine line = ParseSplitLine(text, 4);
+    EXPECT_FALSE(line.id) << text;
+    EXPECT_NE(line.error.find("line 4"), std::string::npos) << line.error;
+    EXPECT_NE(line.error.find(reason), std::string::npos) << line.error;
+    // The message is printable UTF-8 whatever the line holds.
+    EXPECT_EQ(line.error.find('\0'), std::string::npos) << line.error;
+    EXPECT_EQ(line.error.find('\xff'), std::string::npos) << line.error;
+  }
+}
+
+// A UTF-8 byte order mark (as Windows editors write) is not part of the first line.
+TEST(SplitList, IgnoresAByteOrderMark) {
+  const auto dir = testing::MakeScratchDir("split_bom");
+  const std::string path = (dir / "list.txt").string();
+  std::ofstream(path, std::ios::binary) << "\xEF\xBB\xBF"
+                                           "a/b 1 l\na/b 2 r\n";
+  const SplitList list = ReadSplitList(path);
+  ASSERT_EQ(list.lines.size(), 2u);
+  ASSERT_TRUE(list.lines[0].id) << list.lines[0].error;
+  EXPECT_EQ(list.lines[0].id->sequence, "a/b");
+  EXPECT_EQ(list.lines[0].text, "a/b 1 l");
+}
+
+// A 1 MB line is named by its start and its size, not echoed whole.
+TEST(SplitList, ALongLineIsShortenedInItsMessage) {
+  const std::string text = std::string(1 << 20, 'x') + " 1 l";
+  const SplitLine line = ParseSplitLine(text, 2);
+  EXPECT_FALSE(line.id);
+  EXPECT_LT(line.error.size(), 1000u) << line.error.substr(0, 300);
+  EXPECT_NE(line.error.find("(1048580 bytes)"), std::string::npos) << line.error.substr(0, 300);
+}
+
 TEST(SplitList, MissingFileNamesThePath) {
   try {
     ReadSplitList("/nonexistent/split.txt");

@@ -374,5 +374,58 @@ TEST(StereoManifest, Middlebury2014BadOrMissingCalibration) {
             std::string::npos);
 }
 
+// Ids name folders under export's output and rows of the store: one that would leave the
+// folder, holds a NUL byte (a\0x and a\0y would both be stored as "a") or is not UTF-8 is a bad
+// line, named with its line number; no two good lines share an id.
+TEST(StereoManifest, RefusesIdsThatAreNotAFolderInsideTheOutput) {
+  const fs::path dir = testing::MakeScratchDir("manifest_ids");
+  for (const char* image : {"l.png", "r.png"}) WriteFile(dir / image, "x");
+  const std::string nul_x("a\0x", 3), nul_y("a\0y", 3);
+  WriteFile(dir / "pairs.csv",
+            "id,left,right\n"
+            "../../esc,l.png,r.png\n"
+            "/abs,l.png,r.png\n" +
+                nul_x + ",l.png,r.png\n" + nul_y +
+                ",l.png,r.png\n"
+                "\xfe\xff,l.png,r.png\n"
+                "good/one,l.png,r.png\n"
+                "good/one,l.png,r.png\n");
+  const StereoManifest manifest = ReadStereoManifest((dir / "pairs.csv").string());
+  EXPECT_EQ(PairNames(manifest), std::vector<std::string>{"good/one"});
+  const std::vector<std::string> errors = Errors(manifest);
+  ASSERT_EQ(errors.size(), 6u);
+  const std::string csv = (dir / "pairs.csv").string();
+  const std::string expected[] = {csv + ":2: id '../../esc' cannot be a folder name: it has a '..'",
+                                  csv + ":3: id '/abs' cannot be a folder name: it is an absolute",
+                                  csv + ":4: the line holds a NUL byte",
+                                  csv + ":5: the line holds a NUL byte",
+                                  csv +
+                                      ":6: id '\\xfe\\xff' cannot be a folder name: it is not "
+                                      "valid UTF-8",
+                                  csv + ":8: id 'good/one' is already used on line 7"};
+  for (size_t i = 0; i < errors.size(); ++i) {
+    EXPECT_EQ(errors[i].rfind(expected[i], 0), 0u) << errors[i];
+  }
+  // Bad lines' text, which names their failed rows, is printable UTF-8.
+  for (const ManifestLine& line : manifest.lines) {
+    EXPECT_EQ(line.error.find('\0'), std::string::npos);
+  }
+}
+
+// An image that is a symbolic link loop is named as such, not as missing.
+TEST(StereoManifest, ASymlinkLoopIsNotCalledMissing) {
+  const fs::path dir = testing::MakeScratchDir("manifest_loop");
+  WriteFile(dir / "r.png", "x");
+  fs::create_symlink(dir / "b.png", dir / "a.png");
+  fs::create_symlink(dir / "a.png", dir / "b.png");
+  WriteFile(dir / "pairs.csv", "id,left,right\nloop,a.png,r.png\n");
+  const std::vector<std::string> errors = Errors(ReadStereoManifest((dir / "pairs.csv").string()));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("left image " + (dir / "a.png").string() +
+                           " cannot be read: Too many levels of symbolic links"),
+            std::string::npos)
+      << errors[0];
+}
+
 }  // namespace
 }  // namespace depth_hints
