@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdio>
@@ -90,5 +91,53 @@ int RunShell(const std::string& command, std::string* output) {
 std::string DepthHintsBinary() { return DEPTH_HINTS_BINARY; }
 
 std::string SystemPython() { return DEPTH_HINTS_SYSTEM_PYTHON; }
+
+namespace {
+
+uint32_t Crc32(const std::string& bytes) {
+  uint32_t crc = 0xFFFFFFFFu;
+  for (const char c : bytes) {
+    crc ^= static_cast<uint8_t>(c);
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return ~crc;
+}
+
+std::string BigEndian(uint32_t value) {
+  return {static_cast<char>(value >> 24), static_cast<char>(value >> 16),
+          static_cast<char>(value >> 8), static_cast<char>(value)};
+}
+
+std::string PngChunk(const std::string& type, const std::string& data) {
+  return BigEndian(static_cast<uint32_t>(data.size())) + type + data +
+         BigEndian(Crc32(type + data));
+}
+
+}  // namespace
+
+std::string PngDeclaringSize(uint32_t width, uint32_t height) {
+  const std::string header =
+      BigEndian(width) + BigEndian(height) + std::string("\x08\x02\x00\x00\x00", 5);
+  // One filtered row of zeros in a zlib stream of stored blocks.
+  const std::string row(1 + 3 * static_cast<size_t>(std::min<uint32_t>(width, 20000)), '\0');
+  std::string zlib = "\x78\x01";
+  for (size_t start = 0; start < row.size(); start += 65535) {
+    const size_t length = std::min<size_t>(65535, row.size() - start);
+    zlib += static_cast<char>(start + length == row.size() ? 1 : 0);
+    zlib += static_cast<char>(length & 0xFF);
+    zlib += static_cast<char>(length >> 8);
+    zlib += static_cast<char>(~length & 0xFF);
+    zlib += static_cast<char>((~length >> 8) & 0xFF);
+    zlib += row.substr(start, length);
+  }
+  uint32_t a = 1, b = 0;  // Adler-32 of the row
+  for (const char c : row) {
+    a = (a + static_cast<uint8_t>(c)) % 65521;
+    b = (b + a) % 65521;
+  }
+  zlib += BigEndian((b << 16) | a);
+  return std::string("\x89PNG\r\n\x1a\n", 8) + PngChunk("IHDR", header) + PngChunk("IDAT", zlib) +
+         PngChunk("IEND", "");
+}
 
 }  // namespace depth_hints::testing

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -18,6 +19,9 @@ std::filesystem::path MakeScratchDir(const std::string& name);
 int RunShell(const std::string& command, std::string* output);
 // The built depth-hints binary and Debian's python3 (which sees python3-pil/h5py/numpy).
 std::string DepthHintsBinary();
+// A valid PNG (8-bit RGB, correct CRCs) whose header declares width x height pixels but whose
+// data holds only the first row: what a decompression bomb looks like to a decoder.
+std::string PngDeclaringSize(uint32_t width, uint32_t height);
 std::string SystemPython();
 
 }  // namespace depth_hints::testing

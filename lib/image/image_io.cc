@@ -1,5 +1,7 @@
 #include "image/image_io.h"
 
+#include <fmt/format.h>
+
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -20,26 +22,6 @@ using File = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
   throw ImageError(path + ": " + problem);
 }
 
-Bytes ReadFileBytes(const std::string& path) {
-  std::error_code error;
-  const auto status = std::filesystem::status(path, error);
-  if (status.type() == std::filesystem::file_type::not_found) Fail(path, "no such file");
-  if (error) Fail(path, "cannot access: " + error.message());
-  if (std::filesystem::is_directory(status)) Fail(path, "is a directory, not an image file");
-
-  File file(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!file) Fail(path, std::string("cannot open for reading: ") + std::strerror(errno));
-  Bytes bytes;
-  uint8_t buffer[1 << 16];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), file.get())) > 0) {
-    bytes.insert(bytes.end(), buffer, buffer + n);
-  }
-  if (std::ferror(file.get())) Fail(path, std::string("read error: ") + std::strerror(errno));
-  if (bytes.empty()) Fail(path, "file is empty");
-  return bytes;
-}
-
 uint32_t BigEndian32(const uint8_t* p) {
   return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | p[3];
 }
@@ -51,6 +33,51 @@ bool IsPng(const Bytes& b) {
 
 bool IsJpeg(const Bytes& b) {
   return b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF;
+}
+
+Bytes ReadFileBytes(const std::string& path) {
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (status.type() == std::filesystem::file_type::not_found) Fail(path, "no such file");
+  if (error) Fail(path, "cannot access: " + error.message());
+  if (std::filesystem::is_directory(status)) Fail(path, "is a directory, not an image file");
+  if (!std::filesystem::is_regular_file(status)) Fail(path, "is not a regular file");
+
+  File file(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!file) Fail(path, std::string("cannot open for reading: ") + std::strerror(errno));
+  // The signature first: a large file that is no image is not read whole.
+  Bytes bytes(8);
+  bytes.resize(std::fread(bytes.data(), 1, bytes.size(), file.get()));
+  if (std::ferror(file.get())) Fail(path, std::string("read error: ") + std::strerror(errno));
+  if (bytes.empty()) Fail(path, "file is empty");
+  if (!IsPng(bytes) && !IsJpeg(bytes)) Fail(path, "not a PNG or JPEG image");
+  const auto size = std::filesystem::file_size(path, error);
+  if (!error && size > static_cast<uintmax_t>(kMaxImageFileBytes)) {
+    Fail(path, fmt::format("the file is {} bytes, more than the {} bytes an image may have", size,
+                           kMaxImageFileBytes));
+  }
+  uint8_t buffer[1 << 16];
+  size_t n;
+  while ((n = std::fread(buffer, 1, sizeof(buffer), file.get())) > 0) {
+    if (bytes.size() + n > static_cast<size_t>(kMaxImageFileBytes)) {
+      Fail(path,
+           fmt::format("the file is more than the {} bytes an image may have", kMaxImageFileBytes));
+    }
+    bytes.insert(bytes.end(), buffer, buffer + n);
+  }
+  if (std::ferror(file.get())) Fail(path, std::string("read error: ") + std::strerror(errno));
+  return bytes;
+}
+
+// Fails unless the size an image's header declares is within the limits: checked before the
+// decoder allocates the image.
+void CheckDeclaredSize(const std::string& path, const char* format, uint32_t width,
+                       uint32_t height) {
+  if (!WithinImageLimits(width, height)) {
+    Fail(path, fmt::format("the {} header declares {}x{} pixels; at most {} px a side and {} px in "
+                           "all are read (this limit guards against decompression bombs)",
+                           format, width, height, kMaxImageSide, kMaxImagePixels));
+  }
 }
 
 // Walks the PNG's chunks; a file whose chunks stop before IEND was cut short.
@@ -66,6 +93,7 @@ void CheckPngStructure(const std::string& path, const Bytes& b) {
       if (std::memcmp(type, "IHDR", 4) != 0 || length < 13) {
         Fail(path, "corrupt PNG (no IHDR chunk)");
       }
+      CheckDeclaredSize(path, "PNG", BigEndian32(&b[pos + 8]), BigEndian32(&b[pos + 12]));
       const int bit_depth = b[pos + 8 + 8];
       if (bit_depth > 8) {
         Fail(path, std::to_string(bit_depth) + "-bit PNG is not supported (only 8-bit)");
@@ -101,6 +129,10 @@ void CheckJpegStructure(const std::string& path, const Bytes& b) {
     if (length < 2) Fail(path, "corrupt JPEG (bad segment length)");
     const bool start_of_frame =
         marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+    if (start_of_frame && pos + 9 <= n) {
+      CheckDeclaredSize(path, "JPEG", (uint32_t{b[pos + 7]} << 8) | b[pos + 8],
+                        (uint32_t{b[pos + 5]} << 8) | b[pos + 6]);
+    }
     if (start_of_frame && pos + 10 <= n && b[pos + 9] == 4) {
       Fail(path, "4-channel (CMYK/YCCK) JPEG is not supported");
     }
@@ -113,7 +145,7 @@ void CheckJpegStructure(const std::string& path, const Bytes& b) {
 
 cv::Mat ReadRgbImage(const std::string& path) {
   const Bytes bytes = ReadFileBytes(path);
-  const char* format;
+  const char* format = "";
   if (IsPng(bytes)) {
     format = "PNG";
     CheckPngStructure(path, bytes);
@@ -135,23 +167,35 @@ cv::Mat ReadRgbImage(const std::string& path) {
   return rgb;
 }
 
+void WritePng(const std::string& path, const cv::Mat& image) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    Fail(path, "cannot write: it is a folder; give the path of the PNG file to write");
+  }
+  if (image.empty()) Fail(path, "cannot write: the image is empty");
+  Bytes png;
+  try {
+    if (!cv::imencode(".png", image, png)) Fail(path, "cannot write: PNG encoding failed");
+  } catch (const cv::Exception& e) {
+    Fail(path, std::string("cannot write: PNG encoding failed (") + e.msg + ")");
+  }
+  File file(std::fopen(path.c_str(), "wb"), &std::fclose);
+  if (!file) Fail(path, std::string("cannot write: ") + std::strerror(errno));
+  if (std::fwrite(png.data(), 1, png.size(), file.get()) != png.size()) {
+    Fail(path, std::string("cannot write: ") + std::strerror(errno));
+  }
+  if (std::fclose(file.release()) != 0) {
+    Fail(path, std::string("cannot write: ") + std::strerror(errno));
+  }
+}
+
 void WriteRgbPng(const std::string& path, const cv::Mat& rgb) {
   if (rgb.empty() || rgb.type() != CV_8UC3) {
     Fail(path, "cannot write: the image is not a non-empty 8-bit 3-channel image");
   }
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  Bytes png;
-  if (!cv::imencode(".png", bgr, png)) Fail(path, "cannot write: PNG encoding failed");
-
-  File file(std::fopen(path.c_str(), "wb"), &std::fclose);
-  if (!file) Fail(path, std::string("cannot open for writing: ") + std::strerror(errno));
-  if (std::fwrite(png.data(), 1, png.size(), file.get()) != png.size()) {
-    Fail(path, std::string("write error: ") + std::strerror(errno));
-  }
-  if (std::fclose(file.release()) != 0) {
-    Fail(path, std::string("write error: ") + std::strerror(errno));
-  }
+  WritePng(path, bgr);
 }
 
 }  // namespace depth_hints

@@ -1,11 +1,25 @@
 // Reading and writing 8-bit RGB images with the pixels Pillow would give.
 #pragma once
 
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
 
 namespace depth_hints {
+
+// The largest image this tool reads or makes hints of: kMaxImageSide pixels a side and
+// kMaxImagePixels in all (150 MB as RGB). A header declaring more is refused before decoding.
+inline constexpr int kMaxImageSide = 20000;
+inline constexpr int64_t kMaxImagePixels = 50'000'000;
+// Largest image file read (its signature is checked before the rest is read).
+inline constexpr int64_t kMaxImageFileBytes = int64_t{1} << 30;
+
+// Whether a width x height image is within the limits above.
+inline bool WithinImageLimits(int64_t width, int64_t height) {
+  return width > 0 && height > 0 && width <= kMaxImageSide && height <= kMaxImageSide &&
+         width * height <= kMaxImagePixels;
+}
 
 // An image file that cannot be read or written; what() names the file and the problem.
 class ImageError : public std::runtime_error {
@@ -18,6 +32,10 @@ class ImageError : public std::runtime_error {
 // back as 3-channel RGB, alpha dropped). Throws ImageError if the file is missing, unreadable,
 // empty, not PNG/JPEG, truncated or corrupt, or is a 16-bit PNG (rejected, not converted).
 cv::Mat ReadRgbImage(const std::string& path);
+
+// Writes an image as OpenCV's imwrite would (3 channels in BGR order, 1 channel gray, 8 or 16
+// bits) as a PNG. Throws ImageError naming the path and the reason (errno's text, a folder).
+void WritePng(const std::string& path, const cv::Mat& image);
 
 // Writes a CV_8UC3 RGB image as an 8-bit RGB PNG. Throws ImageError naming the path if the image
 // is not non-empty CV_8UC3 or the file cannot be written.

@@ -165,6 +165,51 @@ TEST(ReadRgbImageTest, SixteenBitPngIsRejected) {
   ExpectReadError(dir / "gray16.png", "16-bit PNG");
 }
 
+// Decompression bombs: a header declaring more than the limits fails at once, before the
+// decoder allocates the image (15000x15000 would be 675 MB of RGB).
+TEST(ReadRgbImageTest, AHeaderDeclaringAHugeImageIsRefusedBeforeDecoding) {
+  const fs::path dir = MakeScratchDir("io_bomb");
+  WriteBytes(dir / "bomb.png", testing::PngDeclaringSize(15000, 15000));
+  ExpectReadError(dir / "bomb.png", "the PNG header declares 15000x15000 pixels");
+  WriteBytes(dir / "wide.png", testing::PngDeclaringSize(30000, 10));
+  ExpectReadError(dir / "wide.png", "declares 30000x10 pixels");
+  // The helper's PNG is valid: at a sane size it decodes.
+  WriteBytes(dir / "small.png", testing::PngDeclaringSize(40, 1));
+  EXPECT_EQ(ReadRgbImage((dir / "small.png").string()).size(), cv::Size(40, 1));
+
+  // A JPEG's size is in its start-of-frame segment.
+  std::string jpeg = EncodeJpeg(Gradient({64, 48}));
+  const size_t sof = jpeg.find("\xFF\xC0");
+  ASSERT_NE(sof, std::string::npos);
+  jpeg[sof + 5] = '\x75', jpeg[sof + 6] = '\x30';  // height 30000
+  jpeg[sof + 7] = '\x75', jpeg[sof + 8] = '\x30';  // width 30000
+  WriteBytes(dir / "bomb.jpg", jpeg);
+  ExpectReadError(dir / "bomb.jpg", "the JPEG header declares 30000x30000 pixels");
+}
+
+// Only regular files are read: a device (here /dev/zero, which never ends) is refused at once.
+TEST(ReadRgbImageTest, ADeviceIsNotRead) {
+  const fs::path link = MakeScratchDir("io_device") / "zero.png";
+  fs::create_symlink("/dev/zero", link);
+  ExpectReadError(link, "is not a regular file");
+}
+
+// A file larger than any image is refused from its size, not read into memory.
+TEST(ReadRgbImageTest, AFileLargerThanAnyImageIsNotRead) {
+  const fs::path path = MakeScratchDir("io_large") / "large.png";
+  WriteBytes(path, std::string("\x89PNG\r\n\x1a\n", 8));
+  fs::resize_file(path, static_cast<uintmax_t>(kMaxImageFileBytes) + 1);  // sparse
+  ExpectReadError(path, "bytes an image may have");
+}
+
+// A link that loops is reported as such, not as a missing file.
+TEST(ReadRgbImageTest, ASymlinkLoopIsNamed) {
+  const fs::path dir = MakeScratchDir("io_loop");
+  fs::create_symlink(dir / "b.png", dir / "a.png");
+  fs::create_symlink(dir / "a.png", dir / "b.png");
+  ExpectReadError(dir / "a.png", "symbolic links");
+}
+
 TEST(WriteRgbPngTest, RoundTrip) {
   const fs::path path = MakeScratchDir("io_round_trip") / "image.png";
   cv::Mat image(17, 23, CV_8UC3);
