@@ -77,6 +77,7 @@ T ReadScalarAttribute(hid_t object, const char* name, const std::string& path) {
 std::vector<std::string> TakeStrings(std::vector<char*>& strings, hid_t type, hid_t space,
                                      const std::string& path) {
   std::vector<std::string> result;
+  if (strings.empty()) return result;  // nothing to free (HDF5 refuses an empty reclaim)
   result.reserve(strings.size());
   for (const char* text : strings) result.emplace_back(text ? text : "");
   Check(H5Dvlen_reclaim(type, space, H5P_DEFAULT, strings.data()), path,
@@ -213,8 +214,60 @@ Handle CreateColumn(hid_t parent, const char* name, hid_t file_type, hsize_t row
 }
 
 Handle OpenDataset(hid_t parent, const char* name, const std::string& path) {
-  return Handle(H5Dopen2(parent, name, H5P_DEFAULT), H5Dclose, path,
-                fmt::format("not a hint store: cannot open dataset '{}'", name));
+  // Only a dataset of this file: no link to another file (external or soft), no raw data kept
+  // in other files (external storage, virtual datasets).
+  H5L_info_t link{};
+  if (H5Lget_info(parent, name, &link, H5P_DEFAULT) < 0) {
+    Fail(path, fmt::format("not a hint store: cannot open dataset '{}'", name));
+  }
+  if (link.type != H5L_TYPE_HARD) {
+    throw StoreError(
+        fmt::format("{}: not a hint store: '{}' is {} link, not a dataset of the "
+                    "file itself",
+                    path, name, link.type == H5L_TYPE_SOFT ? "a soft" : "an external"));
+  }
+  Handle dataset(H5Dopen2(parent, name, H5P_DEFAULT), H5Dclose, path,
+                 fmt::format("not a hint store: cannot open dataset '{}'", name));
+  const Handle properties(H5Dget_create_plist(dataset.get()), H5Pclose, path,
+                          fmt::format("cannot inspect dataset '{}'", name));
+  if (H5Pget_external_count(properties.get()) != 0 ||
+      H5Pget_layout(properties.get()) == H5D_VIRTUAL) {
+    throw StoreError(fmt::format("{}: not a hint store: dataset '{}' keeps its data in other files",
+                                 path, name));
+  }
+  return dataset;
+}
+
+void CheckStorage(hid_t dataset, hsize_t elements, const std::string& path, const char* name) {
+  const Handle type(H5Dget_type(dataset), H5Tclose, path,
+                    fmt::format("cannot inspect dataset '{}'", name));
+  const Handle properties(H5Dget_create_plist(dataset), H5Pclose, path,
+                          fmt::format("cannot inspect dataset '{}'", name));
+  const size_t element_size = H5Tget_size(type.get());
+  const hsize_t stored = H5Dget_storage_size(dataset);
+  // Deflate expands at most ~1032 times; a chunked dataset is allowed that much.
+  constexpr hsize_t kMaxExpansion = 1100;
+  const bool contiguous = H5Pget_layout(properties.get()) == H5D_CONTIGUOUS;
+  const long double needed = static_cast<long double>(elements) * element_size;
+  const long double can_hold = static_cast<long double>(stored) * (contiguous ? 1 : kMaxExpansion);
+  if (needed > can_hold) {
+    throw StoreError(fmt::format(
+        "{}: bad hint store: dataset '{}' declares {} entries ({:.0f} bytes), but the file holds "
+        "only {} bytes of it",
+        path, name, elements, static_cast<double>(needed), stored));
+  }
+}
+
+bool HasChunk(hid_t dataset, hsize_t row) {
+  const hsize_t offset[3] = {row, 0, 0};
+  unsigned filter_mask = 0;
+  haddr_t address = HADDR_UNDEF;
+  hsize_t bytes = 0;
+  if (H5Dget_chunk_info_by_coord(dataset, offset, &filter_mask, &address, &bytes) < 0) {
+    H5Eclear2(H5E_DEFAULT);
+    return false;
+  }
+  return address != HADDR_UNDEF && bytes > 0;
 }
 
 std::vector<hsize_t> DatasetShape(hid_t dataset, const std::string& path) {

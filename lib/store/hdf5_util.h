@@ -95,7 +95,15 @@ std::vector<int32_t> ReadIntArrayAttribute(hid_t object, const char* name, const
 // Creates a contiguous one-dimensional dataset of `rows` elements of `file_type`.
 Handle CreateColumn(hid_t parent, const char* name, hid_t file_type, hsize_t rows,
                     const std::string& path);
+// Opens a dataset that is a hard link of the file holding its own data: fails on an external or
+// soft link, external storage or a virtual dataset (whose data would come from another file).
 Handle OpenDataset(hid_t parent, const char* name, const std::string& path);
+// Fails unless the file holds the storage `elements` elements of the dataset need (contiguous:
+// all of it; chunked: enough for deflate's largest expansion), so that nothing is allocated for
+// a size the file cannot back.
+void CheckStorage(hid_t dataset, hsize_t elements, const std::string& path, const char* name);
+// Whether the chunk holding row `row` of a chunked [N,H,W] dataset is stored.
+bool HasChunk(hid_t dataset, hsize_t row);
 // The dimensions of a dataset.
 std::vector<hsize_t> DatasetShape(hid_t dataset, const std::string& path);
 // Writes `count` elements of `memory_type` from `data` to rows [first, first + count) of a

@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <unordered_map>
 
+#include "dataset/input_text.h"
+#include "image/image_io.h"
 #include "store/hdf5_util.h"
 #include "store/store_schema.h"
 
@@ -79,7 +81,19 @@ struct HintStoreReader::Impl {
   // The raw disparity of a row with status kDone.
   cv::Mat ReadRawDisparity(size_t row) const {
     CheckDone(row);
+    CheckChunk(disparity, row, store_schema::kDisparityDataset);
     return ReadImage(disparity, hdf5::TypeOf<int16_t>::Memory(), CV_16SC1, row);
+  }
+
+  // Throws StoreError unless the chunk of a done row is stored (without it HDF5 would read the
+  // fill value: an image without any hint).
+  void CheckChunk(const hdf5::Handle& dataset, size_t row, const char* name) const {
+    if (!hdf5::HasChunk(dataset.get(), row)) {
+      throw StoreError(fmt::format(
+          "{}: damaged store: image {} (row {}) is marked done, but /hints/{} has no chunk for it "
+          "(`depth-hints verify` lists all such damage)",
+          path, ShortText(ToString(records[row].id)), row, name));
+    }
   }
 
   // Reads image `row` of a [N, H, W] hint dataset into a new H x W image of `cv_type`.
@@ -116,6 +130,12 @@ HintStoreReader::HintStoreReader(const std::string& path) : impl_(std::make_uniq
   impl.setting = hdf5::OpenDataset(hints.get(), store_schema::kSettingDataset, path);
   const std::vector<hsize_t> shape = hdf5::DatasetShape(impl.disparity.get(), path);
   const HintCamera& camera = impl.attributes.camera;
+  if (!WithinImageLimits(camera.width, camera.height)) {
+    throw StoreError(fmt::format(
+        "{}: bad hint store: its hint size {}x{} is beyond any image this tool makes (at most {} "
+        "px a side, {} px in all)",
+        path, camera.width, camera.height, kMaxImageSide, kMaxImagePixels));
+  }
   if (shape.size() != 3 || shape[1] != static_cast<hsize_t>(camera.height) ||
       shape[2] != static_cast<hsize_t>(camera.width) ||
       hdf5::DatasetShape(impl.setting.get(), path) != shape) {
@@ -124,6 +144,10 @@ HintStoreReader::HintStoreReader(const std::string& path) : impl_(std::make_uniq
         camera.height, camera.width));
   }
   const size_t rows = shape[0];
+  if (rows == 0) {
+    throw StoreError(fmt::format(
+        "{}: bad hint store: it holds no images (generate never writes an empty store)", path));
+  }
 
   const hdf5::Handle index(H5Gopen2(impl.file.get(), store_schema::kIndexGroup, H5P_DEFAULT),
                            H5Gclose, path, "not a hint store: cannot open group /index");
@@ -134,6 +158,8 @@ HintStoreReader::HintStoreReader(const std::string& path) : impl_(std::make_uniq
 }
 
 HintStoreReader::~HintStoreReader() = default;
+
+const std::string& HintStoreReader::path() const { return impl_->path; }
 
 const StoreAttributes& HintStoreReader::attributes() const { return impl_->attributes; }
 
@@ -150,6 +176,7 @@ std::optional<size_t> HintStoreReader::Find(const ImageId& id) const {
 FusedHint HintStoreReader::ReadHint(size_t row) const {
   FusedHint hint;
   hint.disparity = impl_->ReadRawDisparity(row);
+  impl_->CheckChunk(impl_->setting, row, store_schema::kSettingDataset);
   hint.setting = impl_->ReadImage(impl_->setting, hdf5::TypeOf<uint8_t>::Memory(), CV_8UC1, row);
   hint.coverage = record(row).coverage;
   return hint;

@@ -5,9 +5,8 @@
 // thread-safe), any number may read one file while nothing writes it.
 #pragma once
 
-#include <opencv2/core.hpp>
-
 #include <memory>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,12 +18,14 @@ namespace depth_hints {
 class HintStoreReader {
  public:
   // Opens read-only and loads the index. Throws StoreError naming the path on a missing file,
-  // a file that is not a hint store, or an unknown schema version.
+  // a file that is not a hint store (a hint size beyond WithinImageLimits, a dataset linked to
+  // another file, an index larger than the file holds), or an unknown schema version.
   explicit HintStoreReader(const std::string& path);
   ~HintStoreReader();
   HintStoreReader(const HintStoreReader&) = delete;
   HintStoreReader& operator=(const HintStoreReader&) = delete;
 
+  const std::string& path() const;
   const StoreAttributes& attributes() const;
   size_t size() const;
   // The index entry of `row` as it was when the store was opened; throws std::out_of_range.
@@ -34,7 +35,7 @@ class HintStoreReader {
   std::optional<size_t> Find(const ImageId& id) const;
 
   // The stored hint of a row with status kDone, at the hint resolution. Throws StoreError naming
-  // the image and its status for any other row, or on a read failure.
+  // the image and its status for any other row, when its chunk is missing, or on a read failure.
   FusedHint ReadHint(size_t row) const;
   // A pixel has a hint where its raw disparity is > 0. The Read* functions below compute at the
   // hint resolution, then resize to `size` (empty: none) with nearest neighbour exactly as the

@@ -7,6 +7,9 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <unordered_map>
+
+#include "dataset/input_text.h"
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, ".npy export writes '<f4' from memory");
 
@@ -59,24 +62,51 @@ void WriteNpyDepth(const std::string& path, const cv::Mat& depth) {
   if (std::fclose(file.release()) != 0) FailWrite(path, errno);
 }
 
-size_t ExportNpy(const HintStoreReader& store, const std::string& out_dir) {
-  size_t written = 0;
+NpyExport ExportNpy(const HintStoreReader& store, const std::string& out_dir) {
+  namespace fs = std::filesystem;
+  NpyExport result;
+  std::vector<size_t> done;
+  std::unordered_map<std::string, size_t> row_of_file;
   for (size_t row = 0; row < store.size(); ++row) {
     const ImageRecord& record = store.record(row);
-    if (record.status != ImageStatus::kDone) continue;
-    const std::filesystem::path folder =
-        std::filesystem::path(out_dir) / record.id.sequence / CameraFolder(record.id.side);
+    if (record.status != ImageStatus::kDone) {
+      result.without_hint.push_back(row);
+      continue;
+    }
+    const std::string unsafe = UnsafeNameReason(record.id.sequence);
+    if (!unsafe.empty() || record.id.frame < 0) {
+      throw StoreError(fmt::format(
+          "{}: row {}: its sequence '{}' cannot be a folder name: {}; the store is damaged, "
+          "nothing was exported",
+          store.path(), row, ShortText(record.id.sequence),
+          unsafe.empty() ? "its frame is negative" : unsafe));
+    }
+    const std::string file = (fs::path(record.id.sequence) / CameraFolder(record.id.side) /
+                              (FrameFileStem(record.id.frame) + ".npy"))
+                                 .string();
+    const auto [first, is_new] = row_of_file.emplace(file, row);
+    if (!is_new) {
+      throw StoreError(fmt::format(
+          "{}: row {} lists the same image as row {} ({}); the store is damaged, nothing was "
+          "exported",
+          store.path(), row, first->second, ShortText(ToString(record.id))));
+    }
+    done.push_back(row);
+  }
+  for (const size_t row : done) {
+    const ImageRecord& record = store.record(row);
+    const fs::path folder = fs::path(out_dir) / record.id.sequence / CameraFolder(record.id.side);
     std::error_code error;
-    std::filesystem::create_directories(folder, error);
+    fs::create_directories(folder, error);
     if (error) {
       throw StoreError(fmt::format("{}: cannot create folder for .npy files: {}", folder.string(),
                                    error.message()));
     }
     WriteNpyDepth((folder / (FrameFileStem(record.id.frame) + ".npy")).string(),
                   store.ReadDepth(row));
-    ++written;
+    ++result.written;
   }
-  return written;
+  return result;
 }
 
 }  // namespace depth_hints

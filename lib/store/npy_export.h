@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "store/hint_store_reader.h"
 
@@ -11,7 +12,15 @@ namespace depth_hints {
 // Writes one float32 array of shape (1, rows, cols) as a .npy (format 1.0). Throws StoreError.
 void WriteNpyDepth(const std::string& path, const cv::Mat& depth);
 
-// Exports every row with status kDone; returns the number of files written. Throws StoreError.
-size_t ExportNpy(const HintStoreReader& store, const std::string& out_dir);
+struct NpyExport {
+  size_t written = 0;                // .npy files written, one per done row
+  std::vector<size_t> without_hint;  // the rows not done (failed or pending): nothing written
+};
+
+// Exports every row with status kDone. First checks every done row (nothing is written when one
+// fails): its sequence must be a safe folder name (UnsafeNameReason), so that every file goes
+// inside out_dir, and no two rows may name the same image. Throws StoreError naming the store,
+// the row and the problem, or the file that cannot be written.
+NpyExport ExportNpy(const HintStoreReader& store, const std::string& out_dir);
 
 }  // namespace depth_hints

@@ -50,8 +50,17 @@ Shard OpenShard(const std::string& path) {
   ShardPlacement& placement = shard.placement;
   placement.index = hdf5::ReadIntAttribute(file, shard_attribute::kIndex, path);
   placement.count = hdf5::ReadIntAttribute(file, shard_attribute::kCount, path);
-  placement.first_row = hdf5::ReadIntAttribute(file, shard_attribute::kFirstRow, path);
-  placement.split_rows = hdf5::ReadIntAttribute(file, shard_attribute::kSplitRows, path);
+  const int32_t first_row = hdf5::ReadIntAttribute(file, shard_attribute::kFirstRow, path);
+  const int32_t split_rows = hdf5::ReadIntAttribute(file, shard_attribute::kSplitRows, path);
+  if (placement.count < 1 || placement.index < 0 || placement.index >= placement.count ||
+      first_row < 0 || split_rows < 0) {
+    throw StoreError(fmt::format(
+        "{}: bad shard store: shard {} of {}, first row {} of {} rows cannot be (negative or "
+        "outside the count)",
+        path, placement.index, placement.count, first_row, split_rows));
+  }
+  placement.first_row = static_cast<size_t>(first_row);
+  placement.split_rows = static_cast<size_t>(split_rows);
 
   const hdf5::Handle hints(H5Gopen2(file, store_schema::kHintsGroup, H5P_DEFAULT), H5Gclose, path,
                            "not a hint store: cannot open group /hints");
@@ -66,19 +75,17 @@ Shard OpenShard(const std::string& path) {
   }
   const hdf5::Handle index(H5Gopen2(file, store_schema::kIndexGroup, H5P_DEFAULT), H5Gclose, path,
                            "not a hint store: cannot open group /index");
-  shard.records = store_schema::ReadIndex(store_schema::OpenIndex(index.get(), shape[0], path),
-                                          shape[0], path);
+  shard.records =
+      store_schema::ReadIndex(store_schema::OpenIndex(index.get(), shape[0], path), shape[0], path);
   const auto pending =
       std::find_if(shard.records.begin(), shard.records.end(),
                    [](const ImageRecord& r) { return r.status == ImageStatus::kPending; });
   if (pending != shard.records.end()) {
-    throw StoreError(fmt::format("{} is incomplete: {} of its {} rows are pending, the first {}",
-                                 shard.Name(),
-                                 std::count_if(pending, shard.records.end(),
-                                               [](const ImageRecord& r) {
-                                                 return r.status == ImageStatus::kPending;
-                                               }),
-                                 shard.records.size(), ToString(pending->id)));
+    throw StoreError(fmt::format(
+        "{} is incomplete: {} of its {} rows are pending, the first {}", shard.Name(),
+        std::count_if(pending, shard.records.end(),
+                      [](const ImageRecord& r) { return r.status == ImageStatus::kPending; }),
+        shard.records.size(), ToString(pending->id)));
   }
   return shard;
 }
@@ -92,10 +99,11 @@ void CheckShardsFormOneRun(const std::vector<Shard>& shards) {
     const Shard& shard = shards[k];
     const ShardPlacement& placement = shard.placement;
     if (placement.count != count || placement.split_rows != first.placement.split_rows) {
-      throw StoreError(fmt::format("{} is not of the same run as {}: it is one of {} shards of {} "
-                                   "rows, not one of {} of {} rows",
-                                   shard.Name(), first.Name(), placement.count,
-                                   placement.split_rows, count, first.placement.split_rows));
+      throw StoreError(
+          fmt::format("{} is not of the same run as {}: it is one of {} shards of {} "
+                      "rows, not one of {} of {} rows",
+                      shard.Name(), first.Name(), placement.count, placement.split_rows, count,
+                      first.placement.split_rows));
     }
     if (k > 0 && placement.index == shards[k - 1].placement.index) {
       throw StoreError(fmt::format("shard {}/{} is given twice: {} and {}", placement.index, count,
@@ -129,8 +137,8 @@ void CheckShardsFormOneRun(const std::vector<Shard>& shards) {
     next_row += shard.records.size();
   }
   if (next_row != first.placement.split_rows) {
-    throw StoreError(fmt::format("the {} shards hold {} rows, but their split list has {}",
-                                 count, next_row, first.placement.split_rows));
+    throw StoreError(fmt::format("the {} shards hold {} rows, but their split list has {}", count,
+                                 next_row, first.placement.split_rows));
   }
 }
 
@@ -158,11 +166,21 @@ MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
                               const std::string& out_path) {
   hdf5::DisableErrorPrinting();
   if (shard_paths.empty()) throw StoreError(fmt::format("{}: no shard stores to merge", out_path));
+  for (const std::string& path : shard_paths) {
+    for (const std::string& output : {out_path, out_path + ".partial"}) {
+      std::error_code error;
+      if (std::filesystem::equivalent(path, output, error)) {
+        throw StoreError(fmt::format(
+            "{} (written by merge for --out {}) is the shard store {} it merges: give --out a new "
+            "file; nothing was changed",
+            output, out_path, path));
+      }
+    }
+  }
   std::vector<Shard> shards;
   for (const std::string& path : shard_paths) shards.push_back(OpenShard(path));
-  std::sort(shards.begin(), shards.end(), [](const Shard& a, const Shard& b) {
-    return a.placement.index < b.placement.index;
-  });
+  std::sort(shards.begin(), shards.end(),
+            [](const Shard& a, const Shard& b) { return a.placement.index < b.placement.index; });
   CheckShardsFormOneRun(shards);
 
   std::vector<ImageRecord> rows;

@@ -7,6 +7,8 @@
 #include <iterator>
 #include <limits>
 
+#include "dataset/input_text.h"
+
 namespace depth_hints::store_schema {
 namespace {
 
@@ -84,6 +86,7 @@ hdf5::Handle OpenColumn(hid_t index_group, const char* name, size_t rows, const 
     throw StoreError(fmt::format("{}: not a hint store: /{}/{} does not hold {} rows", path,
                                  kIndexGroup, name, rows));
   }
+  hdf5::CheckStorage(dataset.get(), rows, path, name);
   return dataset;
 }
 
@@ -206,7 +209,7 @@ IndexDatasets OpenIndex(hid_t index_group, size_t rows, const std::string& path)
     if (exists < 0) hdf5::Fail(path, fmt::format("cannot look for /{}/{}", kIndexGroup, name));
     return exists > 0 ? column(name) : hdf5::Handle();
   };
-  return {column("sequence"),      column("frame"),        column("side"),
+  return {column("sequence"),      column("frame"),         column("side"),
           column("source_width"),  column("source_height"), column("coverage"),
           column("status"),        column("error"),         calibration("fx"),
           calibration("baseline"), calibration("doffs")};
@@ -221,18 +224,20 @@ void WriteIndexCalibration(const IndexDatasets& index, size_t first, const Image
         values[i] = static_cast<float>(*records[i].calibration.*calibration.value);
       }
     }
-    hdf5::WriteColumnRows((index.*calibration.dataset).get(), hdf5::TypeOf<float>::Memory(),
-                          first, count, values.data(), path);
+    hdf5::WriteColumnRows((index.*calibration.dataset).get(), hdf5::TypeOf<float>::Memory(), first,
+                          count, values.data(), path);
   }
 }
 
 void WriteIndexIds(const IndexDatasets& index, size_t first, const ImageRecord* records,
                    size_t count, const std::string& path) {
+  std::vector<std::string> sequence_text(count);
   std::vector<const char*> sequence(count);
   std::vector<int32_t> frame(count);
   std::vector<char> side(count);
   for (size_t i = 0; i < count; ++i) {
-    sequence[i] = records[i].id.sequence.c_str();
+    sequence_text[i] = EscapeText(records[i].id.sequence);  // the column is UTF-8
+    sequence[i] = sequence_text[i].c_str();
     frame[i] = records[i].id.frame;
     side[i] = SideLetter(records[i].id.side);
   }
@@ -249,6 +254,7 @@ void WriteIndexOutcomes(const IndexDatasets& index, size_t first, const ImageRec
   std::vector<int32_t> source_width(count), source_height(count);
   std::vector<float> coverage(count);
   std::vector<int8_t> status(count);
+  std::vector<std::string> error_text(count);
   std::vector<const char*> error(count);
   for (size_t i = 0; i < count; ++i) {
     const ImageRecord& record = records[i];
@@ -256,7 +262,8 @@ void WriteIndexOutcomes(const IndexDatasets& index, size_t first, const ImageRec
     source_height[i] = record.source_height;
     coverage[i] = record.coverage;
     status[i] = static_cast<int8_t>(record.status);
-    error[i] = record.error.c_str();
+    if (with_error) error_text[i] = EscapeText(record.error);  // the column is UTF-8
+    error[i] = error_text[i].c_str();
   }
   const auto write = [&](const hdf5::Handle& dataset, hid_t memory_type, const void* data) {
     hdf5::WriteColumnRows(dataset.get(), memory_type, first, count, data, path);

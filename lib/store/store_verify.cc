@@ -11,7 +11,9 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "dataset/input_text.h"
 #include "dataset/split_list.h"
+#include "image/image_io.h"
 #include "store/hdf5_util.h"
 #include "store/hint_store.h"
 #include "store/store_schema.h"
@@ -53,6 +55,7 @@ struct RawIndex {
   std::vector<float> coverage;
   std::vector<int8_t> status;
   std::vector<char> side;
+  std::vector<float> fx, baseline, doffs;  // empty for a schema 1 store
 };
 
 template <typename T>
@@ -75,6 +78,12 @@ RawIndex ReadRawIndex(const store_schema::IndexDatasets& index, size_t rows,
   raw.side.resize(rows);
   const hdf5::Handle side_type = hdf5::FixedStringType(1, path);
   hdf5::ReadColumn(index.side.get(), side_type.get(), raw.side.data(), path);
+  if (index.fx.get() != H5I_INVALID_HID && index.baseline.get() != H5I_INVALID_HID &&
+      index.doffs.get() != H5I_INVALID_HID) {
+    raw.fx = ReadNumbers<float>(index.fx, rows, path);
+    raw.baseline = ReadNumbers<float>(index.baseline, rows, path);
+    raw.doffs = ReadNumbers<float>(index.doffs, rows, path);
+  }
   return raw;
 }
 
@@ -125,6 +134,10 @@ class Verifier {
     const RawIndex index =
         ReadRawIndex(store_schema::OpenIndex(index_group.get(), rows, path_), rows, path_);
     result_.rows = rows;
+    if (rows == 0) {
+      Add(StoreHealth::kDamaged, "",
+          "the store holds no images (generate never writes an empty store)");
+    }
     CheckRows(index, attributes, disparity, setting);
     if (split != nullptr) CheckSplit(*split, attributes, ReadShard(file.get()), index);
   }
@@ -152,9 +165,10 @@ class Verifier {
 
   void CheckAttributes(hid_t file, const StoreAttributes& attributes) {
     const HintCamera& camera = attributes.camera;
-    if (camera.width <= 0 || camera.height <= 0) {
+    if (!WithinImageLimits(camera.width, camera.height)) {
       throw StoreError(
-          fmt::format("{}: bad attributes: hint size {}x{}", path_, camera.width, camera.height));
+          fmt::format("{}: bad attributes: hint size {}x{} (at most {} px a side, {} px in all)",
+                      path_, camera.width, camera.height, kMaxImageSide, kMaxImagePixels));
     }
     for (const float value : {camera.fx, camera.fy, camera.cx, camera.cy, camera.baseline}) {
       if (!(std::isfinite(value) && value > 0)) {
@@ -221,9 +235,34 @@ class Verifier {
                  const hdf5::Handle& disparity, const hdf5::Handle& setting) {
     std::vector<size_t> pending;
     const size_t rows = index.status.size();
+    std::unordered_map<std::string, size_t> row_of_name;
     for (size_t row = 0; row < rows; ++row) {
       const std::string name = RowName(index, row);
       const int8_t status = index.status[row];
+      if (!index.fx.empty()) {
+        const float fx = index.fx[row], baseline = index.baseline[row], doffs = index.doffs[row];
+        const bool calibrated = !std::isnan(fx) || !std::isnan(baseline) || !std::isnan(doffs);
+        const std::string problem = calibrated ? CalibrationProblem(fx, baseline, doffs) : "";
+        if (!problem.empty()) {
+          Add(StoreHealth::kDamaged, ShortText(name),
+              fmt::format("row {}: its calibration (fx {}, baseline {}, doffs {}) cannot be used: "
+                          "{}",
+                          row, fx, baseline, doffs, problem));
+        }
+      }
+      if (index.frame[row] >= 0) {
+        const std::string unsafe = UnsafeNameReason(index.sequence[row]);
+        if (!unsafe.empty()) {
+          Add(StoreHealth::kDamaged, ShortText(name),
+              fmt::format("row {}: its sequence '{}' cannot be a folder name: {}", row,
+                          ShortText(index.sequence[row]), unsafe));
+        }
+        const auto [first, is_new] = row_of_name.emplace(name, row);
+        if (!is_new) {
+          Add(StoreHealth::kDamaged, ShortText(name),
+              fmt::format("row {} lists the same image as row {}", row, first->second));
+        }
+      }
       if (index.side[row] != 'l' && index.side[row] != 'r') {
         Add(StoreHealth::kDamaged, name,
             fmt::format("row {}: index side is '{}', not l or r", row, index.side[row]));
@@ -284,13 +323,7 @@ class Verifier {
   // Whether the chunk of `row` exists in /hints/`dataset_name`; adds the finding when not.
   bool HasChunk(const hdf5::Handle& dataset, size_t row, const std::string& name,
                 const char* dataset_name) {
-    const hsize_t offset[3] = {row, 0, 0};
-    unsigned filter_mask = 0;
-    haddr_t address = HADDR_UNDEF;
-    hsize_t bytes = 0;
-    if (H5Dget_chunk_info_by_coord(dataset.get(), offset, &filter_mask, &address, &bytes) < 0 ||
-        address == HADDR_UNDEF || bytes == 0) {
-      H5Eclear2(H5E_DEFAULT);
+    if (!hdf5::HasChunk(dataset.get(), row)) {
       Add(StoreHealth::kDamaged, name,
           fmt::format("row {}: marked done, but /hints/{} has no chunk for it", row, dataset_name));
       return false;
@@ -434,10 +467,14 @@ class Verifier {
     ShardPlacement shard;
     shard.index = hdf5::ReadIntAttribute(file, shard_attribute::kIndex, path_);
     shard.count = hdf5::ReadIntAttribute(file, shard_attribute::kCount, path_);
-    shard.first_row = static_cast<size_t>(
-        std::max(0, hdf5::ReadIntAttribute(file, shard_attribute::kFirstRow, path_)));
-    shard.split_rows = static_cast<size_t>(
-        std::max(0, hdf5::ReadIntAttribute(file, shard_attribute::kSplitRows, path_)));
+    const int32_t first_row = hdf5::ReadIntAttribute(file, shard_attribute::kFirstRow, path_);
+    const int32_t split_rows = hdf5::ReadIntAttribute(file, shard_attribute::kSplitRows, path_);
+    if (first_row < 0 || split_rows < 0) {
+      throw StoreError(fmt::format("{}: bad shard attributes: first row {} of {} rows", path_,
+                                   first_row, split_rows));
+    }
+    shard.first_row = static_cast<size_t>(first_row);
+    shard.split_rows = static_cast<size_t>(split_rows);
     return shard;
   }
 

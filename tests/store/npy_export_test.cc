@@ -82,7 +82,9 @@ TEST(NpyExportTest, ExportsDoneRowsInTheReferenceLayout) {
   for (const ImageRecord& record : store.records) done += record.status == ImageStatus::kDone;
   ASSERT_GT(done, 0u);
   ASSERT_LT(done, store.records.size());
-  EXPECT_EQ(ExportNpy(reader, out.string()), done);
+  const NpyExport exported = ExportNpy(reader, out.string());
+  EXPECT_EQ(exported.written, done);
+  EXPECT_EQ(exported.without_hint.size(), store.records.size() - done);
 
   for (size_t row = 0; row < store.records.size(); ++row) {
     const ImageRecord& record = store.records[row];
@@ -121,6 +123,67 @@ TEST(NpyExportTest, ErrorsNameTheFile) {
   } catch (const StoreError& error) {
     EXPECT_NE(std::string(error.what()).find(blocked), std::string::npos) << error.what();
   }
+}
+
+// A store whose sequence would lead out of the folder export writes to (a crafted
+// /index/sequence), or that lists one image twice, is refused before any file is written.
+TEST(NpyExportTest, RefusesSequencesThatLeaveTheFolderAndRepeatedImages) {
+  const auto dir = MakeScratchDir("npy_escape");
+  const std::filesystem::path outside = dir / "outside";
+  for (const std::string& sequence :
+       {std::string("../../esc"), outside.string(), std::string("a/../../b"), std::string("")}) {
+    const std::filesystem::path case_dir = MakeScratchDir("npy_escape_case");
+    StoreAttributes attributes = TestAttributes(16, 8);
+    std::vector<ImageRecord> records = {TestRecord(0), TestRecord(1)};
+    records[1].id.sequence = sequence;
+    const std::string path = (case_dir / "hints.h5").string();
+    {
+      HintStoreWriter writer(path, attributes, records);
+      std::mt19937 rng(5);
+      for (size_t row = 0; row < records.size(); ++row) {
+        const FusedHint hint = RandomHint(rng, {16, 8}, 0.2);
+        records[row].status = ImageStatus::kDone;
+        records[row].coverage = Coverage(hint);
+        writer.WriteHint(row, EncodeHint(hint), records[row]);
+      }
+      writer.Close();
+    }
+    const std::filesystem::path out = case_dir / "ex" / "deep" / "t";
+    try {
+      ExportNpy(HintStoreReader(path), out.string());
+      ADD_FAILURE() << "no StoreError for sequence '" << sequence << "'";
+    } catch (const StoreError& error) {
+      EXPECT_NE(std::string(error.what()).find("row 1: its sequence"), std::string::npos)
+          << error.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(case_dir / "ex")) << sequence;
+    EXPECT_FALSE(std::filesystem::exists(case_dir / "esc")) << sequence;
+    EXPECT_FALSE(std::filesystem::exists(outside)) << sequence;
+  }
+
+  StoreAttributes attributes = TestAttributes(16, 8);
+  std::vector<ImageRecord> records = {TestRecord(0), TestRecord(1), TestRecord(0)};
+  const std::string path = (dir / "twice.h5").string();
+  {
+    HintStoreWriter writer(path, attributes, records);
+    std::mt19937 rng(6);
+    for (size_t row = 0; row < records.size(); ++row) {
+      const FusedHint hint = RandomHint(rng, {16, 8}, 0.2);
+      records[row].status = ImageStatus::kDone;
+      records[row].coverage = Coverage(hint);
+      writer.WriteHint(row, EncodeHint(hint), records[row]);
+    }
+    writer.Close();
+  }
+  try {
+    ExportNpy(HintStoreReader(path), (dir / "twice").string());
+    ADD_FAILURE() << "no StoreError for a repeated image";
+  } catch (const StoreError& error) {
+    EXPECT_NE(std::string(error.what()).find("row 2 lists the same image as row 0"),
+              std::string::npos)
+        << error.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "twice"));
 }
 
 }  // namespace
