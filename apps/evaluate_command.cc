@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "dataset/input_text.h"
 #include "dataset/stereo_manifest.h"
 #include "eval/disparity_evaluation.h"
 #include "eval/store_evaluation.h"
@@ -24,16 +25,27 @@ struct EvaluateArgs {
   bool quiet = false;
 };
 
-// Prints each failed image's reason to stderr; the exit status of the evaluation.
+// Prints each failed image's reason to stderr; the exit status of the evaluation: an error when
+// no image was scored at all (scores of nothing are no result).
 template <typename ImageEvaluations>
 int ReportFailures(const ImageEvaluations& images) {
-  bool failed = false;
+  size_t failed = 0, scored = 0, no_truth = 0, no_hint = 0;
   for (const auto& image : images) {
+    scored += image.outcome == ImageOutcome::kScored;
+    no_truth += image.outcome == ImageOutcome::kNoGroundTruth;
+    no_hint += image.outcome == ImageOutcome::kNoHint;
     if (image.outcome != ImageOutcome::kFailed) continue;
-    failed = true;
-    fmt::print(stderr, "evaluate: {}: {}\n", ToString(image.id), image.error);
+    ++failed;
+    fmt::print(stderr, "evaluate: {}: {}\n", ShortText(ToString(image.id)), image.error);
   }
-  return failed ? kExitSomeFailed : kExitOk;
+  if (scored == 0) {
+    fmt::print(stderr,
+               "evaluate: no image was scored: of {}, {} have no ground truth, {} no hint, {} "
+               "failed\n",
+               images.size(), no_truth, no_hint, failed);
+    return kExitError;
+  }
+  return failed > 0 ? kExitSomeFailed : kExitOk;
 }
 
 int EvaluateDisparity(const EvaluateArgs& args, const HintStoreReader& store, StereoLayout layout,
@@ -42,7 +54,8 @@ int EvaluateDisparity(const EvaluateArgs& args, const HintStoreReader& store, St
       args.kitti_root.empty() ? store.attributes().source_root : args.kitti_root;
   const DisparityEvaluation evaluation = EvaluateStoreDisparity(store, layout, root, progress);
   if (args.json) {
-    fmt::print("{}\n", DisparityEvaluationJson(evaluation).dump(2));
+    fmt::print("{}\n", DisparityEvaluationJson(evaluation)
+                           .dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else if (args.csv) {
     fmt::print("{}", FormatDisparityEvaluationCsv(evaluation));
   } else {
@@ -73,7 +86,9 @@ int EvaluateHints(const EvaluateArgs& args) {
   options.protocol.garg_crop = !args.no_crop;
   const DepthEvaluation evaluation = EvaluateStore(store, options, progress ? &*progress : nullptr);
   if (args.json) {
-    fmt::print("{}\n", EvaluationJson(evaluation).dump(2));
+    fmt::print(
+        "{}\n",
+        EvaluationJson(evaluation).dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else if (args.csv) {
     fmt::print("{}", FormatEvaluationCsv(evaluation));
   } else {

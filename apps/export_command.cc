@@ -1,34 +1,89 @@
 #include <fmt/format.h>
 
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "dataset/input_text.h"
 #include "store/hint_store_reader.h"
 #include "store/npy_export.h"
 
 namespace depth_hints::cli {
+namespace {
+
+// Rows without a hint listed in the text output; --json lists all.
+constexpr size_t kListedWithoutHint = 20;
+
+std::string RowText(const ImageRecord& record) {
+  return record.id.frame < 0 ? record.id.sequence : ToString(record.id);
+}
+
+}  // namespace
 
 void AddExportCommand(CLI::App& app, int* status) {
   struct Args {
     std::string format = "npy";
     std::string store;
     std::string out_dir;
+    bool json = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = app.add_subcommand(
-      "export", "Write a store out in the reference's layout for its Python trainer");
+      "export",
+      "Write a store out in the reference's layout for its Python trainer (exit 3 when some "
+      "images of the store have no hint, each counted and the first 20 named)");
   command->add_option("--format", args->format, "output format")
       ->check(CLI::IsMember({"npy"}))
       ->capture_default_str();
   command->add_option("STORE", args->store, "hint store (.h5)")->required();
-  command->add_option("OUT_DIR", args->out_dir,
-                      "folder for <sequence>/image_0X/<frame>.npy (float32 (1,H,W) depth)")
+  command
+      ->add_option("OUT_DIR", args->out_dir,
+                   "folder for <sequence>/image_0X/<frame>.npy (float32 (1,H,W) depth)")
       ->required();
+  command->add_flag("--json", args->json,
+                    "print the result as JSON, with every image that has no hint");
   command->callback([args, status] {
     const HintStoreReader store(args->store);
-    const size_t written = ExportNpy(store, args->out_dir);
-    fmt::print("export: {} hints written under {}\n", written, args->out_dir);
-    *status = kExitOk;
+    const NpyExport exported = ExportNpy(store, args->out_dir);
+    size_t failed = 0;
+    for (const size_t row : exported.without_hint) {
+      failed += store.record(row).status == ImageStatus::kFailed;
+    }
+    const size_t pending = exported.without_hint.size() - failed;
+    if (args->json) {
+      nlohmann::ordered_json json;
+      json["store"] = args->store;
+      json["out_dir"] = args->out_dir;
+      json["written"] = exported.written;
+      json["without_hint"] = exported.without_hint.size();
+      json["failed"] = failed;
+      json["pending"] = pending;
+      json["images_without_hint"] = nlohmann::json::array();
+      for (const size_t row : exported.without_hint) {
+        const ImageRecord& record = store.record(row);
+        json["images_without_hint"].push_back({{"row", row},
+                                               {"image", EscapeText(RowText(record))},
+                                               {"status", StatusName(record.status)},
+                                               {"error", EscapeText(record.error)}});
+      }
+      fmt::print("{}\n", json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
+    } else {
+      fmt::print("export: {} hints written under {}\n", exported.written, args->out_dir);
+      if (!exported.without_hint.empty()) {
+        fmt::print("export: {} of {} images have no hint, so no file ({} failed, {} pending):\n",
+                   exported.without_hint.size(), store.size(), failed, pending);
+        for (size_t i = 0; i < std::min(kListedWithoutHint, exported.without_hint.size()); ++i) {
+          const ImageRecord& record = store.record(exported.without_hint[i]);
+          fmt::print("  {}: {}{}\n", ShortText(RowText(record)), StatusName(record.status),
+                     record.error.empty() ? "" : ": " + ShortText(record.error, 500));
+        }
+        if (exported.without_hint.size() > kListedWithoutHint) {
+          fmt::print("  ... and {} more (all listed by --json)\n",
+                     exported.without_hint.size() - kListedWithoutHint);
+        }
+      }
+    }
+    *status = exported.without_hint.empty() ? kExitOk : kExitSomeFailed;
   });
 }
 

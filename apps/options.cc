@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "commands.h"
+#include "image/image_io.h"
 
 namespace depth_hints::cli {
 
@@ -25,6 +26,11 @@ cv::Size ParseSize(const std::string& text) {
   if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &separator, &height, &rest) != 3 ||
       separator != 'x' || width <= 0 || height <= 0) {
     throw CLI::ValidationError(fmt::format("size '{}' is not WIDTHxHEIGHT, e.g. 1024x320", text));
+  }
+  if (!WithinImageLimits(width, height)) {
+    throw CLI::ValidationError(fmt::format(
+        "size '{}' is beyond the largest image this tool makes ({} px a side, {} px in all)", text,
+        kMaxImageSide, kMaxImagePixels));
   }
   return {width, height};
 }

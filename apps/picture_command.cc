@@ -1,7 +1,7 @@
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
 #include "dataset/kitti_layout.h"
@@ -40,18 +40,18 @@ void AddPictureCommand(CLI::App& app, int* status) {
       const SplitLine line = ParseSplitLine(args->image, 1);
       if (!line.id) throw CLI::ValidationError(line.error);
       row = store.Find(*line.id);
-      if (!row) throw std::runtime_error(fmt::format("{} does not list {}", args->store, args->image));
+      if (!row)
+        throw std::runtime_error(fmt::format("{} does not list {}", args->store, args->image));
     }
     const ImageId& id = store.record(*row).id;
     const std::string root =
         args->kitti_root.empty() ? store.attributes().source_root : args->kitti_root;
     const std::optional<std::string> input = FindKittiImage(root, id.sequence, id.frame, id.side);
-    if (!input) throw std::runtime_error(fmt::format("input image of {} not found under {}",
-                                                     ToString(id), root));
+    if (!input)
+      throw std::runtime_error(
+          fmt::format("input image of {} not found under {}", ToString(id), root));
     const cv::Mat picture = HintPicture(ReadRgbImage(*input), store.ReadDisparity(*row));
-    if (!cv::imwrite(args->out_path, picture)) {
-      throw std::runtime_error(fmt::format("cannot write {}", args->out_path));
-    }
+    WritePng(args->out_path, picture);
     fmt::print("picture: {} -> {}\n", ToString(id), args->out_path);
     *status = kExitOk;
   });

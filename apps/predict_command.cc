@@ -36,9 +36,7 @@ void PredictOne(const DepthPredictor& predictor, const PredictArgs& args, const 
   cv::divide(args.scale, disparity, depth);
   std::filesystem::create_directories(std::filesystem::path(job.out_stem).parent_path());
   WriteNpyDepth(job.out_stem + ".npy", depth);
-  if (!cv::imwrite(job.out_stem + ".png", ColourMapDisparity(disparity))) {
-    throw std::runtime_error(fmt::format("{}.png: cannot write", job.out_stem));
-  }
+  WritePng(job.out_stem + ".png", ColourMapDisparity(disparity));
 }
 
 int Run(const PredictArgs& args) {
@@ -54,15 +52,15 @@ int Run(const PredictArgs& args) {
     if (args.kitti_root.empty()) throw CLI::ValidationError("--split needs --kitti-root");
     for (const SplitLine& line : ReadSplitList(args.split_path).lines) {
       if (!line.id) {
-        throw std::runtime_error(fmt::format("{}: line {}: {}", args.split_path,
-                                             line.line_number, line.error));
+        throw std::runtime_error(
+            fmt::format("{}: line {}: {}", args.split_path, line.line_number, line.error));
       }
       const ImageId& id = *line.id;
       const auto path = FindKittiImage(args.kitti_root, id.sequence, id.frame, id.side);
       if (!path) {
-        throw std::runtime_error(fmt::format(
-            "{}: line {}: no image {}.png/.jpg", args.split_path, line.line_number,
-            KittiImageStem(args.kitti_root, id.sequence, id.frame, id.side)));
+        throw std::runtime_error(
+            fmt::format("{}: line {}: no image {}.png/.jpg", args.split_path, line.line_number,
+                        KittiImageStem(args.kitti_root, id.sequence, id.frame, id.side)));
       }
       jobs.push_back(
           {*path, (out / id.sequence / CameraFolder(id.side) / FrameFileStem(id.frame)).string()});
@@ -90,16 +88,16 @@ void AddPredictCommand(CLI::App& app, int* status) {
   auto args = std::make_shared<PredictArgs>();
   CLI::App* command = app.add_subcommand(
       "predict", "Depth of images from a trained checkpoint, as .npy and a colour-mapped .png");
-  command->add_option("--checkpoint", args->checkpoint, "checkpoint written by train")
-      ->required();
+  command->add_option("--checkpoint", args->checkpoint, "checkpoint written by train")->required();
   command->add_option("--image", args->images, "image file(s) to predict");
   command->add_option("--kitti-root", args->kitti_root, "KITTI raw root, with --split");
   command->add_option("--split", args->split_path, "split list of images to predict");
   command->add_option("--out", args->out_dir, "output folder")->required();
   command->add_flag("--post-process", args->post_process,
                     "average with the prediction of the flipped image (monodepth)");
-  command->add_option("--scale", args->scale,
-                      "depth written = scale / disparity (5.4: KITTI metres; 1: training units)")
+  command
+      ->add_option("--scale", args->scale,
+                   "depth written = scale / disparity (5.4: KITTI metres; 1: training units)")
       ->capture_default_str();
   command->callback([args, status] { *status = Run(*args); });
 }

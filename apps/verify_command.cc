@@ -1,9 +1,12 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "dataset/input_text.h"
 #include "util/progress.h"
 #include "store/store_verify.h"
 
@@ -14,7 +17,11 @@ struct VerifyArgs {
   std::string store;
   std::string split;
   bool quiet = false;
+  bool json = false;
 };
+
+// Findings of one kind printed one by one; the rest are counted.
+constexpr size_t kListedPerKind = 20;
 
 int ExitStatusOf(StoreHealth health) {
   switch (health) {
@@ -58,13 +65,45 @@ int Run(const VerifyArgs& args) {
       });
   if (reporter) reporter->Finish(result.rows, 0);
 
+  const StoreHealth health = result.health();
+  if (args.json) {
+    nlohmann::ordered_json json;
+    json["store"] = EscapeText(result.path);
+    json["verdict"] = VerdictOf(health);
+    json["exit_status"] = ExitStatusOf(health);
+    json["rows"] = result.rows;
+    json["done"] = result.done;
+    json["failed"] = result.failed;
+    json["pending"] = result.pending;
+    json["findings"] = nlohmann::json::array();
+    for (const StoreFinding& finding : result.findings) {
+      json["findings"].push_back({{"kind", VerdictOf(finding.health)},
+                                  {"image", EscapeText(finding.image)},
+                                  {"message", EscapeText(finding.message)}});
+    }
+    json["notes"] = nlohmann::json::array();
+    for (const std::string& note : result.notes) json["notes"].push_back(EscapeText(note));
+    fmt::print("{}\n", json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
+    return ExitStatusOf(health);
+  }
+  // At most kListedPerKind findings of each kind; the rest are counted (--json lists all).
+  std::map<StoreHealth, size_t> of_kind;
   size_t problems = 0;
   for (const StoreFinding& finding : result.findings) {
-    fmt::print("{}: {}\n", finding.image.empty() ? result.path : finding.image, finding.message);
     problems += finding.health != StoreHealth::kSomeFailed;
+    if (++of_kind[finding.health] > kListedPerKind) continue;
+    fmt::print("{}: {}\n", finding.image.empty() ? result.path : ShortText(finding.image),
+               finding.message);
+  }
+  for (const auto& [kind, count] : of_kind) {
+    if (count > kListedPerKind) {
+      fmt::print("... and {} more {} (all listed by --json)\n", count - kListedPerKind,
+                 kind == StoreHealth::kSomeFailed
+                     ? "failed images"
+                     : fmt::format("findings of kind {}", VerdictOf(kind)));
+    }
   }
   for (const std::string& note : result.notes) fmt::print("note: {}\n", note);
-  const StoreHealth health = result.health();
   const std::string counts =
       result.rows > 0
           ? fmt::format("{} images ({} done, {} failed, {} pending)", result.rows, result.done,
@@ -90,6 +129,9 @@ void AddVerifyCommand(CLI::App& app, int* status) {
                       "split list the store must hold, in the same order and with the same "
                       "SHA-256");
   command->add_flag("--quiet", args->quiet, "no progress output");
+  command->add_flag("--json", args->json,
+                    "print the result as JSON, every finding listed (the text lists 20 of each "
+                    "kind and counts the rest)");
   command->callback([args, status] { *status = Run(*args); });
 }
 

@@ -1,6 +1,7 @@
 #include "pipeline/generate_pipeline.h"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
@@ -8,15 +9,20 @@
 #include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+#include <tuple>
 
+#include "dataset/input_text.h"
 #include "dataset/split_list.h"
 #include "image/image_io.h"
 #include "pipeline/hint_job.h"
@@ -204,6 +210,18 @@ void ComputeImage(const GenerateOptions& options, const SweepMatcher& matcher,
   } catch (const InputError& error) {
     task.record.status = ImageStatus::kFailed;
     task.record.error = error.what();
+  } catch (const std::bad_alloc&) {
+    // One image too large for the memory left fails alone; the others go on.
+    task.record.status = ImageStatus::kFailed;
+    task.record.error =
+        fmt::format("{}: out of memory while making the hint of this pair", task.files.left);
+  } catch (const cv::Exception& error) {
+    task.record.status = ImageStatus::kFailed;
+    task.record.error =
+        fmt::format("{}: {}", task.files.left,
+                    error.code == cv::Error::StsNoMem
+                        ? std::string("out of memory while making the hint of this pair")
+                        : "OpenCV failed on this pair: " + error.msg);
   }
 }
 
@@ -218,6 +236,48 @@ struct Job {
   std::optional<ShardPlacement> placement;  // set for a shard store
   std::string store_path, partial_path, journal_path;
 };
+
+// Throws std::runtime_error when a file generate writes (the store, its .partial, .journal and
+// summary) is one of its inputs (split list, manifest, an image of any row): it would be
+// replaced or removed before it is read. Compares files, not names (links, ../ and all).
+void CheckOutputIsNoInput(const std::string& store_path, const GenerateOptions& options,
+                          const std::vector<PairFiles>& files) {
+  struct FileId {
+    dev_t device;
+    ino_t inode;
+    bool operator<(const FileId& other) const {
+      return std::tie(device, inode) < std::tie(other.device, other.inode);
+    }
+  };
+  const auto file_id = [](const std::string& path) -> std::optional<FileId> {
+    struct stat status {};
+    if (path.empty() || ::stat(path.c_str(), &status) != 0) return std::nullopt;
+    return FileId{status.st_dev, status.st_ino};
+  };
+  std::map<FileId, std::string> outputs;
+  for (const std::string& output :
+       {store_path, store_path + ".partial", store_path + ".journal", SummaryPath(store_path)}) {
+    if (const std::optional<FileId> id = file_id(output)) outputs.emplace(*id, output);
+  }
+  if (outputs.empty()) return;  // nothing written there yet: no input can be there
+  const auto check = [&](const std::string& input, const char* what) {
+    const std::optional<FileId> id = file_id(input);
+    if (!id) return;
+    const auto found = outputs.find(*id);
+    if (found != outputs.end()) {
+      throw std::runtime_error(fmt::format(
+          "{} (written by this generate for --out {}) is the {} {}: give --out a new file; "
+          "nothing was changed",
+          found->second, options.out_path, what, input));
+    }
+  };
+  check(options.split_path, "split list");
+  check(options.manifest_path, "manifest");
+  for (const PairFiles& pair : files) {
+    check(pair.left, "left image");
+    check(pair.right, "right image");
+  }
+}
 
 Job PlanJob(const GenerateOptions& options) {
   const StereoManifest manifest = ReadInputs(options);
@@ -250,6 +310,8 @@ Job PlanJob(const GenerateOptions& options) {
   }
   attributes.split_sha256 = manifest.sha256;
   job.store_path = options.out_path;
+  if (options.shard) job.store_path = ShardStorePath(options.out_path, *options.shard);
+  CheckOutputIsNoInput(job.store_path, options, job.files);
   if (options.shard) {
     const auto [first, end] = ShardRows(job.rows.size(), *options.shard);
     if (first == end) {
@@ -261,7 +323,6 @@ Job PlanJob(const GenerateOptions& options) {
         ShardPlacement{options.shard->index, options.shard->count, first, job.rows.size()};
     job.rows = std::vector<ImageRecord>(job.rows.begin() + first, job.rows.begin() + end);
     job.files = std::vector<PairFiles>(job.files.begin() + first, job.files.begin() + end);
-    job.store_path = ShardStorePath(options.out_path, *options.shard);
   }
   job.partial_path = job.store_path + ".partial";
   job.journal_path = job.store_path + ".journal";
@@ -277,7 +338,7 @@ std::string JobText(const Job& job, const GenerateOptions& options) {
   if (job.placement) {
     text["shard"] = fmt::format("{}/{}", job.placement->index, job.placement->count);
   }
-  return text.dump();
+  return text.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 // The rows a journal already holds; throws StoreError if an entry does not match its row.
@@ -340,6 +401,40 @@ void AssembleStore(const Job& job, const HintJournal& journal,
   }
 }
 
+// Throws std::runtime_error when a file is at job.store_path that generate did not make for this
+// job: one that is not a hint store (always), or a store of another job (different attributes
+// or rows) unless `restart`.
+void CheckStoreIsOurs(const Job& job, bool restart) {
+  std::error_code error;
+  if (!fs::exists(job.store_path, error)) return;
+  std::string difference;
+  try {
+    const HintStoreReader store(job.store_path);
+    difference = AttributeDifference(store.attributes(), job.attributes);
+    if (difference.empty() && store.size() != job.rows.size()) {
+      difference = fmt::format("it has {} rows, this job {}", store.size(), job.rows.size());
+    }
+    for (size_t row = 0; difference.empty() && row < store.size(); ++row) {
+      if (!(store.record(row).id == job.rows[row].id)) {
+        difference = fmt::format("its row {} is {}, this job's is {}", row,
+                                 ShortText(SplitText(store.record(row).id)),
+                                 ShortText(SplitText(job.rows[row].id)));
+      }
+    }
+  } catch (const StoreError& not_a_store) {
+    throw std::runtime_error(fmt::format(
+        "{} exists and is not a hint store ({}); generate replaces only a store it made for the "
+        "same job: move the file away or give another --out; nothing was changed",
+        job.store_path, not_a_store.what()));
+  }
+  if (!difference.empty() && !restart) {
+    throw std::runtime_error(fmt::format(
+        "{} is a store of another job ({}): --restart replaces it, or give another --out; "
+        "nothing was changed",
+        job.store_path, difference));
+  }
+}
+
 // The summary of the store at job.store_path if it is complete and of this very job (same
 // attributes and rows), else nullopt.
 std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
@@ -379,12 +474,21 @@ std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
   }
 }
 
+// Writes the summary JSON whole or not at all (a temporary file renamed into place).
 void WriteSummary(const GenerateSummary& summary) {
   const std::string path = SummaryPath(summary.store_path);
-  std::ofstream file(path);
+  const std::string temporary = path + ".new";
+  std::ofstream file(temporary);
   file << SummaryToJson(summary) << '\n';
   file.close();
-  if (!file) throw StoreError(fmt::format("cannot write the summary {}", path));
+  if (!file) {
+    const int reason = errno;
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw StoreError(
+        fmt::format("cannot write the summary {}: {}", temporary, std::strerror(reason)));
+  }
+  CommitFile(temporary, path);
 }
 
 }  // namespace
@@ -398,6 +502,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   const auto start = Clock::now();
   ValidateOptions(options);
   const Job job = PlanJob(options);
+  CheckStoreIsOurs(job, options.restart);
   std::error_code error;
   if (options.restart) {
     fs::remove(job.journal_path, error);
@@ -514,11 +619,11 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
 
 std::string SummaryToJson(const GenerateSummary& summary) {
   nlohmann::ordered_json json;
-  json["store"] = summary.store_path;
+  json["store"] = EscapeText(summary.store_path);
   json["complete"] = summary.interrupted_by == 0;
   json["interrupted_by"] =
       summary.interrupted_by ? nlohmann::json(SignalName(summary.interrupted_by)) : nullptr;
-  json["journal"] = summary.journal_path;
+  json["journal"] = EscapeText(summary.journal_path);
   json["shard"] =
       summary.shard
           ? nlohmann::json(fmt::format("{}/{}", summary.shard->index, summary.shard->count))
@@ -543,9 +648,11 @@ std::string SummaryToJson(const GenerateSummary& summary) {
   json["peak_memory_mib"] = summary.peak_memory_mib;
   json["failures"] = nlohmann::json::array();
   for (const ImageFailure& failure : summary.failures) {
-    json["failures"].push_back({{"image", failure.image}, {"reason", failure.reason}});
+    json["failures"].push_back(
+        {{"image", EscapeText(failure.image)}, {"reason", EscapeText(failure.reason)}});
   }
-  return json.dump(2);
+  // Every text is EscapeText'd; replacing invalid UTF-8 is a second guard, never an error.
+  return json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace depth_hints

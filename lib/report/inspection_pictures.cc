@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -54,9 +56,7 @@ window.addEventListener('load', function () {
 )";
 
 void WritePng(const fs::path& path, const cv::Mat& picture, WrittenPictures* written) {
-  if (!cv::imwrite(path.string(), picture)) {
-    throw std::runtime_error(fmt::format("cannot write the picture {}", path.string()));
-  }
+  depth_hints::WritePng(path.string(), picture);
   written->pictures.push_back(path.string());
 }
 
@@ -256,7 +256,10 @@ WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
   std::ofstream page(written.index_html, std::ios::binary | std::ios::trunc);
   page << IndexHtml(inspection, charts, sheets);
   page.close();
-  if (!page) throw std::runtime_error(fmt::format("cannot write {}", written.index_html));
+  if (!page) {
+    throw std::runtime_error(
+        fmt::format("cannot write {}: {}", written.index_html, std::strerror(errno)));
+  }
   return written;
 }
 

@@ -294,7 +294,7 @@ std::string InspectionJson(const StoreInspection& inspection) {
       {"most_holes_elsewhere", ImagesJson(inspection.most_holes_elsewhere)},
       {"failed", ImagesJson(inspection.failed)},
       {"chosen", ImagesJson(inspection.chosen)}};
-  return document.dump(2) + '\n';
+  return document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n';
 }
 
 std::string InspectionCsv(const StoreInspection& inspection) {

@@ -124,6 +124,24 @@ TEST(Merge, RefusesMissingIncompleteAndForeignShards) {
   EXPECT_NE(output.find("given twice"), std::string::npos) << output;
   EXPECT_FALSE(fs::exists(merged));
 
+  // --out naming one of the shards it merges: refused, the shard kept byte for byte.
+  const std::string shard2 = (run.dir / "sharded.shard-2-of-3.h5").string();
+  const std::string shard2_bytes = [&] {
+    std::ifstream file(shard2, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(file), {});
+  }();
+  EXPECT_EQ(testing::RunDepthHints("merge --out " + shard2 + " " +
+                                       (run.dir / "sharded.shard-0-of-3.h5").string() + " " +
+                                       shard1 + " " + shard2,
+                                   &output),
+            1);
+  EXPECT_NE(output.find("is the shard store " + shard2 + " it merges"), std::string::npos)
+      << output;
+  {
+    std::ifstream file(shard2, std::ios::binary);
+    EXPECT_TRUE(std::string(std::istreambuf_iterator<char>(file), {}) == shard2_bytes);
+  }
+
   ASSERT_EQ(testing::RunDepthHints("merge --out " + merged.string(), &output), 3) << output;
   testing::ExpectSameImages(run.reference.string(), merged.string());
 }

@@ -130,6 +130,126 @@ TEST_F(VerifyTest, AMissingChunkOrAMissingAttributeIsDamage) {
   EXPECT_NE(output_.find("'created_utc' is missing"), std::string::npos) << output_;
 }
 
+// Names that would leave the folder export writes to, and two rows of one image: damage that
+// verify names row by row, and export refuses before it writes anything.
+TEST_F(VerifyTest, NamesThatLeaveTheFolderOrRepeatAreDamageExportRefuses) {
+  const fs::path outside = dir_ / "outside";
+  EditCopy(
+      "s = f['index/sequence']\n"
+      "s[1] = '../../esc'\n"
+      "s[2] = '" +
+      outside.string() +
+      "'\n"
+      "s[5] = s[4]; f['index/frame'][5] = f['index/frame'][4]; "
+      "f['index/side'][5] = f['index/side'][4]");
+  EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
+  for (const std::string& expected :
+       {std::string("row 1: its sequence '../../esc' cannot be a folder name: it has a '..' "
+                    "path part"),
+        "row 2: its sequence '" + outside.string() +
+            "' cannot be a folder name: it is an "
+            "absolute path",
+        std::string("row 5 lists the same image as row 4")}) {
+    EXPECT_NE(output_.find(expected), std::string::npos) << expected << " in\n" << output_;
+  }
+  const fs::path export_dir = dir_ / "ex" / "deep" / "t";
+  EXPECT_EQ(
+      testing::RunDepthHints("export " + copy_.string() + " " + export_dir.string(), &output_), 1)
+      << output_;
+  EXPECT_NE(output_.find("row 1: its sequence '../../esc' cannot be a folder name"),
+            std::string::npos)
+      << output_;
+  EXPECT_FALSE(fs::exists(dir_ / "ex" / "esc")) << output_;
+  EXPECT_FALSE(fs::exists(outside)) << output_;
+  EXPECT_FALSE(fs::exists(export_dir)) << "export wrote before refusing: " << output_;
+}
+
+// Per-row calibration is checked as the float32 it is stored as.
+TEST_F(VerifyTest, ACalibrationThatCannotBeUsedIsDamage) {
+  EditCopy(
+      "f['index/fx'][1] = -1\n"
+      "f['index/fx'][2] = np.nan; f['index/baseline'][2] = 0.5\n"
+      "f['index/doffs'][3] = np.inf; f['index/fx'][3] = 700; f['index/baseline'][3] = 0.5");
+  EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
+  for (const char* expected :
+       {"row 1: its calibration (fx -1", "row 2: its calibration (fx nan",
+        "row 3: its calibration (fx 700, baseline 0.5, doffs inf) cannot be used: doffs"}) {
+    EXPECT_NE(output_.find(expected), std::string::npos) << expected << " in\n" << output_;
+  }
+}
+
+// An external link in place of /hints/disparity is not followed: the store is damaged.
+TEST_F(VerifyTest, AnExternalLinkInPlaceOfTheHintsIsDamage) {
+  const fs::path other = dir_ / "other.h5";
+  fs::copy_file(copy_, other);
+  EditCopy(
+      "del f['hints/disparity']\n"
+      "f['hints/disparity'] = h5py.ExternalLink('" +
+      other.string() + "', '/hints/disparity')");
+  EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
+  EXPECT_NE(output_.find("'disparity' is an external link, not a dataset of the file itself"),
+            std::string::npos)
+      << output_;
+  EXPECT_EQ(
+      testing::RunDepthHints("export " + copy_.string() + " " + (dir_ / "ex").string(), &output_),
+      1)
+      << output_;
+  EXPECT_NE(output_.find("external link"), std::string::npos) << output_;
+}
+
+// A done row whose chunk is gone is refused by export (and every reader), not read as zeros.
+TEST_F(VerifyTest, ExportRefusesADoneRowWithoutItsChunk) {
+  EditCopy(
+      "old = f['hints/disparity']; data = old[:]; chunks = old.chunks\n"
+      "del f['hints/disparity']\n"
+      "new = f['hints'].create_dataset('disparity', shape=data.shape, dtype=data.dtype, "
+      "chunks=chunks, shuffle=True, compression='gzip')\n"
+      "for r in range(data.shape[0]):\n"
+      "    if r != 2: new[r] = data[r]");
+  EXPECT_EQ(
+      testing::RunDepthHints("export " + copy_.string() + " " + (dir_ / "ex").string(), &output_),
+      1)
+      << output_;
+  EXPECT_NE(output_.find("(row 2) is marked done, but /hints/disparity has no chunk"),
+            std::string::npos)
+      << output_;
+}
+
+// Sizes read from a store are checked against what the file can hold before anything is
+// allocated: a 100000x100000 hint size, a 50M-row index with no data behind it.
+TEST_F(VerifyTest, SizesTheFileCannotHoldAreRefusedBeforeAllocating) {
+  const fs::path huge = dir_ / "huge.h5";
+  fs::copy_file(copy_, huge);
+  EditCopy("f.attrs['width'] = np.int32(100000); f.attrs['height'] = np.int32(100000)", huge);
+  EXPECT_EQ(Verify(huge.string()), kDamaged) << output_;
+  EXPECT_NE(output_.find("hint size 100000x100000"), std::string::npos) << output_;
+  for (const char* command : {"inspect ", "export ", "picture --out x.png "}) {
+    EXPECT_EQ(testing::RunDepthHints(std::string(command) + huge.string() +
+                                         (command[0] == 'e' ? " " + (dir_ / "ex").string() : ""),
+                                     &output_),
+              1)
+        << command << output_;
+    EXPECT_NE(output_.find("its hint size 100000x100000 is beyond"), std::string::npos)
+        << command << output_;
+  }
+
+  EditCopy(
+      "rows = 50_000_000\n"
+      "for name in list(f['index']):\n"
+      "    dtype = f['index'][name].dtype\n"
+      "    del f['index'][name]\n"
+      "    f['index'].create_dataset(name, shape=(rows,), dtype=dtype)\n"
+      "for name in ('disparity', 'setting'):\n"
+      "    old = f['hints'][name]; dtype, chunks = old.dtype, old.chunks\n"
+      "    del f['hints'][name]\n"
+      "    f['hints'].create_dataset(name, shape=(rows,) + chunks[1:], dtype=dtype, "
+      "chunks=chunks)");
+  EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
+  EXPECT_NE(output_.find("declares 50000000 entries"), std::string::npos) << output_;
+  EXPECT_EQ(testing::RunDepthHints("inspect " + copy_.string(), &output_), 1) << output_;
+  EXPECT_NE(output_.find("declares 50000000 entries"), std::string::npos) << output_;
+}
+
 TEST_F(VerifyTest, AFileThatIsNotAStoreIsDamaged) {
   EditCopy("del f.attrs['schema_version']");
   EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
