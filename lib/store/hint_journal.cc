@@ -87,6 +87,12 @@ std::string FileHeader(const std::string& job) {
 }
 
 // Reads the job text of an open journal and the offset of its first entry.
+// The size of the open file; 0 when it cannot be told (then every read below fails).
+uint64_t FileSize(int fd) {
+  struct stat status {};
+  return fstat(fd, &status) == 0 && status.st_size > 0 ? static_cast<uint64_t>(status.st_size) : 0;
+}
+
 std::string ReadHeader(int fd, const std::string& path, uint64_t* entries_offset) {
   char magic[kFileMagicSize];
   uint32_t job_size = 0;
@@ -94,6 +100,9 @@ std::string ReadHeader(int fd, const std::string& path, uint64_t* entries_offset
       std::memcmp(magic, kFileMagic, kFileMagicSize) != 0 ||
       !ReadAt(fd, kFileMagicSize, &job_size, sizeof(job_size), path)) {
     throw StoreError(fmt::format("{}: not a depth-hints journal", path));
+  }
+  if (uint64_t{kFileMagicSize} + 4 + job_size + 4 > FileSize(fd)) {  // before allocating it
+    throw StoreError(fmt::format("{}: not a depth-hints journal (damaged header)", path));
   }
   std::string job(job_size, '\0');
   uint32_t crc = 0;
@@ -134,10 +143,12 @@ std::vector<JournalEntry> LoadEntries(int fd, const std::string& path, uint64_t 
                                       uint64_t* end) {
   std::vector<JournalEntry> entries;
   std::string payload;
+  const uint64_t file_size = FileSize(fd);
   while (true) {
     uint32_t head[3];
+    // An entry longer than the rest of the file is torn: it ends the entries unallocated.
     if (!ReadAt(fd, offset, head, kEntryHeadSize, path) || head[0] != kEntryMagic ||
-        head[1] < kPayloadFixedSize) {
+        head[1] < kPayloadFixedSize || offset + kEntryHeadSize + head[1] > file_size) {
       break;
     }
     payload.resize(head[1]);

@@ -72,9 +72,10 @@ struct HintStoreReader::Impl {
     }
     const ImageRecord& record = records[row];
     if (record.status != ImageStatus::kDone) {
-      throw StoreError(fmt::format("{}: image {} (row {}) has no hint: its status is {}{}", path,
-                                   ToString(record.id), row, StatusName(record.status),
-                                   record.error.empty() ? "" : " (" + record.error + ")"));
+      throw StoreError(
+          fmt::format("{}: image {} (row {}) has no hint: its status is {}{}", path,
+                      ShortText(ToString(record.id)), row, StatusName(record.status),
+                      record.error.empty() ? "" : " (" + ShortText(record.error, 500) + ")"));
     }
   }
 

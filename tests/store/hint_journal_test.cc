@@ -144,5 +144,38 @@ TEST(HintJournal, RefusesTheJournalOfAnotherJobAndOtherFiles) {
   EXPECT_EQ(fs::file_size(dir / "not_a_journal"), 5u);
 }
 
+// Lengths read from a journal are checked against the file's size before anything is
+// allocated: a header declaring a 4 GB job text is refused, an entry declaring 4 GB is torn.
+TEST(HintJournal, LengthsBeyondTheFileAreNotAllocated) {
+  const fs::path dir = testing::MakeScratchDir("journal_lengths");
+  const fs::path path = dir / "h.journal";
+  HintJournal(path.string(), "jobtext").Append(0, "a", Record(1, 0), Hint(0, 3));
+  const auto patch = [](const fs::path& file, size_t offset, uint32_t value) {
+    std::fstream stream(file, std::ios::in | std::ios::out | std::ios::binary);
+    stream.seekp(static_cast<std::streamoff>(offset));
+    stream.write(reinterpret_cast<const char*>(&value), sizeof(value));
+  };
+  std::string bytes;
+  {
+    std::ifstream file(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(file), {});
+  }
+  const size_t job = bytes.find("jobtext");
+  ASSERT_NE(job, std::string::npos);
+  const size_t entries = job + 7 + 4;  // after the job text and its CRC
+
+  fs::copy_file(path, dir / "entry.journal");
+  patch(dir / "entry.journal", entries + 4, 0xFFFFFF00u);  // the entry's payload length
+  EXPECT_EQ(HintJournal((dir / "entry.journal").string(), "jobtext").loaded().size(), 0u);
+
+  patch(path, job - 4, 0xFFFFFFF0u);  // the job text's length
+  try {
+    HintJournal journal(path.string(), "jobtext");
+    FAIL() << "a header longer than the file was read";
+  } catch (const StoreError& error) {
+    EXPECT_NE(std::string(error.what()).find("damaged header"), std::string::npos) << error.what();
+  }
+}
+
 }  // namespace
 }  // namespace depth_hints
