@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "pipeline/stop_signals.h"
 #include "util/progress.h"
 #include "train/trainer.h"
 
@@ -52,8 +53,17 @@ int Run(TrainArgs& args) {
   if (o.data.kitti_root.empty() || o.data.split_path.empty() || o.out_dir.empty()) {
     throw CLI::ValidationError("train needs --kitti-root, --split and --out");
   }
-  const TrainSummary summary = RunTraining(o);
+  const ScopedStopSignals stop_signals;
+  const TrainSummary summary = RunTraining(o, &ScopedStopSignals::StopSignal);
   PrintSummary(summary, summary.config);
+  if (summary.interrupted_by) {
+    fmt::print(
+        "train: stopped by {} after step {}; {} holds it: run the same command with "
+        "--resume {} to continue exactly\n",
+        SignalName(summary.interrupted_by), summary.steps, summary.last_checkpoint,
+        summary.last_checkpoint);
+    return kExitInterrupted;
+  }
   return kExitOk;
 }
 

@@ -4,14 +4,17 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <thread>
 
+#include "store/file_commit.h"
 #include "util/progress.h"
 #include "util/timing.h"
 
@@ -186,7 +189,8 @@ void Trainer::Save(const std::string& path) const {
   archive.write("step", c10::IValue(step_));
   archive.write("epoch", c10::IValue(static_cast<int64_t>(epoch_)));
   archive.write("next_batch", c10::IValue(next_batch_));
-  // Written beside, then renamed: an interrupted save never leaves a broken checkpoint.
+  // Written beside, synced, then renamed: neither a kill nor a power cut leaves a broken
+  // checkpoint under `path`.
   const std::string partial = path + ".partial";
   try {
     archive.save_to(partial);
@@ -194,7 +198,7 @@ void Trainer::Save(const std::string& path) const {
     throw std::runtime_error(
         fmt::format("{}: cannot write the checkpoint ({})", path, error.what_without_backtrace()));
   }
-  std::filesystem::rename(partial, path);
+  CommitFile(partial, path);
 }
 
 void Trainer::SetPosition(int epoch, int64_t next_batch) {
@@ -247,7 +251,7 @@ DepthNetwork LoadCheckpointNetwork(const std::string& path, cv::Size* size) {
   });
 }
 
-TrainSummary RunTraining(const TrainOptions& options) {
+TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop) {
   SetTorchThreads(options.threads);
   std::unique_ptr<Trainer> trainer = options.resume.empty()
                                          ? std::make_unique<Trainer>(options.trainer)
@@ -268,7 +272,8 @@ TrainSummary RunTraining(const TrainOptions& options) {
   std::ofstream log(out / "train_log.jsonl",
                     options.resume.empty() ? std::ios::trunc : std::ios::app);
   if (!log)
-    throw std::runtime_error(fmt::format("{}: cannot write", (out / "train_log.jsonl").string()));
+    throw std::runtime_error(fmt::format("{}: cannot write: {}", (out / "train_log.jsonl").string(),
+                                         std::strerror(errno)));
 
   const int64_t per_epoch = loader.batches_per_epoch();
   int64_t remaining =
@@ -288,7 +293,7 @@ TrainSummary RunTraining(const TrainOptions& options) {
   const auto run_start = Clock::now();
   TrainingProgress progress(remaining, options.log_interval_seconds);
   std::string last_path = (out / "last.pt").string();
-  while (summary.steps < remaining) {
+  while (summary.steps < remaining && summary.interrupted_by == 0) {
     const int epoch = trainer->epoch();
     loader.StartEpoch(epoch, trainer->next_batch());
     EpochLog e;
@@ -312,6 +317,7 @@ TrainSummary RunTraining(const TrainOptions& options) {
         progress.Update(e.epoch, options.epochs, summary.steps, r.total, shares.back(),
                         config.batch_size);
       }
+      if (stop && (summary.interrupted_by = stop()) != 0) break;
     }
     const bool epoch_done = trainer->next_batch() >= per_epoch;
     if (epoch_done) trainer->SetPosition(epoch + 1, 0);
@@ -341,8 +347,9 @@ TrainSummary RunTraining(const TrainOptions& options) {
     if (epoch_done) {
       const std::string epoch_path = (out / fmt::format("epoch_{:03d}.pt", epoch + 1)).string();
       trainer->Save(epoch_path);
-      std::filesystem::copy_file(epoch_path, last_path,
+      std::filesystem::copy_file(epoch_path, last_path + ".partial",
                                  std::filesystem::copy_options::overwrite_existing);
+      CommitFile(last_path + ".partial", last_path);
       const int expired = epoch + 1 - options.keep_checkpoints;
       if (options.keep_checkpoints > 0 && expired > 0) {
         std::error_code ignored;  // a checkpoint removed by hand is no error
@@ -380,7 +387,11 @@ TrainSummary RunTraining(const TrainOptions& options) {
                          {"last_checkpoint", summary.last_checkpoint},
                          {"epochs", nlohmann::json::array()}};
   for (const EpochLog& e : summary.epochs) json["epochs"].push_back(EpochJson(e));
-  std::ofstream(out / "train_summary.json") << json.dump(2) << "\n";
+  json["interrupted_by_signal"] = summary.interrupted_by;  // 0: it ran to the end
+  const std::string summary_path = (out / "train_summary.json").string();
+  std::ofstream(summary_path + ".partial")
+      << json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  CommitFile(summary_path + ".partial", summary_path);
   return summary;
 }
 

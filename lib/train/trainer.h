@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
@@ -44,7 +45,8 @@ class Trainer {
   static std::unique_ptr<Trainer> FromCheckpoint(const std::string& path);
 
   StepResult Step(const TrainingBatch& batch);
-  // Writes the weights, the optimiser state, the config and the position.
+  // Writes the weights, the optimiser state, the config and the position, durably: to
+  // <path>.partial, synced, renamed to `path`, the folder synced (CommitFile).
   void Save(const std::string& path) const;
 
   const TrainerConfig& config() const { return config_; }
@@ -102,11 +104,17 @@ struct TrainSummary {
   double data_wait_share = 0;    // share of the loop spent waiting for a batch
   double hint_used_share_start = 0, hint_used_share_end = 0;  // first / last 10 steps
   std::string last_checkpoint;
+  int interrupted_by = 0;  // the stop signal that ended the run after a step; 0: it ran to the end
 };
 
+// Polled after every step: a signal number to stop (ScopedStopSignals::StopSignal), else 0.
+using TrainStopCheck = std::function<int()>;
+
 // Trains, printing a progress bar to stderr and one line per epoch to stdout, and writes the
-// files listed at TrainOptions::out_dir. Throws std::runtime_error on bad data or options.
-TrainSummary RunTraining(const TrainOptions& options);
+// files listed at TrainOptions::out_dir. Throws std::runtime_error on bad data or options. When
+// `stop` asks to, the step under way finishes, last.pt is written and the summary says
+// interrupted_by; resuming from last.pt then trains exactly as an uninterrupted run would.
+TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop = {});
 
 // Mean seconds of `steps` steps (after `warmup` more) on random batches of the config's batch
 // size and resolution, with random hints, no data loading.

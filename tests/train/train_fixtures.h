@@ -3,10 +3,13 @@
 
 #include <torch/torch.h>
 
+#include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "dataset/split_list.h"
 #include "dataset/synthetic_sequence.h"
+#include "pipeline/generate_pipeline.h"
 #include "train/stereo_losses.h"
 #include "train/training_data.h"
 
@@ -50,6 +53,30 @@ inline TrainingBatch SyntheticPairBatch(int width, int height, uint32_t seed = 3
   batch.stereo.hint = torch::cat({DepthOfDisparity(MapTensor(frame.left.disparity), width),
                                   DepthOfDisparity(MapTensor(frame.right.disparity), width)});
   return batch;
+}
+
+// A `frames`-frame synthetic drive of `size` under `root` (KITTI raw layout, split.txt) with its
+// hint store hints.h5; the training data options that read them at that size.
+inline TrainingDataOptions WriteSyntheticDrive(const std::filesystem::path& root, int frames,
+                                               cv::Size size) {
+  SyntheticSequenceOptions options;
+  options.width = size.width;
+  options.height = size.height;
+  options.num_frames = frames;
+  options.supersampling = 1;
+  WriteSplitList((root / "split.txt").string(), WriteSyntheticSequence(root.string(), options));
+  GenerateOptions generate;
+  generate.kitti_root = root.string();
+  generate.split_path = (root / "split.txt").string();
+  generate.out_path = (root / "hints.h5").string();
+  generate.hint_size = size;
+  RunGenerate(generate, nullptr);
+  TrainingDataOptions data;
+  data.kitti_root = root.string();
+  data.split_path = (root / "split.txt").string();
+  data.hint_store = (root / "hints.h5").string();
+  data.size = size;
+  return data;
 }
 
 }  // namespace depth_hints::testing

@@ -8,6 +8,7 @@
 #include "dataset/synthetic_sequence.h"
 #include "pipeline/generate_pipeline.h"
 #include "test_support.h"
+#include "train_fixtures.h"
 
 namespace depth_hints {
 namespace {
@@ -19,34 +20,20 @@ class TrainingDataTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = new fs::path(testing::MakeScratchDir("training_data"));
-    SyntheticSequenceOptions options;
-    options.width = 192;
-    options.height = 64;
-    options.num_frames = 2;
-    options.supersampling = 1;
-    WriteSplitList((*root_ / "split.txt").string(),
-                   WriteSyntheticSequence(root_->string(), options));
-    GenerateOptions generate;
-    generate.kitti_root = root_->string();
-    generate.split_path = (*root_ / "split.txt").string();
-    generate.out_path = (*root_ / "hints.h5").string();
-    generate.hint_size = cv::Size(192, 64);
-    RunGenerate(generate, nullptr);
+    options_ = new TrainingDataOptions(testing::WriteSyntheticDrive(*root_, 2, {192, 64}));
   }
-  static void TearDownTestSuite() { delete root_; }
-
-  static TrainingDataOptions Options() {
-    TrainingDataOptions options;
-    options.kitti_root = root_->string();
-    options.split_path = (*root_ / "split.txt").string();
-    options.hint_store = (*root_ / "hints.h5").string();
-    options.size = cv::Size(192, 64);
-    return options;
+  static void TearDownTestSuite() {
+    delete root_;
+    delete options_;
   }
 
+  static TrainingDataOptions Options() { return *options_; }
+
+  static TrainingDataOptions* options_;
   static fs::path* root_;
 };
 fs::path* TrainingDataTest::root_ = nullptr;
+TrainingDataOptions* TrainingDataTest::options_ = nullptr;
 
 TEST_F(TrainingDataTest, FlipMovesImagesHintAndStereoDirectionTogether) {
   TrainingDataOptions options = Options();

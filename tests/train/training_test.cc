@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 
+#include "pipeline/stop_signals.h"
 #include "test_support.h"
 #include "train/trainer.h"
 #include "train_fixtures.h"
@@ -105,6 +107,74 @@ TEST(Training, ABrokenCheckpointIsNamed) {
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find(path), std::string::npos) << error.what();
   }
+}
+
+// Options for a few fast steps on a 2-frame synthetic drive (4 images, batch 2: 2 steps per
+// epoch), one torch thread so that runs are bit-for-bit repeatable.
+TrainOptions SmallRun(const TrainingDataOptions& data, const std::filesystem::path& out) {
+  TrainOptions options;
+  options.data = data;
+  options.trainer.size = data.size;
+  options.trainer.batch_size = 2;
+  options.trainer.loss.kind = LossKind::kDepthHints;
+  options.trainer.seed = 7;
+  options.epochs = 2;
+  options.out_dir = out.string();
+  options.threads = 1;
+  options.prefetch = 1;
+  options.quiet = true;
+  return options;
+}
+
+void ExpectSameWeights(const std::string& a_path, const std::string& b_path) {
+  DepthNetwork a = LoadCheckpointNetwork(a_path, nullptr);
+  DepthNetwork b = LoadCheckpointNetwork(b_path, nullptr);
+  const auto b_parameters = b->named_parameters();
+  size_t compared = 0;
+  for (const auto& item : a->named_parameters()) {
+    ASSERT_TRUE(torch::equal(item.value(), b_parameters[item.key()])) << item.key();
+    ++compared;
+  }
+  EXPECT_GT(compared, 0u);
+}
+
+// A stop signal (here SIGUSR1, as Slurm sends before a time limit, through the real handlers)
+// ends training after the step under way with last.pt written; resuming from it gives exactly
+// the weights of an uninterrupted run of the same steps. No .partial file is left behind.
+TEST(Training, AStopSignalEndsAfterTheStepAndResumingContinuesExactly) {
+  const std::filesystem::path root = testing::MakeScratchDir("train_stop");
+  const TrainingDataOptions data = testing::WriteSyntheticDrive(root / "drive", 2, {128, 64});
+
+  const TrainSummary whole = RunTraining(SmallRun(data, root / "whole"));
+  ASSERT_EQ(whole.steps, 4);
+  EXPECT_EQ(whole.interrupted_by, 0);
+
+  TrainSummary stopped;
+  {
+    const ScopedStopSignals signals;
+    int polls = 0;
+    stopped = RunTraining(SmallRun(data, root / "stopped"), [&polls] {
+      if (++polls == 3) std::raise(SIGUSR1);  // polled after each step: after step 3
+      return ScopedStopSignals::StopSignal();
+    });
+  }
+  EXPECT_EQ(stopped.interrupted_by, SIGUSR1);
+  EXPECT_EQ(stopped.steps, 3);
+  const std::string last = (root / "stopped" / "last.pt").string();
+  ASSERT_TRUE(std::filesystem::exists(last));
+  EXPECT_FALSE(std::filesystem::exists(last + ".partial"));
+  std::unique_ptr<Trainer> checkpoint = Trainer::FromCheckpoint(last);
+  EXPECT_EQ(checkpoint->step(), 3);
+  EXPECT_EQ(checkpoint->epoch(), 1);
+  EXPECT_EQ(checkpoint->next_batch(), 1);
+
+  TrainOptions resume = SmallRun(data, root / "stopped");
+  resume.resume = last;
+  const TrainSummary rest = RunTraining(resume);
+  EXPECT_EQ(rest.steps, 1);
+  ExpectSameWeights((root / "whole" / "last.pt").string(), last);
+  ExpectSameWeights((root / "whole" / "epoch_002.pt").string(),
+                    (root / "stopped" / "epoch_002.pt").string());
 }
 
 }  // namespace
