@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <charconv>
 #include <filesystem>
 #include <memory>
 
@@ -30,9 +31,18 @@ std::vector<std::string> DiscoverShards(const std::string& out_path) {
   }
   // The count is in every name; take it from the first and check all of them.
   const std::string name = fs::path(found.front()).filename().string();
-  const size_t of = name.rfind("-of-");
-  const int count = std::stoi(name.substr(of + 4));
+  const size_t of = name.rfind("-of-") + 4;
+  int count = 0;
+  const auto [end, parsed] = std::from_chars(name.data() + of, name.data() + name.size(), count);
+  constexpr int kMaxShards = 1000000;  // as generate --shard allows
+  if (parsed != std::errc() || count < 1 || count > kMaxShards) {
+    throw StoreError(
+        fmt::format("{}: the shard count in its name is not a number of shards (1 to {})",
+                    found.front(), kMaxShards));
+  }
+  constexpr size_t kListedMissing = 20;  // missing shards named; the rest are counted
   std::vector<std::string> missing;
+  size_t missing_count = 0;
   std::vector<std::string> shards;
   for (int index = 0; index < count; ++index) {
     const std::string path = ShardStorePath(out_path, {index, count});
@@ -40,6 +50,7 @@ std::vector<std::string> DiscoverShards(const std::string& out_path) {
       shards.push_back(path);
       continue;
     }
+    if (++missing_count > kListedMissing) continue;
     const std::string journal = path + ".journal";
     missing.push_back(
         fs::exists(journal)
@@ -47,11 +58,14 @@ std::vector<std::string> DiscoverShards(const std::string& out_path) {
                           journal, HintJournal::ReadEntries(journal).size())
             : path);
   }
-  if (!missing.empty()) {
+  if (missing_count > 0) {
     std::string text;
     for (const std::string& path : missing) text += "\n  " + path;
+    if (missing_count > missing.size()) {
+      text += fmt::format("\n  ... and {} more", missing_count - missing.size());
+    }
     throw StoreError(fmt::format("{} of the {} shards of {} are missing; re-run them:{}",
-                                 missing.size(), count, out_path, text));
+                                 missing_count, count, out_path, text));
   }
   if (shards.size() != found.size()) {
     throw StoreError(fmt::format("{} holds shard stores of more than one shard count: {} and {}",

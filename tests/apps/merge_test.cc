@@ -146,5 +146,17 @@ TEST(Merge, RefusesMissingIncompleteAndForeignShards) {
   testing::ExpectSameImages(run.reference.string(), merged.string());
 }
 
+// A file whose name holds a shard count no run makes is named, not a bare "stoi".
+TEST(Merge, AShardCountBeyondAnyRunIsNamed) {
+  const fs::path dir = testing::MakeScratchDir("merge_count");
+  const fs::path odd = dir / "x.shard-0-of-99999999999.h5";
+  std::ofstream(odd) << "x";
+  std::string output;
+  EXPECT_EQ(testing::RunDepthHints("merge --out " + (dir / "x.h5").string(), &output), 1);
+  EXPECT_NE(output.find(odd.string() + ": the shard count in its name is not a number of shards"),
+            std::string::npos)
+      << output;
+}
+
 }  // namespace
 }  // namespace depth_hints

@@ -143,7 +143,7 @@ void ExpectSameWeights(const std::string& a_path, const std::string& b_path) {
 // the weights of an uninterrupted run of the same steps. No .partial file is left behind.
 TEST(Training, AStopSignalEndsAfterTheStepAndResumingContinuesExactly) {
   const std::filesystem::path root = testing::MakeScratchDir("train_stop");
-  const TrainingDataOptions data = testing::WriteSyntheticDrive(root / "drive", 2, {128, 64});
+  const TrainingDataOptions data = testing::WriteSyntheticDrive(root / "drive", 2, {192, 64});
 
   const TrainSummary whole = RunTraining(SmallRun(data, root / "whole"));
   ASSERT_EQ(whole.steps, 4);
