@@ -175,6 +175,19 @@ TEST(Training, AStopSignalEndsAfterTheStepAndResumingContinuesExactly) {
   ExpectSameWeights((root / "whole" / "last.pt").string(), last);
   ExpectSameWeights((root / "whole" / "epoch_002.pt").string(),
                     (root / "stopped" / "epoch_002.pt").string());
+
+  // The other stop signals (a terminal's Ctrl-C, a hang-up, a plain kill) do the same.
+  for (const int signal_number : {SIGTERM, SIGINT, SIGHUP}) {
+    const ScopedStopSignals signals;
+    const std::filesystem::path out = root / ("signal_" + std::to_string(signal_number));
+    const TrainSummary one = RunTraining(SmallRun(data, out), [signal_number] {
+      std::raise(signal_number);
+      return ScopedStopSignals::StopSignal();
+    });
+    EXPECT_EQ(one.interrupted_by, signal_number);
+    EXPECT_EQ(one.steps, 1);
+    EXPECT_TRUE(std::filesystem::exists(out / "last.pt"));
+  }
 }
 
 }  // namespace
