@@ -103,8 +103,11 @@ TEST_F(EvaluateCommand, ScoresFusedHintsEachSettingAndTheReference) {
         << sources[source];
   }
   // Under the reference hole rule our hints are the reference's: the same pixels, the same scores.
+  // The store's depth is made from disparity and the reference's from its float32 .npy, so the
+  // metres differ in the last float32 bit (abs rel by ~4e-9); the coverage must match exactly,
+  // and Parity.* checks the depth bit for bit.
   const nlohmann::json reference = Summary(json["overall"], "overall", "reference");
-  EXPECT_NEAR(fused["abs_rel"].get<double>(), reference["abs_rel"].get<double>(), 1e-9);
+  EXPECT_NEAR(fused["abs_rel"].get<double>(), reference["abs_rel"].get<double>(), 1e-6);
   EXPECT_NEAR(fused["coverage"].get<double>(), reference["coverage"].get<double>(), 1e-9);
 }
 
