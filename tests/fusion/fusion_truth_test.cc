@@ -61,7 +61,7 @@ TEST(FusionTruth, SyntheticHintsAreAccurateAndRecoverThinPoles) {
     for (size_t run = 0; run < runs.size(); ++run) {
       candidates.push_back({runs[run], static_cast<uint8_t>(matcher.plan().setting_of_run[run])});
     }
-    FusionInputs inputs{left, right, Side::kLeft, camera, camera.InverseIntrinsics()};
+    FusionInputs inputs{left, right, Side::kLeft, camera, camera.InverseIntrinsics(), {}};
     const FusedHint hint = FuseCandidates(inputs, candidates);
 
     const Agreement fused = Compare(hint.disparity, truth, everywhere);
