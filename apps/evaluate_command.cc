@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "dataset/input_text.h"
 #include "dataset/stereo_manifest.h"
+#include "eval/confidence_evaluation.h"
 #include "eval/disparity_evaluation.h"
 #include "eval/store_evaluation.h"
 
@@ -19,6 +20,7 @@ struct EvaluateArgs {
   std::string layout;
   std::string reference_hints;
   bool per_setting = false;
+  bool confidence = false;
   bool json = false;
   bool csv = false;
   bool no_crop = false;
@@ -64,6 +66,33 @@ int EvaluateDisparity(const EvaluateArgs& args, const HintStoreReader& store, St
   return ReportFailures(evaluation.images);
 }
 
+// The sparsification curves of the store's confidence.
+int EvaluateConfidence(const EvaluateArgs& args, const HintStoreReader& store, StereoLayout layout,
+                       ProgressReporter* progress) {
+  if (args.per_setting || !args.reference_hints.empty()) {
+    throw CLI::ValidationError("--confidence",
+                               "--confidence scores the store's confidence, not sources: without "
+                               "--per-setting and --reference-hints");
+  }
+  const std::string root =
+      args.kitti_root.empty() ? store.attributes().source_root : args.kitti_root;
+  DepthProtocol protocol;
+  protocol.garg_crop = !args.no_crop;
+  const ConfidenceEvaluation evaluation =
+      EvaluateStoreConfidence(store, layout, root, protocol, progress);
+  if (args.json) {
+    fmt::print("{}\n", ConfidenceJson(evaluation).dump(2));
+  } else if (args.csv) {
+    fmt::print("{}", FormatConfidenceCsv(evaluation));
+  } else {
+    fmt::print("evaluate: {}\n{}", args.store, FormatConfidenceText(evaluation));
+  }
+  for (const std::string& failure : evaluation.failures) {
+    fmt::print(stderr, "evaluate: {}\n", failure);
+  }
+  return evaluation.failures.empty() ? kExitOk : kExitSomeFailed;
+}
+
 int EvaluateHints(const EvaluateArgs& args) {
   const HintStoreReader store(args.store);
   std::optional<ProgressReporter> progress;
@@ -71,6 +100,10 @@ int EvaluateHints(const EvaluateArgs& args) {
   const std::optional<StereoLayout> layout = args.layout.empty()
                                                  ? LayoutOfListing(store.attributes().split_path)
                                                  : FindStereoLayout(args.layout);
+  if (args.confidence) {
+    return EvaluateConfidence(args, store, layout.value_or(StereoLayout::kKittiRaw),
+                              progress ? &*progress : nullptr);
+  }
   if (layout && *layout != StereoLayout::kKittiRaw) {
     if (args.per_setting || !args.reference_hints.empty()) {
       throw CLI::ValidationError("--layout",
@@ -122,6 +155,10 @@ void AddEvaluateCommand(CLI::App& app, int* status) {
                    "also score the reference precompute's .npy hints in this folder "
                    "(<sequence>/image_0X/<frame>.npy)")
       ->check(CLI::ExistingDirectory);
+  command->add_flag("--confidence", args->confidence,
+                    "score the store's confidence (generate --keep-confidence) instead: "
+                    "sparsification curves of each error, their areas (AUSE) and what a minimum "
+                    "confidence keeps");
   command->add_flag("--no-crop", args->no_crop, "score the whole image, not the Garg crop");
 #ifdef DEPTH_HINTS_WITH_TRAINER
   auto network = std::make_shared<CheckpointEvaluationArgs>();

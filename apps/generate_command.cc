@@ -21,6 +21,8 @@ struct GenerateArgs {
   std::string sides = "both";
   std::string sweep;
   std::string holes = "reference";
+  std::string confidence_signal = ConfidenceSignalName(ConfidenceSignal::kCombined);
+  int min_confidence = kDefaultMinConfidence;
   std::string shard;      // "K/N", "off", or empty: from the environment
   int shard_count = 0;    // for JOB_COMPLETION_INDEX
   double log_interval = 30.0;
@@ -144,6 +146,8 @@ int Run(GenerateArgs& args) {
     options.sweep.settings = ParseSweepSettings(args.sweep);
   }
   options.fusion.hole_rule = *ParseHoleRule(args.holes);  // checked by CLI11
+  options.fusion.confidence_signal = *ParseConfidenceSignal(args.confidence_signal);
+  options.fusion.min_confidence = static_cast<uint8_t>(args.min_confidence);
   options.tool_version = DEPTH_HINTS_VERSION;
   options.shard = ChooseShard(args);
 
@@ -206,8 +210,22 @@ void AddGenerateCommand(CLI::App& app, int* status) {
       ->add_option("--holes", args->holes,
                    "what a pixel gets where a candidate without a disparity reprojects best: "
                    "'reference' no hint (as the reference), 'never-win' the best candidate with "
-                   "one (docs/hint-modes.md)")
-      ->check(CLI::IsMember({"reference", "never-win"}))
+                   "one, 'confidence' as never-win, then no hint below --min-confidence "
+                   "(docs/hint-modes.md)")
+      ->check(CLI::IsMember({"reference", "never-win", "confidence"}))
+      ->capture_default_str();
+  command->add_flag("--keep-confidence", o.fusion.keep_confidence,
+                    "also store each pixel's confidence (/hints/confidence, uint8, 0 = no hint, "
+                    "1..255 higher = more likely right)");
+  command
+      ->add_option("--confidence-signal", args->confidence_signal,
+                   "what the confidence is made from (docs/hint-modes.md has the curves)")
+      ->check(CLI::IsMember({"loss", "margin", "identity-margin", "agreement", "combined"}))
+      ->capture_default_str();
+  command
+      ->add_option("--min-confidence", args->min_confidence,
+                   "with --holes confidence: no hint where the confidence is below this")
+      ->check(CLI::Range(1, 255))
       ->capture_default_str();
   command->add_option("--threads", o.threads, "worker threads (0: all cores)")
       ->capture_default_str();

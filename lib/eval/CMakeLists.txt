@@ -1,6 +1,7 @@
 find_package(xtensor REQUIRED)
 
 add_library(dh_eval STATIC
+  confidence_evaluation.cc
   depth_evaluation.cc
   depth_metrics.cc
   disparity_evaluation.cc
@@ -9,6 +10,7 @@ add_library(dh_eval STATIC
   hint_depth.cc
   lidar_ground_truth.cc
   report_fields.cc
+  sparsification.cc
   store_evaluation.cc
 )
 target_include_directories(dh_eval PUBLIC ${PROJECT_SOURCE_DIR}/lib)

@@ -17,10 +17,6 @@ namespace fs = std::filesystem;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-BadPixelRule RuleOf(StereoLayout layout) {
-  return layout == StereoLayout::kKitti2015 ? BadPixelRule::KittiD1()
-                                            : BadPixelRule::Middlebury(2.f);
-}
 
 std::string TruthDescription(StereoLayout layout) {
   return layout == StereoLayout::kKitti2015
@@ -28,9 +24,6 @@ std::string TruthDescription(StereoLayout layout) {
              : "Middlebury 2014 disp0GT.pfm (left images; no right ground truth)";
 }
 
-cv::Mat ReadTruth(StereoLayout layout, const std::string& path) {
-  return layout == StereoLayout::kKitti2015 ? ReadKitti16BitPng(path) : ReadPfmDisparity(path);
-}
 
 DisparityImageEvaluation Evaluate(const HintStoreReader& store, size_t row, StereoLayout layout,
                                   const std::string& root) {
@@ -50,13 +43,13 @@ DisparityImageEvaluation Evaluate(const HintStoreReader& store, size_t row, Ster
     return image;
   }
   try {
-    const cv::Mat truth = ReadTruth(layout, *path);
+    const cv::Mat truth = ReadDisparityTruth(layout, *path);
     if (truth.size() != cv::Size(record.source_width, record.source_height)) {
       throw std::runtime_error(fmt::format("{}: the ground truth is {}x{} but the image {}x{}",
                                            *path, truth.cols, truth.rows, record.source_width,
                                            record.source_height));
     }
-    image.score = ScoreDisparity(store.ReadDisparity(row, truth.size()), truth, RuleOf(layout));
+    image.score = ScoreDisparity(store.ReadDisparity(row, truth.size()), truth, BadPixelRuleOf(layout));
   } catch (const std::exception& failure) {
     image.outcome = ImageOutcome::kFailed;
     image.error = failure.what();
@@ -69,6 +62,15 @@ std::string Figure(double value, const char* format_text) {
 }
 
 }  // namespace
+
+BadPixelRule BadPixelRuleOf(StereoLayout layout) {
+  return layout == StereoLayout::kKitti2015 ? BadPixelRule::KittiD1()
+                                            : BadPixelRule::Middlebury(2.f);
+}
+
+cv::Mat ReadDisparityTruth(StereoLayout layout, const std::string& path) {
+  return layout == StereoLayout::kKitti2015 ? ReadKitti16BitPng(path) : ReadPfmDisparity(path);
+}
 
 std::optional<std::string> DisparityTruthPath(StereoLayout layout, const std::string& root,
                                               const ImageId& id) {
@@ -111,7 +113,7 @@ DisparityEvaluation EvaluateStoreDisparity(const HintStoreReader& store, StereoL
     throw std::invalid_argument("kitti-raw has LiDAR ground truth, not disparity");
   }
   DisparityEvaluation evaluation;
-  evaluation.rule = RuleOf(layout);
+  evaluation.rule = BadPixelRuleOf(layout);
   evaluation.protocol = fmt::format(
       "Ground truth: {} under {}; hints as disparity in pixels of the ground truth's size; "
       "coverage, EPE and {} over the pixels with ground truth",

@@ -21,6 +21,12 @@ namespace depth_hints {
 std::optional<std::string> DisparityTruthPath(StereoLayout layout, const std::string& root,
                                               const ImageId& id);
 
+// The ground-truth disparity (pixels, 0 = none) of `layout` in `path`; throws GroundTruthError.
+cv::Mat ReadDisparityTruth(StereoLayout layout, const std::string& path);
+
+// KITTI 2015's D1 for kitti-2015, Middlebury's bad-2.0 otherwise.
+BadPixelRule BadPixelRuleOf(StereoLayout layout);
+
 struct DisparityImageEvaluation {
   ImageId id;
   ImageOutcome outcome = ImageOutcome::kScored;

@@ -81,8 +81,9 @@ SparsificationCurve Sparsify(std::vector<ConfidenceSample> samples, int steps) {
 
 double RemovedShareBelow(const std::vector<ConfidenceSample>& samples, uint8_t confidence) {
   if (samples.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const auto below = std::count_if(samples.begin(), samples.end(),
-                                   [&](const ConfidenceSample& s) { return s.confidence < confidence; });
+  const auto below = std::count_if(samples.begin(), samples.end(), [&](const ConfidenceSample& s) {
+    return s.confidence < confidence;
+  });
   return static_cast<double>(below) / static_cast<double>(samples.size());
 }
 

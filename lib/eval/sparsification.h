@@ -19,8 +19,8 @@ struct SparsificationCurve {
   std::vector<double> removed;  // share of pixels removed: 0, 1/steps, ..., (steps-1)/steps
   std::vector<double> error;    // mean error of the kept pixels, least confident removed first
   std::vector<double> oracle;   // the same, largest errors removed first
-  double ause = 0.0;    // area between error and oracle over removed in [0, (steps-1)/steps]
-  double aurc = 0.0;    // area under error over the same range
+  double ause = 0.0;  // area between error and oracle over removed in [0, (steps-1)/steps]
+  double aurc = 0.0;  // area under error over the same range
   size_t pixels = 0;
 };
 

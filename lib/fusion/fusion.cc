@@ -321,24 +321,188 @@ void SpansThatDiffer(const cv::Mat& disparity, const cv::Mat& previous, int y,
   }
 }
 
+// The winner's disparity before any candidate was scored.
+constexpr int16_t kNoWinner = std::numeric_limits<int16_t>::min();
+
+// For the confidence: keeps `other` = the lowest loss of a candidate whose disparity differs
+// from the current winner's (`winner`, holes counted as one disparity, 0), run before `best`
+// takes the new losses. Skipped pixels (SpansThatDiffer) repeat an earlier (disparity, loss)
+// pair, which leaves this minimum unchanged, so the skip stays exact here too.
+void TrackRunnerUp(const int16_t* raw, const float* loss, const float* best, int begin, int end,
+                   bool holes_compete, int16_t* winner, float* other) {
+  for (int x = begin; x < end; ++x) {
+    if (!holes_compete && raw[x] <= 0) continue;  // holes are no candidates under never-win
+    const int16_t d = raw[x] > 0 ? raw[x] : 0;
+    if (loss[x] < best[x]) {
+      if (d != winner[x]) other[x] = best[x];  // +inf before the first winner
+      winner[x] = d;
+    } else if (d != winner[x] && loss[x] < other[x]) {
+      other[x] = loss[x];
+    }
+  }
+}
+
 }  // namespace
 
 const char* HoleRuleName(HoleRule rule) {
-  return rule == HoleRule::kReference ? "reference" : "never-win";
+  switch (rule) {
+    case HoleRule::kReference:
+      return "reference";
+    case HoleRule::kNeverWin:
+      return "never-win";
+    case HoleRule::kConfidence:
+      return "confidence";
+  }
+  return "";
 }
 
 std::optional<HoleRule> ParseHoleRule(const std::string& name) {
-  for (HoleRule rule : {HoleRule::kReference, HoleRule::kNeverWin}) {
+  for (HoleRule rule : {HoleRule::kReference, HoleRule::kNeverWin, HoleRule::kConfidence}) {
     if (name == HoleRuleName(rule)) return rule;
   }
   return std::nullopt;
 }
+
+const char* ConfidenceSignalName(ConfidenceSignal signal) {
+  switch (signal) {
+    case ConfidenceSignal::kLoss:
+      return "loss";
+    case ConfidenceSignal::kMargin:
+      return "margin";
+    case ConfidenceSignal::kIdentityMargin:
+      return "identity-margin";
+    case ConfidenceSignal::kAgreement:
+      return "agreement";
+    case ConfidenceSignal::kCombined:
+      return "combined";
+  }
+  return "";
+}
+
+std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name) {
+  for (ConfidenceSignal signal :
+       {ConfidenceSignal::kLoss, ConfidenceSignal::kMargin, ConfidenceSignal::kIdentityMargin,
+        ConfidenceSignal::kAgreement, ConfidenceSignal::kCombined}) {
+    if (name == ConfidenceSignalName(signal)) return signal;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+// value in [0, 1] -> 1..255.
+uint8_t Quantise(double value) {
+  return static_cast<uint8_t>(1 + std::lround(254 * std::clamp(value, 0.0, 1.0)));
+}
+
+// The monotone maps of each signal to [0, 1] (higher = more likely right); their scales put
+// the signals' typical ranges on KITTI-like images (losses 0..0.3, margins 0..0.1) across it.
+double LossScore(float loss) { return std::exp(-loss / 0.1); }
+double MarginScore(float margin) { return 1.0 - std::exp(-margin / 0.02); }
+double IdentityMarginScore(float margin) { return 1.0 / (1.0 + std::exp(-margin / 0.03)); }
+double AgreementScore(int agreement, int candidates) {
+  return candidates > 1 ? (agreement - 1.0) / (candidates - 1.0) : 1.0;
+}
+
+}  // namespace
+
+uint8_t ConfidenceFromSignals(ConfidenceSignal signal, float loss, float margin,
+                              float identity_margin, int agreement, int candidates) {
+  switch (signal) {
+    case ConfidenceSignal::kLoss:
+      return Quantise(LossScore(loss));
+    case ConfidenceSignal::kMargin:
+      return Quantise(MarginScore(margin));
+    case ConfidenceSignal::kIdentityMargin:
+      return Quantise(IdentityMarginScore(identity_margin));
+    case ConfidenceSignal::kAgreement:
+      return Quantise(AgreementScore(agreement, candidates));
+    case ConfidenceSignal::kCombined:  // the agreement first, the loss within each agreement
+      return Quantise((agreement - 1 + LossScore(loss)) / std::max(candidates, 1));
+  }
+  return 1;
+}
+
+std::string ConfidenceScale(ConfidenceSignal signal) {
+  const std::string common =
+      "0 = no hint; 1..255 = 1 + round(254 * s), higher = more likely right, where s = ";
+  switch (signal) {
+    case ConfidenceSignal::kLoss:
+      return common + "exp(-loss / 0.1) of the winner's reprojection loss";
+    case ConfidenceSignal::kMargin:
+      return common +
+             "1 - exp(-m / 0.02), m = lowest loss of another disparity minus the winner's";
+    case ConfidenceSignal::kIdentityMargin:
+      return common + "1 / (1 + exp(-m / 0.03)), m = unwarped loss minus the winner's";
+    case ConfidenceSignal::kAgreement:
+      return common + "(a - 1) / (n - 1), a of the n sweep runs within 1 px of the winner";
+    case ConfidenceSignal::kCombined:
+      return common +
+             "(a - 1 + exp(-loss / 0.1)) / n: a of the n sweep runs within 1 px of the winner, "
+             "loss the winner's reprojection loss";
+  }
+  return common;
+}
+
+namespace {
+
+// The confidence (and, if asked, the signals) of every pixel with a hint; 0 elsewhere.
+void ComputeConfidence(const FusionInputs& inputs, const std::vector<FusionCandidate>& candidates,
+                       const cv::Mat& best_loss, const cv::Mat& other_loss,
+                       const cv::Mat& identity_loss, FusedHint* hint) {
+  const int width = inputs.camera.width, height = inputs.camera.height;
+  const int count = static_cast<int>(candidates.size());
+  const bool keep_signals = inputs.options.keep_signals;
+  hint->confidence.create(height, width, CV_8UC1);
+  ConfidenceSignals& signals = hint->signals;
+  if (keep_signals) {
+    signals.loss = cv::Mat::zeros(height, width, CV_32F);
+    signals.margin = cv::Mat::zeros(height, width, CV_32F);
+    signals.identity_margin = cv::Mat::zeros(height, width, CV_32F);
+    signals.agreement = cv::Mat::zeros(height, width, CV_8U);
+  }
+  std::vector<const int16_t*> rows(candidates.size());
+  for (int y = 0; y < height; ++y) {
+    for (int k = 0; k < count; ++k) rows[k] = candidates[k].disparity.ptr<int16_t>(y);
+    const int16_t* disparity = hint->disparity.ptr<int16_t>(y);
+    const float* best = best_loss.ptr<float>(y);
+    const float* other = other_loss.ptr<float>(y);
+    const float* identity = identity_loss.ptr<float>(y);
+    uint8_t* confidence = hint->confidence.ptr<uint8_t>(y);
+    for (int x = 0; x < width; ++x) {
+      const int16_t d = disparity[x];
+      if (d <= 0) {
+        confidence[x] = 0;
+        continue;
+      }
+      int agreement = 0;
+      for (int k = 0; k < count; ++k) {
+        const int16_t value = rows[k][x];
+        agreement += value > 0 && std::abs(value - d) <= kDisparityScale;
+      }
+      const float margin = other[x] - best[x];
+      const float identity_margin = identity[x] - best[x];
+      confidence[x] = ConfidenceFromSignals(inputs.options.confidence_signal, best[x], margin,
+                                            identity_margin, agreement, count);
+      if (keep_signals) {
+        signals.loss.ptr<float>(y)[x] = best[x];
+        signals.margin.ptr<float>(y)[x] = margin;
+        signals.identity_margin.ptr<float>(y)[x] = identity_margin;
+        signals.agreement.ptr<uint8_t>(y)[x] = static_cast<uint8_t>(agreement);
+      }
+    }
+  }
+}
+
+}  // namespace
 
 struct FusionWorkspace::Buffers {
   PaddedPlanes base, lookup, warped;
   BaseStatistics stats;
   PixelRays rays;
   cv::Mat best_loss, best_index;
+  cv::Mat other_loss, winner_raw;  // for the confidence: see TrackRunnerUp
+  cv::Mat identity_loss;
   std::vector<float> loss, ssim_term, l1_term, sample_x, sample_y;
   std::vector<uint8_t> column_differs;
   std::vector<Span> spans;
@@ -397,6 +561,20 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
   sample_y.resize(width);
   b.column_differs.resize(width);
   std::vector<Span>& spans = b.spans;
+  const bool with_confidence = inputs.options.keep_confidence || inputs.options.keep_signals ||
+                               inputs.options.hole_rule == HoleRule::kConfidence;
+  if (with_confidence) {
+    b.other_loss.create(height, width, CV_32F);
+    b.other_loss.setTo(std::numeric_limits<float>::infinity());
+    b.winner_raw.create(height, width, CV_16S);
+    b.winner_raw.setTo(kNoWinner);
+    // The identity loss: the other image unwarped, against the base image.
+    b.identity_loss.create(height, width, CV_32F);
+    for (int y = 0; y < height; ++y) {
+      PhotometricLossRow(b.lookup, base, stats, y, 0, width, width, ssim_term, l1_term,
+                         b.identity_loss.ptr<float>(y));
+    }
+  }
   // With holes competing too, the skip of SpansThatDiffer stays exact: a later candidate whose
   // 3x3 window of disparities equals its predecessor's has the same loss and loses the tie.
   const bool holes_compete = inputs.options.hole_rule == HoleRule::kReference;
@@ -413,9 +591,14 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
       const int16_t* raw = disparity.ptr<int16_t>(y);
       float* best = best_loss.ptr<float>(y);
       uint8_t* index = best_index.ptr<uint8_t>(y);
+      float* other = with_confidence ? b.other_loss.ptr<float>(y) : nullptr;
+      int16_t* winner = with_confidence ? b.winner_raw.ptr<int16_t>(y) : nullptr;
       for (const auto& [begin, end] : spans) {
         PhotometricLossRow(warped, base, stats, y, begin, end, width, ssim_term, l1_term,
                            loss.data());
+        if (other != nullptr) {
+          TrackRunnerUp(raw, loss.data(), best, begin, end, holes_compete, winner, other);
+        }
         for (int x = begin; x < end; ++x) {
           const bool wins = (holes_compete || raw[x] > 0) && loss[x] < best[x];
           best[x] = wins ? loss[x] : best[x];
@@ -444,6 +627,24 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
         ++filled;
       }
     }
+  }
+  if (with_confidence) {
+    ComputeConfidence(inputs, candidates, best_loss, b.other_loss, b.identity_loss, &hint);
+    if (inputs.options.hole_rule == HoleRule::kConfidence) {
+      for (int y = 0; y < height; ++y) {
+        uint8_t* confidence = hint.confidence.ptr<uint8_t>(y);
+        int16_t* disparity = hint.disparity.ptr<int16_t>(y);
+        uint8_t* setting = hint.setting.ptr<uint8_t>(y);
+        for (int x = 0; x < width; ++x) {
+          if (disparity[x] <= 0 || confidence[x] >= inputs.options.min_confidence) continue;
+          disparity[x] = 0;
+          setting[x] = kHoleSetting;
+          confidence[x] = 0;
+          --filled;
+        }
+      }
+    }
+    if (!inputs.options.keep_confidence) hint.confidence.release();
   }
   hint.coverage = static_cast<double>(filled) / (static_cast<double>(width) * height);
   return hint;

@@ -28,15 +28,30 @@ constexpr uint8_t kHoleSetting = 255;
 enum class HoleRule {
   kReference,  // holes compete with that corner loss, as in the reference; a winning hole = no hint
   kNeverWin,   // holes never win; no hint only where no candidate has a disparity
+  kConfidence,  // as kNeverWin, then no hint where the confidence is below a threshold
 };
 
-// "reference", "never-win"; and back (nullopt for another name).
+// What FusedHint::confidence is made from (see ConfidenceSignals).
+enum class ConfidenceSignal { kLoss, kMargin, kIdentityMargin, kAgreement, kCombined };
+
+// "reference", "never-win", "confidence"; and back (nullopt for another name).
 const char* HoleRuleName(HoleRule rule);
 std::optional<HoleRule> ParseHoleRule(const std::string& name);
+// "loss", "margin", "identity-margin", "agreement", "combined"; and back.
+const char* ConfidenceSignalName(ConfidenceSignal signal);
+std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name);
+
+// The threshold of the confidence rule (on the kCombined scale), chosen on the synthetic sample
+// as the highest that keeps as many pixels as the reference rule there (docs/hint-modes.md).
+constexpr int kDefaultMinConfidence = 33;
 
 // The choices of a fusion besides its inputs.
 struct FusionOptions {
   HoleRule hole_rule = HoleRule::kReference;
+  ConfidenceSignal confidence_signal = ConfidenceSignal::kCombined;
+  uint8_t min_confidence = 0;    // kConfidence: no hint where the confidence is below this
+  bool keep_confidence = false;  // fill FusedHint::confidence
+  bool keep_signals = false;     // fill FusedHint::signals (needs keep_confidence)
 };
 
 struct FusionCandidate {
@@ -44,11 +59,32 @@ struct FusionCandidate {
   uint8_t setting = 0;  // sweep setting index reported for pixels this candidate wins
 };
 
-struct FusedHint {
-  cv::Mat disparity;  // CV_16SC1, the winner's raw disparity; 0 where no candidate had one
-  cv::Mat setting;    // CV_8UC1, the winner's setting; kHoleSetting where no candidate had one
-  double coverage = 0.0;  // share of pixels with a hint
+// What the sweep says about a pixel's winner (where it has a hint; 0 elsewhere).
+struct ConfidenceSignals {
+  cv::Mat loss;             // CV_32F the winner's loss
+  cv::Mat margin;           // CV_32F lowest loss of a candidate of another disparity (a hole
+                            // counting as one) minus the winner's; +inf without one
+  cv::Mat identity_margin;  // CV_32F loss of the unwarped other image minus the winner's
+  cv::Mat agreement;        // CV_8U candidates with a disparity within 1 px of the winner's
 };
+
+struct FusedHint {
+  cv::Mat disparity;  // CV_16SC1, the winner's raw disparity; 0 where no hint
+  cv::Mat setting;    // CV_8UC1, the winner's setting; kHoleSetting where no hint
+  double coverage = 0.0;  // share of pixels with a hint
+  // With FusionOptions::keep_confidence, CV_8UC1: 0 where no hint, else 1..255, higher = more
+  // likely right (ConfidenceFromSignals of the chosen signal); empty otherwise.
+  cv::Mat confidence{};
+  ConfidenceSignals signals{};  // with FusionOptions::keep_signals
+};
+
+// The confidence 1..255 of a pixel with a hint from its signals, for `candidates` candidates:
+// a fixed monotone map of one signal (kCombined: see fusion.cc), so that a higher value means a
+// hint more likely right. kConfidenceScale says the same in words, for the store.
+uint8_t ConfidenceFromSignals(ConfidenceSignal signal, float loss, float margin,
+                              float identity_margin, int agreement, int candidates);
+// One line: what a confidence value of `signal` means.
+std::string ConfidenceScale(ConfidenceSignal signal);
 
 struct FusionInputs {
   cv::Mat base_rgb;    // CV_8UC3 RGB image whose hint is made
@@ -56,7 +92,7 @@ struct FusionInputs {
   Side side = Side::kLeft;  // kLeft: the lookup camera is to the right of the base camera
   HintCamera camera;   // at the image size
   std::array<float, 9> inverse_intrinsics{};  // as HintCamera::InverseIntrinsics()
-  FusionOptions options;
+  FusionOptions options{};
 };
 
 // Buffers that FuseCandidates reuses between calls (fresh large allocations cost more than

@@ -298,6 +298,12 @@ Job PlanJob(const GenerateOptions& options) {
   CheckSweepFits(attributes.sweep, hint_size.width);
   attributes.tool_version = options.tool_version;
   attributes.hole_rule = options.fusion.hole_rule;
+  if (options.fusion.hole_rule == HoleRule::kConfidence) {
+    attributes.confidence_threshold = options.fusion.min_confidence;
+  }
+  if (options.fusion.keep_confidence) {
+    attributes.confidence_scale = ConfidenceScale(options.fusion.confidence_signal);
+  }
   attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
   if (options.layout) {
     attributes.source_root = fs::absolute(options.layout_root).string();

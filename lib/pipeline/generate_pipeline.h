@@ -45,7 +45,7 @@ struct GenerateOptions {
   // image must have (an image of another size fails, naming both sizes).
   bool native_size = false;
   SweepConfig sweep = SweepConfig::Reference();
-  FusionOptions fusion;  // the hole rule
+  FusionOptions fusion;  // the hole rule, and whether the store keeps the confidence
   // Scale the sweep's disparity counts by hint width / 1024 (the width the reference sweep is
   // made for), rounded to multiples of 16; for a sweep that was not given explicitly.
   bool scale_sweep = false;

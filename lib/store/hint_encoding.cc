@@ -50,6 +50,10 @@ EncodedHint EncodeHint(const FusedHint& hint, int deflate_level) {
     throw std::invalid_argument(
         "EncodeHint needs non-empty disparity and setting maps of one size");
   }
+  if (!hint.confidence.empty() &&
+      (hint.confidence.type() != CV_8UC1 || hint.confidence.size() != hint.disparity.size())) {
+    throw std::invalid_argument("EncodeHint needs a CV_8UC1 confidence of the hint's size");
+  }
   if (deflate_level < 0 || deflate_level > 9) {
     throw std::invalid_argument("deflate level must be 0..9, got " + std::to_string(deflate_level));
   }
@@ -57,6 +61,9 @@ EncodedHint EncodeHint(const FusedHint& hint, int deflate_level) {
   encoded.size = hint.disparity.size();
   encoded.disparity_chunk = Deflate(Shuffle(hint.disparity), deflate_level);
   encoded.setting_chunk = Deflate(Shuffle(hint.setting), deflate_level);
+  if (!hint.confidence.empty()) {
+    encoded.confidence_chunk = Deflate(Shuffle(hint.confidence), deflate_level);
+  }
   return encoded;
 }
 

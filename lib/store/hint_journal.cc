@@ -21,7 +21,7 @@ namespace {
 // Entry: u32 kEntryMagic, u32 payload length, u32 CRC-32 of the payload, payload:
 //   u64 row, i32 source width, i32 source height, f32 coverage, i32 hint width, i32 hint height,
 //   u32 image text length, u32 disparity chunk length, u32 setting chunk length, then the image
-//   text and both chunks.
+//   text, both chunks and the confidence chunk, if any (the rest of the payload).
 constexpr char kFileMagic[] = "DHJOURNAL1\n";
 constexpr size_t kFileMagicSize = sizeof(kFileMagic) - 1;
 constexpr uint32_t kEntryMagic = 0x454a4844;  // "DHJE"
@@ -167,10 +167,10 @@ std::vector<JournalEntry> LoadEntries(int fd, const std::string& path, uint64_t 
     const uint32_t image_bytes = Get<uint32_t>(in);
     entry.disparity_bytes = Get<uint32_t>(in);
     entry.setting_bytes = Get<uint32_t>(in);
-    if (uint64_t{kPayloadFixedSize} + image_bytes + entry.disparity_bytes + entry.setting_bytes !=
-        payload.size()) {
-      break;
-    }
+    const uint64_t known =
+        uint64_t{kPayloadFixedSize} + image_bytes + entry.disparity_bytes + entry.setting_bytes;
+    if (known > payload.size()) break;
+    entry.confidence_bytes = static_cast<uint32_t>(payload.size() - known);
     entry.image.assign(in, image_bytes);
     entry.chunks_offset = offset + kEntryHeadSize + kPayloadFixedSize + image_bytes;
     entries.push_back(std::move(entry));
@@ -251,6 +251,7 @@ void HintJournal::Append(size_t row, const std::string& image, const ImageRecord
   payload += image;
   payload.append(hint.disparity_chunk.begin(), hint.disparity_chunk.end());
   payload.append(hint.setting_chunk.begin(), hint.setting_chunk.end());
+  payload.append(hint.confidence_chunk.begin(), hint.confidence_chunk.end());
 
   std::string bytes;
   bytes.reserve(kEntryHeadSize + payload.size());
@@ -274,6 +275,7 @@ void HintJournal::Append(size_t row, const std::string& image, const ImageRecord
   entry.chunks_offset = end_ + kEntryHeadSize + kPayloadFixedSize + image.size();
   entry.disparity_bytes = static_cast<uint32_t>(hint.disparity_chunk.size());
   entry.setting_bytes = static_cast<uint32_t>(hint.setting_chunk.size());
+  entry.confidence_bytes = static_cast<uint32_t>(hint.confidence_chunk.size());
   entries_.push_back(std::move(entry));
   end_ += bytes.size();
 }
@@ -283,10 +285,15 @@ EncodedHint HintJournal::ReadHint(const JournalEntry& entry) const {
   hint.size = entry.hint_size;
   hint.disparity_chunk.resize(entry.disparity_bytes);
   hint.setting_chunk.resize(entry.setting_bytes);
+  hint.confidence_chunk.resize(entry.confidence_bytes);
+  const uint64_t confidence_offset =
+      entry.chunks_offset + entry.disparity_bytes + entry.setting_bytes;
   if (!ReadAt(fd_, entry.chunks_offset, hint.disparity_chunk.data(), entry.disparity_bytes,
               path_) ||
       !ReadAt(fd_, entry.chunks_offset + entry.disparity_bytes, hint.setting_chunk.data(),
-              entry.setting_bytes, path_)) {
+              entry.setting_bytes, path_) ||
+      !ReadAt(fd_, confidence_offset, hint.confidence_chunk.data(), entry.confidence_bytes,
+              path_)) {
     throw StoreError(
         fmt::format("{}: the journal ends inside the entry of {}", path_, entry.image));
   }

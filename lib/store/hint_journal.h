@@ -21,8 +21,8 @@ struct JournalEntry {
   int source_width = 0, source_height = 0;
   float coverage = 0.f;
   cv::Size hint_size;
-  uint64_t chunks_offset = 0;  // disparity chunk, then setting chunk
-  uint32_t disparity_bytes = 0, setting_bytes = 0;
+  uint64_t chunks_offset = 0;  // disparity chunk, then setting chunk, then confidence chunk
+  uint32_t disparity_bytes = 0, setting_bytes = 0, confidence_bytes = 0;  // 0: no confidence
 };
 
 class HintJournal {

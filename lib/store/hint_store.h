@@ -11,7 +11,11 @@
 // schema_version, disparity_scale, hole_setting, hole_disparity, align_corners ("true") and
 // created_utc. Schema 3 adds the root attributes hole_rule ("reference" | "never-win": see
 // HoleRule) and inverse_intrinsics (how the warp's inverse intrinsics were made: see
-// HintCamera::WarpInverseIntrinsics). Schema 2 is schema 3 without them (its holes never won,
+// HintCamera::WarpInverseIntrinsics); with hole_rule "confidence", confidence_threshold (int32).
+// Optional (generate --keep-confidence): /hints/confidence uint8 [N,H,W], chunked and filtered
+// as the others: 0 where there is no hint, else 1..255, higher = more likely right; the root
+// attribute confidence_scale says in words how the value is made from the sweep (see
+// ConfidenceScale in fusion.h). Schema 2 is schema 3 without them (its holes never won,
 // its inverse was exact); schema 1 is schema 2 without the calibration columns. All are read.
 #pragma once
 
@@ -58,6 +62,9 @@ struct StoreAttributes {
   // Schema 3; what a schema 1 or 2 store was made with: holes never won, exact inverse.
   HoleRule hole_rule = HoleRule::kNeverWin;
   std::string inverse_intrinsics = "exact";  // HintCamera::WarpInverseIntrinsicsName()
+  int confidence_threshold = 0;  // hole rule "confidence": no hint below this confidence
+  // What a /hints/confidence value means (ConfidenceScale); empty: the store has no confidence.
+  std::string confidence_scale;
 };
 
 // An I/O or format problem with a store; the message names the file.

@@ -59,7 +59,8 @@ const char* StatusName(ImageStatus status) {
 struct HintStoreReader::Impl {
   std::string path;
   hdf5::Handle file;  // declared first: closed last
-  hdf5::Handle disparity, setting;
+  hdf5::Handle disparity, setting, confidence;  // confidence: invalid when the store has none
+  int min_confidence = 0;
   StoreAttributes attributes;
   std::vector<ImageRecord> records;
   std::unordered_map<ImageId, size_t, ImageIdHash> rows_by_id;
@@ -79,11 +80,23 @@ struct HintStoreReader::Impl {
     }
   }
 
-  // The raw disparity of a row with status kDone.
+  // The raw disparity of a row with status kDone; 0 where the confidence is below the minimum.
   cv::Mat ReadRawDisparity(size_t row) const {
     CheckDone(row);
     CheckChunk(disparity, row, store_schema::kDisparityDataset);
-    return ReadImage(disparity, hdf5::TypeOf<int16_t>::Memory(), CV_16SC1, row);
+    cv::Mat raw = ReadImage(disparity, hdf5::TypeOf<int16_t>::Memory(), CV_16SC1, row);
+    if (min_confidence > 0) raw.setTo(0, ReadRawConfidence(row) < min_confidence);
+    return raw;
+  }
+
+  cv::Mat ReadRawConfidence(size_t row) const {
+    CheckDone(row);
+    if (confidence.get() == H5I_INVALID_HID) {
+      throw StoreError(fmt::format(
+          "{}: the store has no /hints/confidence (make it with generate --keep-confidence)", path));
+    }
+    CheckChunk(confidence, row, store_schema::kConfidenceDataset);
+    return ReadImage(confidence, hdf5::TypeOf<uint8_t>::Memory(), CV_8UC1, row);
   }
 
   // Throws StoreError unless the chunk of a done row is stored (without it HDF5 would read the
@@ -117,7 +130,8 @@ struct HintStoreReader::Impl {
   }
 };
 
-HintStoreReader::HintStoreReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+HintStoreReader::HintStoreReader(const std::string& path, int min_confidence)
+    : impl_(std::make_unique<Impl>()) {
   hdf5::DisableErrorPrinting();
   Impl& impl = *impl_;
   impl.path = path;
@@ -148,6 +162,22 @@ HintStoreReader::HintStoreReader(const std::string& path) : impl_(std::make_uniq
   if (rows == 0) {
     throw StoreError(fmt::format(
         "{}: bad hint store: it holds no images (generate never writes an empty store)", path));
+  }
+  const htri_t has_confidence = H5Lexists(hints.get(), store_schema::kConfidenceDataset, H5P_DEFAULT);
+  if (has_confidence < 0) hdf5::Fail(path, "cannot look for /hints/confidence");
+  if (has_confidence > 0) {
+    impl.confidence = hdf5::OpenDataset(hints.get(), store_schema::kConfidenceDataset, path);
+    if (hdf5::DatasetShape(impl.confidence.get(), path) != shape) {
+      throw StoreError(fmt::format("{}: bad hint store: /hints/confidence must be [N,{},{}]", path,
+                                   camera.height, camera.width));
+    }
+  }
+  impl.min_confidence = min_confidence;
+  if (min_confidence > 0 && has_confidence == 0) {
+    throw StoreError(fmt::format(
+        "{}: a minimum confidence needs /hints/confidence, which this store has not (make it "
+        "with generate --keep-confidence)",
+        path));
   }
 
   const hdf5::Handle index(H5Gopen2(impl.file.get(), store_schema::kIndexGroup, H5P_DEFAULT),
@@ -180,7 +210,27 @@ FusedHint HintStoreReader::ReadHint(size_t row) const {
   impl_->CheckChunk(impl_->setting, row, store_schema::kSettingDataset);
   hint.setting = impl_->ReadImage(impl_->setting, hdf5::TypeOf<uint8_t>::Memory(), CV_8UC1, row);
   hint.coverage = record(row).coverage;
+  if (HasConfidence()) {
+    hint.confidence = impl_->ReadRawConfidence(row);
+    if (impl_->min_confidence > 0) {
+      const cv::Mat dropped = hint.confidence < impl_->min_confidence;
+      hint.setting.setTo(kHoleSetting, dropped);
+      hint.confidence.setTo(0, dropped);
+      hint.coverage = static_cast<double>(cv::countNonZero(hint.disparity > 0)) /
+                      static_cast<double>(hint.disparity.total());
+    }
+  }
   return hint;
+}
+
+bool HintStoreReader::HasConfidence() const {
+  return impl_->confidence.get() != H5I_INVALID_HID;
+}
+
+cv::Mat HintStoreReader::ReadConfidence(size_t row, cv::Size size) const {
+  cv::Mat confidence = impl_->ReadRawConfidence(row);
+  if (impl_->min_confidence > 0) confidence.setTo(0, confidence < impl_->min_confidence);
+  return ResizeNearest(confidence, size);
 }
 
 cv::Mat HintStoreReader::ReadDepth(size_t row, cv::Size size) const {

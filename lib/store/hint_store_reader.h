@@ -1,4 +1,4 @@
-// Reads a hint store (schema 1 or 2). Depth is in the store's camera units (the reference's
+// Reads a hint store (schema 1, 2 or 3). Depth is in the store's camera units (the reference's
 // 0.1-baseline units for KITTI), or in metres for calibrated rows (ReadMetricDepth), in the base
 // view of the image (left image for 'l', right for 'r', never flipped).
 // A reader object is not thread-safe; open one per thread or process (libhdf5 is not
@@ -20,7 +20,10 @@ class HintStoreReader {
   // Opens read-only and loads the index. Throws StoreError naming the path on a missing file,
   // a file that is not a hint store (a hint size beyond WithinImageLimits, a dataset linked to
   // another file, an index larger than the file holds), or an unknown schema version.
-  explicit HintStoreReader(const std::string& path);
+  // With `min_confidence` > 0, every Read* below (and ReadHint) treats a pixel whose stored
+  // confidence is below it as without a hint; the store must then have /hints/confidence
+  // (else StoreError saying so).
+  explicit HintStoreReader(const std::string& path, int min_confidence = 0);
   ~HintStoreReader();
   HintStoreReader(const HintStoreReader&) = delete;
   HintStoreReader& operator=(const HintStoreReader&) = delete;
@@ -34,9 +37,14 @@ class HintStoreReader {
   // it lists the image more than once).
   std::optional<size_t> Find(const ImageId& id) const;
 
-  // The stored hint of a row with status kDone, at the hint resolution. Throws StoreError naming
-  // the image and its status for any other row, when its chunk is missing, or on a read failure.
+  // The stored hint of a row with status kDone, at the hint resolution, with its confidence when
+  // the store has one. Throws StoreError naming the image and its status for any other row, when
+  // its chunk is missing, or on a read failure.
   FusedHint ReadHint(size_t row) const;
+  // Whether the store has /hints/confidence.
+  bool HasConfidence() const;
+  // The confidence (CV_8UC1, 0 = no hint, 1..255) resized as below; StoreError without one.
+  cv::Mat ReadConfidence(size_t row, cv::Size size = {}) const;
   // A pixel has a hint where its raw disparity is > 0. The Read* functions below compute at the
   // hint resolution, then resize to `size` (empty: none) with nearest neighbour exactly as the
   // reference trainer does (cv::resize INTER_NEAREST). They throw StoreError as ReadHint does.

@@ -41,7 +41,7 @@ struct HintStoreWriter::Impl {
   std::vector<ImageId> ids;     // of the rows, fixed when the store is created
   std::vector<bool> has_error;  // whether the stored error of a row is not empty
   hdf5::Handle file;            // declared before the datasets: closed after them
-  hdf5::Handle disparity, setting;
+  hdf5::Handle disparity, setting, confidence;  // confidence: only with a confidence_scale
   store_schema::IndexDatasets index;
 
   void CheckRow(size_t row, const ImageId& id) const {
@@ -105,6 +105,10 @@ HintStoreWriter::HintStoreWriter(const std::string& path, const StoreAttributes&
                                      store_schema::kHoleDisparity, rows.size(), impl.camera, path);
   impl.setting = CreateHintDataset(hints.get(), store_schema::kSettingDataset, kHoleSetting,
                                    rows.size(), impl.camera, path);
+  if (!attributes.confidence_scale.empty()) {
+    impl.confidence = CreateHintDataset(hints.get(), store_schema::kConfidenceDataset, uint8_t{0},
+                                        rows.size(), impl.camera, path);
+  }
 
   const hdf5::Handle index(
       H5Gcreate2(impl.file.get(), store_schema::kIndexGroup, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
@@ -134,8 +138,17 @@ void HintStoreWriter::WriteHint(size_t row, const EncodedHint& hint, const Image
                     hint.disparity_chunk.size(), hint.setting_chunk.size(), store_size.width,
                     store_size.height));
   }
+  const bool store_has_confidence = impl.confidence.get() != H5I_INVALID_HID;
+  if (store_has_confidence == hint.confidence_chunk.empty()) {
+    throw StoreError(fmt::format("{}: the hint of row {} ({}) {}, but the store {}", impl.path,
+                                 row, ToString(record.id),
+                                 hint.confidence_chunk.empty() ? "has no confidence"
+                                                               : "has a confidence",
+                                 store_has_confidence ? "keeps one" : "keeps none"));
+  }
   impl.WriteChunk(impl.disparity, row, hint.disparity_chunk);
   impl.WriteChunk(impl.setting, row, hint.setting_chunk);
+  if (store_has_confidence) impl.WriteChunk(impl.confidence, row, hint.confidence_chunk);
   ImageRecord done = record;
   done.status = ImageStatus::kDone;
   done.error.clear();
@@ -157,6 +170,9 @@ void HintStoreWriter::Flush() {
 void HintStoreWriter::Close() {
   Impl& impl = *impl_;
   store_schema::IndexDatasets& index = impl.index;
+  if (impl.confidence.get() != H5I_INVALID_HID) {
+    hdf5::Check(impl.confidence.Close(), impl.path, "cannot close a dataset of the hint store");
+  }
   for (hdf5::Handle* dataset :
        {&impl.disparity, &impl.setting, &index.sequence, &index.frame, &index.side,
         &index.source_width, &index.source_height, &index.coverage, &index.status, &index.error,

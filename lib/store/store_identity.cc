@@ -23,7 +23,9 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
           {"split_path", a.split_path},
           {"split_sha256", a.split_sha256},
           {"hole_rule", HoleRuleName(a.hole_rule)},
-          {"inverse_intrinsics", a.inverse_intrinsics}};
+          {"inverse_intrinsics", a.inverse_intrinsics},
+          {"confidence_threshold", std::to_string(a.confidence_threshold)},
+          {"confidence_scale", a.confidence_scale}};
 }
 
 std::string AttributeDifference(const StoreAttributes& a, const StoreAttributes& b) {

@@ -22,6 +22,7 @@ struct Shard {
   std::string path;
   hdf5::Handle file;  // declared first: closed last
   hdf5::Handle disparity, setting;
+  hdf5::Handle confidence;  // when the run kept one (attributes.confidence_scale)
   StoreAttributes attributes;
   ShardPlacement placement;
   std::vector<ImageRecord> records;
@@ -66,6 +67,9 @@ Shard OpenShard(const std::string& path) {
                            "not a hint store: cannot open group /hints");
   shard.disparity = hdf5::OpenDataset(hints.get(), store_schema::kDisparityDataset, path);
   shard.setting = hdf5::OpenDataset(hints.get(), store_schema::kSettingDataset, path);
+  if (!shard.attributes.confidence_scale.empty()) {
+    shard.confidence = hdf5::OpenDataset(hints.get(), store_schema::kConfidenceDataset, path);
+  }
   const std::vector<hsize_t> shape = hdf5::DatasetShape(shard.disparity.get(), path);
   const HintCamera& camera = shard.attributes.camera;
   if (shape.size() != 3 || shape[1] != static_cast<hsize_t>(camera.height) ||
@@ -201,7 +205,10 @@ MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
         const ImageRecord& record = shard.records[local];
         if (record.status == ImageStatus::kDone) {
           EncodedHint hint{size, ReadRawChunk(shard.disparity, local, shard.path),
-                           ReadRawChunk(shard.setting, local, shard.path)};
+                           ReadRawChunk(shard.setting, local, shard.path), {}};
+          if (shard.confidence.get() != H5I_INVALID_HID) {
+            hint.confidence_chunk = ReadRawChunk(shard.confidence, local, shard.path);
+          }
           writer.WriteHint(row, hint, record);
           ++summary.done;
         } else {

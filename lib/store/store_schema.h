@@ -14,6 +14,7 @@ constexpr char kHintsGroup[] = "hints";
 constexpr char kIndexGroup[] = "index";
 constexpr char kDisparityDataset[] = "disparity";
 constexpr char kSettingDataset[] = "setting";
+constexpr char kConfidenceDataset[] = "confidence";  // optional (schema 3)
 constexpr int16_t kHoleDisparity = 0;
 
 // Writes all root attributes, including schema_version and created_utc (now).

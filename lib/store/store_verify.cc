@@ -129,6 +129,15 @@ class Verifier {
           fmt::format("{}: /hints/disparity and /hints/setting differ in rows", path_));
     }
 
+    if (!attributes.confidence_scale.empty()) {
+      confidence_ = hdf5::OpenDataset(hints.get(), store_schema::kConfidenceDataset, path_);
+      if (CheckHintDataset(confidence_, store_schema::kConfidenceDataset, H5T_STD_U8LE,
+                           attributes) != rows) {
+        throw StoreError(
+            fmt::format("{}: /hints/disparity and /hints/confidence differ in rows", path_));
+      }
+    }
+
     const hdf5::Handle index_group(H5Gopen2(file.get(), store_schema::kIndexGroup, H5P_DEFAULT),
                                    H5Gclose, path_, "not a hint store: cannot open group /index");
     const RawIndex index =
@@ -318,6 +327,28 @@ class Verifier {
       return;
     }
     CheckHint(row, name, index.coverage[row], disparity, setting, attributes.sweep);
+    if (confidence_.get() != H5I_INVALID_HID) CheckConfidence(row, name, disparity, size);
+  }
+
+  // The confidence of a done row: readable, 0 exactly where there is no hint.
+  void CheckConfidence(size_t row, const std::string& name, const cv::Mat& disparity,
+                       cv::Size size) {
+    if (!HasChunk(confidence_, row, name, store_schema::kConfidenceDataset)) return;
+    cv::Mat confidence;
+    try {
+      confidence = ReadImage(confidence_, H5T_NATIVE_UINT8, CV_8UC1, row, size,
+                             store_schema::kConfidenceDataset);
+    } catch (const StoreError& error) {
+      Add(StoreHealth::kDamaged, name, WithoutPath(error.what(), path_));
+      return;
+    }
+    const int mismatched = cv::countNonZero((confidence == 0) != (disparity <= 0));
+    if (mismatched > 0) {
+      Add(StoreHealth::kDamaged, name,
+          fmt::format("row {}: the confidence is 0 where there is a hint or not 0 where there "
+                      "is none at {} pixels",
+                      row, mismatched));
+    }
   }
 
   // Whether the chunk of `row` exists in /hints/`dataset_name`; adds the finding when not.
@@ -481,6 +512,7 @@ class Verifier {
   StoreVerification& result_;
   const std::string& path_;
   const VerifyProgress& progress_;
+  hdf5::Handle confidence_;  // /hints/confidence, when the store keeps one
 };
 
 }  // namespace

@@ -18,6 +18,27 @@ class PlainFusion {
  public:
   explicit PlainFusion(const FusionInputs& in) : in_(in) {}
 
+  // loss[k] of every candidate at (x, y), in candidate order.
+  std::vector<float> Losses(const std::vector<FusionCandidate>& candidates, int x, int y) const {
+    std::vector<float> losses;
+    for (const FusionCandidate& candidate : candidates) {
+      losses.push_back(Loss(Warp(candidate.disparity), x, y));
+    }
+    return losses;
+  }
+
+  // The loss of the lookup image itself, unwarped, at (x, y).
+  float UnwarpedLoss(int x, int y) const {
+    const int w = in_.camera.width, h = in_.camera.height;
+    std::vector<float> image(3 * w * h);
+    for (int c = 0; c < 3; ++c) {
+      for (int yy = 0; yy < h; ++yy) {
+        for (int xx = 0; xx < w; ++xx) image[(c * h + yy) * w + xx] = Lookup(c, xx, yy);
+      }
+    }
+    return Loss(image, x, y);
+  }
+
   FusedHint Fuse(const std::vector<FusionCandidate>& candidates) const {
     const int w = in_.camera.width, h = in_.camera.height;
     std::vector<std::vector<float>> warped(candidates.size());
@@ -274,6 +295,105 @@ TEST(Fusion, PicksTheTrueDisparityOfAShiftedPair) {
   // Seen from the right camera, a pixel at x is at x + 6 in the left image.
   const FusedHint right_hint = FuseCandidates(MakeInputs(right, left, Side::kRight), candidates);
   EXPECT_EQ(cv::countNonZero(right_hint.setting(interior) != shift), 0);
+}
+
+// The confidence signals against a brute force over all candidates' losses, for both rules:
+// the winner's loss, the margin to the best candidate of another disparity (holes as one), the
+// unwarped loss and the agreement within 1 px. The span skipping must leave them exact.
+TEST(Fusion, ConfidenceSignalsEqualABruteForceOverTheCandidates) {
+  std::mt19937 rng(17);
+  const int w = 40, h = 14;
+  const cv::Mat base = RandomImage(w, h, rng), lookup = RandomImage(w, h, rng);
+  auto candidates = RandomCandidates(w, h, 5, rng);
+  candidates[2].disparity = candidates[1].disparity.clone();  // a duplicate run, as 2x = 3x
+  candidates[3].disparity(cv::Rect(0, 0, w / 2, h)).copyTo(candidates[4].disparity(cv::Rect(0, 0, w / 2, h)));
+  for (HoleRule rule : {HoleRule::kReference, HoleRule::kNeverWin}) {
+    FusionInputs inputs = MakeInputs(base, lookup, Side::kLeft, rule);
+    inputs.options.keep_confidence = true;
+    inputs.options.keep_signals = true;
+    const FusedHint hint = FuseCandidates(inputs, candidates);
+    const PlainFusion plain(inputs);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const int16_t d = hint.disparity.at<int16_t>(y, x);
+        if (d <= 0) {
+          EXPECT_EQ(hint.confidence.at<uint8_t>(y, x), 0);
+          continue;
+        }
+        EXPECT_GE(hint.confidence.at<uint8_t>(y, x), 1);
+        const std::vector<float> losses = plain.Losses(candidates, x, y);
+        float best = std::numeric_limits<float>::infinity(), other = best;
+        int agreement = 0;
+        for (size_t k = 0; k < candidates.size(); ++k) {
+          const int16_t raw = candidates[k].disparity.at<int16_t>(y, x);
+          agreement += raw > 0 && std::abs(raw - d) <= kDisparityScale;
+          if (rule == HoleRule::kNeverWin && raw <= 0) continue;
+          if ((raw > 0 ? raw : 0) == d) {
+            best = std::min(best, losses[k]);
+          } else {
+            other = std::min(other, losses[k]);
+          }
+        }
+        ASSERT_EQ(hint.signals.loss.at<float>(y, x), best) << x << "," << y;
+        ASSERT_EQ(hint.signals.margin.at<float>(y, x), other - best) << x << "," << y;
+        ASSERT_EQ(hint.signals.agreement.at<uint8_t>(y, x), agreement);
+        // The unwarped image: what a warp by 0 px gives (the lookup pixel itself).
+        const float unwarped = plain.UnwarpedLoss(x, y);
+        ASSERT_EQ(hint.signals.identity_margin.at<float>(y, x), unwarped - best);
+        EXPECT_EQ(hint.confidence.at<uint8_t>(y, x),
+                  ConfidenceFromSignals(ConfidenceSignal::kCombined, best, other - best,
+                                        unwarped - best, agreement,
+                                        static_cast<int>(candidates.size())));
+      }
+    }
+  }
+}
+
+// The confidence rule: the never-win hint, without the pixels below the minimum confidence.
+TEST(Fusion, ConfidenceRuleDropsTheLeastConfidentPixelsOfTheNeverWinHint) {
+  std::mt19937 rng(19);
+  const cv::Mat base = RandomImage(48, 16, rng), lookup = RandomImage(48, 16, rng);
+  const auto candidates = RandomCandidates(48, 16, 6, rng);
+  FusionInputs never_win = MakeInputs(base, lookup, Side::kRight, HoleRule::kNeverWin);
+  never_win.options.keep_confidence = true;
+  const FusedHint all = FuseCandidates(never_win, candidates);
+  FusionInputs confident = never_win;
+  confident.options.hole_rule = HoleRule::kConfidence;
+  confident.options.min_confidence = 100;
+  const FusedHint kept = FuseCandidates(confident, candidates);
+  int dropped = 0;
+  for (int y = 0; y < 16; ++y) {
+    for (int x = 0; x < 48; ++x) {
+      const bool keep = all.confidence.at<uint8_t>(y, x) >= 100;
+      dropped += all.disparity.at<int16_t>(y, x) > 0 && !keep;
+      EXPECT_EQ(kept.disparity.at<int16_t>(y, x), keep ? all.disparity.at<int16_t>(y, x) : 0);
+      EXPECT_EQ(kept.setting.at<uint8_t>(y, x),
+                keep ? all.setting.at<uint8_t>(y, x) : kHoleSetting);
+    }
+  }
+  EXPECT_GT(dropped, 0);
+  EXPECT_NEAR(kept.coverage, all.coverage - dropped / (48.0 * 16), 1e-12);
+  // Without keep_confidence the hint carries none.
+  confident.options.keep_confidence = false;
+  EXPECT_TRUE(FuseCandidates(confident, candidates).confidence.empty());
+}
+
+TEST(Fusion, EveryConfidenceSignalRisesWithItsEvidence) {
+  for (ConfidenceSignal signal :
+       {ConfidenceSignal::kLoss, ConfidenceSignal::kMargin, ConfidenceSignal::kIdentityMargin,
+        ConfidenceSignal::kAgreement, ConfidenceSignal::kCombined}) {
+    const auto c = [&](float loss, float margin, float identity, int agreement) {
+      return ConfidenceFromSignals(signal, loss, margin, identity, agreement, 8);
+    };
+    const uint8_t low = c(0.3f, 0.f, -0.1f, 1), high = c(0.01f, 0.2f, 0.2f, 8);
+    EXPECT_GE(low, 1) << ConfidenceSignalName(signal);
+    EXPECT_GT(high, low) << ConfidenceSignalName(signal);
+    EXPECT_EQ(ParseConfidenceSignal(ConfidenceSignalName(signal)), signal);
+    EXPECT_FALSE(ConfidenceScale(signal).empty());
+  }
+  // The combined signal orders by agreement first.
+  EXPECT_GT(ConfidenceFromSignals(ConfidenceSignal::kCombined, 0.5f, 0, 0, 3, 8),
+            ConfidenceFromSignals(ConfidenceSignal::kCombined, 0.05f, 0, 0, 2, 8));
 }
 
 TEST(Fusion, RejectsMismatchedInputs) {

@@ -376,5 +376,61 @@ TEST(HintStoreTest, H5dumpReadsTheLayout) {
   }
 }
 
+// /hints/confidence (generate --keep-confidence): written and read back bit for bit, a minimum
+// confidence read as no hint, and the dataset's presence enforced on both sides.
+TEST(HintStoreTest, ConfidenceRoundTripsAndAMinimumConfidenceRemovesHints) {
+  const auto dir = MakeScratchDir("confidence");
+  const cv::Size size(24, 10);
+  StoreAttributes attributes = TestAttributes(size.width, size.height);
+  attributes.confidence_scale = ConfidenceScale(ConfidenceSignal::kCombined);
+  std::vector<ImageRecord> records = {TestRecord(0), TestRecord(1)};
+  std::mt19937 rng(23);
+  std::vector<FusedHint> hints;
+  const std::string path = (dir / "hints.h5").string();
+  {
+    HintStoreWriter writer(path, attributes, records);
+    for (size_t row = 0; row < records.size(); ++row) {
+      FusedHint hint = RandomHint(rng, size, 0.3);
+      hint.confidence = cv::Mat(size, CV_8UC1);
+      std::uniform_int_distribution<int> value(1, 255);
+      for (int y = 0; y < size.height; ++y) {
+        for (int x = 0; x < size.width; ++x) {
+          hint.confidence.at<uint8_t>(y, x) =
+              hint.disparity.at<int16_t>(y, x) > 0 ? static_cast<uint8_t>(value(rng)) : 0;
+        }
+      }
+      records[row].status = ImageStatus::kDone;
+      records[row].coverage = Coverage(hint);
+      writer.WriteHint(row, EncodeHint(hint), records[row]);
+      hints.push_back(hint);
+    }
+    FusedHint without = hints[0];
+    without.confidence.release();
+    const std::string message =
+        StoreErrorMessage([&] { writer.WriteHint(0, EncodeHint(without), records[0]); });
+    EXPECT_NE(message.find("has no confidence, but the store keeps one"), std::string::npos)
+        << message;
+    writer.Close();
+  }
+  const HintStoreReader reader(path);
+  ASSERT_TRUE(reader.HasConfidence());
+  EXPECT_EQ(reader.attributes().confidence_scale, attributes.confidence_scale);
+  for (size_t row = 0; row < hints.size(); ++row) {
+    EXPECT_TRUE(SameImage(reader.ReadHint(row).confidence, hints[row].confidence)) << row;
+    EXPECT_TRUE(SameImage(reader.ReadConfidence(row), hints[row].confidence)) << row;
+  }
+  const HintStoreReader confident(path, 128);
+  const cv::Mat kept = hints[1].confidence >= 128;
+  EXPECT_TRUE(SameImage(confident.ReadValidMask(1), kept));
+  const FusedHint hint = confident.ReadHint(1);
+  EXPECT_EQ(cv::countNonZero((hint.setting != kHoleSetting) != kept), 0);
+  EXPECT_NEAR(hint.coverage, cv::countNonZero(kept) / static_cast<double>(size.area()), 1e-12);
+
+  const TestStore plain = WriteTestStore(MakeScratchDir("confidence-plain"), size, 2, 5);
+  EXPECT_FALSE(HintStoreReader(plain.path).HasConfidence());
+  const std::string message = StoreErrorMessage([&] { HintStoreReader(plain.path, 10); });
+  EXPECT_NE(message.find("needs /hints/confidence"), std::string::npos) << message;
+}
+
 }  // namespace
 }  // namespace depth_hints::testing
