@@ -49,7 +49,8 @@ DisparityImageEvaluation Evaluate(const HintStoreReader& store, size_t row, Ster
                                            *path, truth.cols, truth.rows, record.source_width,
                                            record.source_height));
     }
-    image.score = ScoreDisparity(store.ReadDisparity(row, truth.size()), truth, BadPixelRuleOf(layout));
+    image.score =
+        ScoreDisparity(store.ReadDisparity(row, truth.size()), truth, BadPixelRuleOf(layout));
   } catch (const std::exception& failure) {
     image.outcome = ImageOutcome::kFailed;
     image.error = failure.what();

@@ -93,7 +93,8 @@ struct HintStoreReader::Impl {
     CheckDone(row);
     if (confidence.get() == H5I_INVALID_HID) {
       throw StoreError(fmt::format(
-          "{}: the store has no /hints/confidence (make it with generate --keep-confidence)", path));
+          "{}: the store has no /hints/confidence (make it with generate --keep-confidence)",
+          path));
     }
     CheckChunk(confidence, row, store_schema::kConfidenceDataset);
     return ReadImage(confidence, hdf5::TypeOf<uint8_t>::Memory(), CV_8UC1, row);
@@ -163,7 +164,8 @@ HintStoreReader::HintStoreReader(const std::string& path, int min_confidence)
     throw StoreError(fmt::format(
         "{}: bad hint store: it holds no images (generate never writes an empty store)", path));
   }
-  const htri_t has_confidence = H5Lexists(hints.get(), store_schema::kConfidenceDataset, H5P_DEFAULT);
+  const htri_t has_confidence =
+      H5Lexists(hints.get(), store_schema::kConfidenceDataset, H5P_DEFAULT);
   if (has_confidence < 0) hdf5::Fail(path, "cannot look for /hints/confidence");
   if (has_confidence > 0) {
     impl.confidence = hdf5::OpenDataset(hints.get(), store_schema::kConfidenceDataset, path);

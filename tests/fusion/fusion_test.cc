@@ -306,7 +306,8 @@ TEST(Fusion, ConfidenceSignalsEqualABruteForceOverTheCandidates) {
   const cv::Mat base = RandomImage(w, h, rng), lookup = RandomImage(w, h, rng);
   auto candidates = RandomCandidates(w, h, 5, rng);
   candidates[2].disparity = candidates[1].disparity.clone();  // a duplicate run, as 2x = 3x
-  candidates[3].disparity(cv::Rect(0, 0, w / 2, h)).copyTo(candidates[4].disparity(cv::Rect(0, 0, w / 2, h)));
+  const cv::Rect left_half(0, 0, w / 2, h);
+  candidates[3].disparity(left_half).copyTo(candidates[4].disparity(left_half));
   for (HoleRule rule : {HoleRule::kReference, HoleRule::kNeverWin}) {
     FusionInputs inputs = MakeInputs(base, lookup, Side::kLeft, rule);
     inputs.options.keep_confidence = true;
