@@ -21,7 +21,7 @@ packages=(
 test_packages=(
   libgtest-dev libbenchmark-dev hdf5-tools            # GoogleTest, Google Benchmark, h5dump
   python3-pil python3-numpy python3-h5py python3-opencv python3-torch   # /usr/bin/python3 checks
-  python3-venv python3-setuptools                     # pip install of the Python reader
+  python3-venv python3-setuptools python3-pip         # pip install of the Python reader
   slurm-wlm munge                                     # Slurm.* runs a one-node cluster
   chromium                                            # renders the inspect HTML page
   clang libfuzzer-14-dev                              # tests/fuzz

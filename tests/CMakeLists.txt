@@ -123,9 +123,18 @@ add_test(NAME Labels.EveryTestThatStartsAProgramHasItsLabel
 set_tests_properties(Labels.EveryTestThatStartsAProgramHasItsLabel PROPERTIES LABELS unit
   TIMEOUT 60)
 
-# The Python store reader (pipelines/python) on one store of the shared KITTI frames and its
-# .npy export, made once per test run by the fixture test; all skip (77) without ../shared.
+# The Python store reader, installed as a user would (`pip install ./pipelines/python`, offline,
+# into a venv that sees Debian's numpy, h5py and torch); every reader test runs the venv's
+# python, so it reads the installed package, not the source tree. The KITTI tests share one
+# store of the shared frames and its .npy export, made once per run; they skip (77) without
+# ../shared.
 set(python_reader_dir ${CMAKE_CURRENT_BINARY_DIR}/python_reader)
+set(python_reader_venv ${CMAKE_CURRENT_BINARY_DIR}/python_reader_venv)
+add_test(NAME python_reader.install_package
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/install_reader_package.sh /usr/bin/python3
+    ${PROJECT_SOURCE_DIR}/pipelines/python ${python_reader_venv})
+set_tests_properties(python_reader.install_package PROPERTIES
+  FIXTURES_SETUP python_reader_package TIMEOUT 300 LABELS system)
 add_test(NAME python_reader.make_store
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/make_reader_store.sh $<TARGET_FILE:depth-hints>
     ${PROJECT_SOURCE_DIR}/../shared/data/kitti_raw
@@ -134,11 +143,24 @@ set_tests_properties(python_reader.make_store PROPERTIES
   FIXTURES_SETUP python_reader_store SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS system)
 foreach(script reader_parity_test reader_dataloader_test)
   add_test(NAME python_reader.${script}
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}.py ${python_reader_dir})
+    COMMAND ${python_reader_venv}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}.py
+      ${python_reader_dir})
   set_tests_properties(python_reader.${script} PROPERTIES
-    FIXTURES_REQUIRED python_reader_store SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS system
-    ENVIRONMENT PYTHONPATH=${PROJECT_SOURCE_DIR}/pipelines/python)
+    FIXTURES_REQUIRED "python_reader_store;python_reader_package" SKIP_RETURN_CODE 77
+    TIMEOUT 600 LABELS system)
 endforeach()
+add_test(NAME python_reader.reader_confidence_test
+  COMMAND ${python_reader_venv}/bin/python
+    ${CMAKE_CURRENT_SOURCE_DIR}/python/reader_confidence_test.py)
+set_tests_properties(python_reader.reader_confidence_test PROPERTIES
+  FIXTURES_REQUIRED python_reader_package TIMEOUT 300 LABELS system)
+# The speed script runs (one pass, so it is quick) and reports; its figures are not asserted.
+add_test(NAME python_reader.benchmark_script
+  COMMAND ${python_reader_venv}/bin/python ${PROJECT_SOURCE_DIR}/pipelines/python/benchmark_reader.py
+    ${python_reader_dir}/kitti.h5 --images 4 --repeats 1 --json)
+set_tests_properties(python_reader.benchmark_script PROPERTIES
+  FIXTURES_REQUIRED "python_reader_store;python_reader_package" TIMEOUT 300 LABELS system
+  PASS_REGULAR_EXPRESSION "\"images\": 4,.*\"ratio_to_bare_read\".*\"goal_met\": (true|false)")
 
 option(DEPTH_HINTS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
 if(DEPTH_HINTS_BUILD_FUZZERS)
