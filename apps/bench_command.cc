@@ -20,8 +20,9 @@ void AddBenchCommand(CLI::App& app, int* status) {
       "bench", "Time (a) the bare SGBM runs on all cores and (b) the whole pipeline");
   command->add_option("--kitti-root", o.kitti_root, "KITTI raw root")->required();
   command->add_option("--split", o.split_path, "split list of the frames to time")->required();
-  command->add_option("--images", o.max_images, "first N images of the split (0: all)")
+  command->add_option("--max-images", o.max_images, "first N images of the split (0: all)")
       ->capture_default_str();
+  command->add_option("--images", o.max_images)->group("");  // its name before 0.3
   command->add_option("--size", args->size, "hint resolution WIDTHxHEIGHT")
       ->capture_default_str();
   command->add_option("--threads", o.threads, "threads (0: all cores)")->capture_default_str();

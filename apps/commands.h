@@ -6,7 +6,11 @@
 
 #include <opencv2/core.hpp>
 
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "pipeline/stop_signals.h"
 
 namespace depth_hints::cli {
 
@@ -18,9 +22,9 @@ constexpr int kExitSomeFailed = 3;   // the job ran, but some images failed (lis
 constexpr int kExitStoreIncomplete = 4;  // a generate did not finish: .partial/.journal, pending
 constexpr int kExitStoreDamaged = 5;     // unreadable, truncated, corrupt, index disagrees
 constexpr int kExitSplitMismatch = 6;    // whole, but not made from the given split list
-// Stopped by SIGTERM/SIGINT/SIGUSR1 before the end; what was done is kept: re-running the same
-// command resumes (75 is sysexits.h's EX_TEMPFAIL, "try again later").
-constexpr int kExitInterrupted = 75;
+// Stopped by SIGTERM/SIGINT/SIGHUP/SIGUSR1 before the end (cleanly, or at once on a second
+// signal); what was done is kept: re-running the same command resumes.
+constexpr int kExitInterrupted = kStoppedExitStatus;
 
 void AddGenerateCommand(CLI::App& app, int* status);
 void AddExportCommand(CLI::App& app, int* status);
@@ -37,6 +41,9 @@ void AddMergeCommand(CLI::App& app, int* status);
 bool IsTrainerCommand(int argc, char** argv);
 // Executes depth-hints-train beside this binary with the same arguments; returns only on failure.
 int HandOverToTrainer(char** argv);
+// Lists train and predict in depth-hints' help (and for its did-you-mean); IsTrainerCommand
+// hands them over before parsing, so these entries are never run.
+void AddTrainerCommandListing(CLI::App& app);
 
 void AddTrainCommand(CLI::App& app, int* status);
 void AddPredictCommand(CLI::App& app, int* status);
@@ -48,9 +55,18 @@ struct CheckpointEvaluationArgs {
 };
 int EvaluateCheckpoint(const CheckpointEvaluationArgs& args);
 
-// Parses the command line into `app` and runs the chosen command: its status, CLI11's usage
-// status, or kExitError with one message for any other error.
+// Parses the command line into `app` and runs the chosen command: its status, 0 for --help and
+// --version, or kExitError with one message for any other error (a bad command line too: the
+// message names the likely intended command or option for a misspelt one).
 int RunCommandLine(CLI::App& app, int argc, char** argv, const int& status);
+
+// The nearest of `names` to `word` by edit distance, if close enough to be a typo of it.
+std::optional<std::string> NearestName(const std::string& word,
+                                       const std::vector<std::string>& names);
+// The exit statuses, for the top-level help.
+std::string ExitStatusHelp();
+// For options naming a file to write: its folder must exist (the message says so).
+CLI::Validator InExistingFolder();
 
 // Parses "1024x320"; throws CLI::ValidationError.
 cv::Size ParseSize(const std::string& text);

@@ -22,6 +22,7 @@ struct EvaluateArgs {
   bool csv = false;
   bool no_crop = false;
   bool quiet = false;
+  CheckpointEvaluationArgs network;  // --checkpoint and its options (depth-hints-train)
 };
 
 // Prints each failed image's reason to stderr; the exit status of the evaluation.
@@ -108,11 +109,12 @@ void AddEvaluateCommand(CLI::App& app, int* status) {
                    "(<sequence>/image_0X/<frame>.npy)")
       ->check(CLI::ExistingDirectory);
   command->add_flag("--no-crop", args->no_crop, "score the whole image, not the Garg crop");
-#ifdef DEPTH_HINTS_WITH_TRAINER
-  auto network = std::make_shared<CheckpointEvaluationArgs>();
+  // Registered in both binaries so that `depth-hints evaluate --help` lists them; with
+  // --checkpoint, depth-hints hands the command to depth-hints-train, which runs it.
+  CheckpointEvaluationArgs* network = &args->network;
   command->add_option("--checkpoint", network->checkpoint,
                       "score this trained network's depth on the store's images instead of the "
-                      "hints (stereo scale factor 5.4)");
+                      "hints (stereo scale factor 5.4; runs in depth-hints-train)");
   command->add_flag("--median-scaling", network->median_scaling,
                     "with --checkpoint: per-image median scaling instead of the 5.4 factor");
   command->add_flag("--post-process", network->post_process,
@@ -120,7 +122,6 @@ void AddEvaluateCommand(CLI::App& app, int* status) {
   command->add_flag("--synthetic-truth", network->synthetic_truth,
                     "with --checkpoint: score against the synthetic generator's depth (overall "
                     "and thin structures) instead of LiDAR");
-#endif
   command->add_flag("--quiet", args->quiet, "no progress output");
   CLI::Option* json = command->add_flag("--json", args->json, "print JSON instead of tables");
   command->add_flag("--csv", args->csv, "print CSV instead of tables")->excludes(json);

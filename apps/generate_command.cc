@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <memory>
 
@@ -18,6 +19,7 @@ struct GenerateArgs {
   std::string layout;
   std::string root;
   std::string sides = "both";
+  std::string image_ext = "auto";
   std::string sweep;
   std::string holes = "reference";
   std::string shard;      // "K/N", "off", or empty: from the environment
@@ -60,16 +62,18 @@ void PrintSummary(const GenerateSummary& s) {
                s.store_path);
   }
   if (s.interrupted_by) {
-    fmt::print("generate: stopped by {} with {} images to go; they are kept in {}: re-run the "
-               "same command to resume\n",
-               SignalName(s.interrupted_by), s.images_total - s.images_done - s.images_failed,
-               s.journal_path);
+    fmt::print("generate: stopped by {}: the {} images made so far are kept in {}; {} are not "
+               "made yet: run the same command again to make them\n",
+               SignalName(s.interrupted_by), s.images_done, s.journal_path,
+               s.images_total - s.images_done - s.images_failed);
   }
   fmt::print("  store        {} ({:.1f} MB, {:.0f} KB per image)\n", s.store_path,
              s.store_bytes / 1e6, s.images_done ? s.store_bytes / 1e3 / s.images_done : 0.0);
   fmt::print("  coverage     {:.4f} mean share of pixels with a hint\n", s.mean_coverage);
-  fmt::print("  speed        {:.2f} images/s, {} wall\n", s.images_per_second,
-             FormatDuration(s.wall_seconds));
+  fmt::print("  speed        {:.2f} images/s (the {} images this run finished, made or failed, "
+             "in {}); {} wall\n",
+             s.images_per_second, s.images_done - s.images_resumed + s.images_failed,
+             FormatDuration(s.run_seconds), FormatDuration(s.wall_seconds));
   fmt::print("  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
              "write {:.1f}s (summed over threads)\n",
              t.read, t.match, t.fuse, t.encode, t.write);
@@ -124,6 +128,14 @@ void ChooseInputs(GenerateArgs& args) {
   if (split_listed && args.sides != "both") {
     throw CLI::ValidationError("--sides", "a split list names the side of every image itself");
   }
+  if (args.image_ext != "auto" && !split_listed) {
+    throw CLI::ValidationError("--image-ext",
+                               "chooses among a KITTI raw tree's images (--kitti-root); a "
+                               "manifest or layout names its files itself");
+  }
+  options.image_extension = args.image_ext == "png"   ? ImageExtension::kPng
+                            : args.image_ext == "jpg" ? ImageExtension::kJpg
+                                                      : ImageExtension::kAuto;
   options.sides = args.sides == "left"    ? SideChoice::kLeft
                   : args.sides == "right" ? SideChoice::kRight
                                           : SideChoice::kBoth;
@@ -143,20 +155,25 @@ int Run(GenerateArgs& args) {
   options.shard = ChooseShard(args);
 
   std::unique_ptr<ProgressReporter> reporter;
-  const ScopedStopSignals stop_signals;
+  std::atomic<int> in_flight{0};
+  const ScopedStopSignals stop_signals("generate", "images", &in_flight);
   const GenerateSummary summary = RunGenerate(
       options,
       [&](size_t done, size_t failed, size_t total) {
         if (args.quiet) return;
         if (!reporter) {
+          // The first call comes before the first image, with the images of earlier runs.
           reporter = std::make_unique<ProgressReporter>("generate", total, stderr,
-                                                        args.log_interval);
+                                                        args.log_interval, done);
+          return;
         }
         reporter->Update(done, failed);
       },
-      &ScopedStopSignals::StopSignal);
-  if (reporter) reporter->Finish(summary.images_done + summary.images_failed,
-                                 summary.images_failed);
+      &ScopedStopSignals::StopSignal, &in_flight);
+  if (reporter) {
+    reporter->Finish(summary.images_done + summary.images_failed, summary.images_failed,
+                     summary.images_per_second);
+  }
   PrintSummary(summary);
   if (summary.interrupted_by) return kExitInterrupted;
   return summary.images_failed > 0 ? kExitSomeFailed : kExitOk;
@@ -175,6 +192,13 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   CLI::Option* kitti_root = command->add_option("--kitti-root", o.kitti_root,
                                                 "KITTI raw root (holds <date>/<drive>/...)");
   command->add_option("--split", o.split_path, "split list: '<sequence> <frame> <l|r>' lines");
+  command
+      ->add_option("--image-ext", args->image_ext,
+                   "which KITTI images to read: png, jpg (or .jpeg), or auto: the one that "
+                   "exists (a frame with both fails, naming them: their hints differ). The file "
+                   "read is recorded per row (inspect shows it)")
+      ->check(CLI::IsMember({"auto", "png", "jpg"}))
+      ->capture_default_str();
   CLI::Option* manifest =
       command->add_option("--manifest", o.manifest_path, "CSV of stereo pairs (see below)")
           ->excludes(kitti_root);
@@ -187,7 +211,9 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   command->add_option("--sides", args->sides, "the images of each pair to make hints for")
       ->check(CLI::IsMember({"left", "right", "both"}))
       ->capture_default_str();
-  command->add_option("--out", o.out_path, "the store to write (.h5)")->required();
+  command->add_option("--out", o.out_path, "the store to write (.h5)")
+      ->required()
+      ->check(InExistingFolder());
   CLI::Option* size = command->add_option("--size", args->size, "hint resolution WIDTHxHEIGHT")
                           ->capture_default_str();
   command
@@ -224,6 +250,12 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   command->add_flag("--restart", o.restart,
                     "make every image again: discard the journal of an unfinished run (instead "
                     "of resuming it) or a complete store (instead of keeping it)");
+  command
+      ->add_flag("--retry-failed", o.retry_failed,
+                 "make only the failed rows again (after adding the missing images, say): of a "
+                 "complete store of this job, whose done rows are kept as they are, or of its "
+                 "journal")
+      ->excludes("--restart");
   command->add_flag("--quiet", args->quiet, "no progress output");
   command->callback([args, status] { *status = Run(*args); });
 }

@@ -25,12 +25,12 @@ struct InspectArgs {
   bool quiet = false;
 };
 
-// The rows of the --images lines; throws naming a line that is malformed or not in the store.
+// The rows of the --image lines; throws naming a line that is malformed or not in the store.
 std::vector<size_t> ChosenRows(const HintStoreReader& store, const InspectArgs& args) {
   std::vector<size_t> rows;
   for (const std::string& text : args.images) {
     const SplitLine line = ParseSplitLine(text, 1);
-    if (!line.id) throw CLI::ValidationError("--images", line.error);
+    if (!line.id) throw CLI::ValidationError("--image", line.error);
     const std::optional<size_t> row = store.Find(*line.id);
     if (!row)
       throw std::runtime_error(fmt::format("{} does not hold the image '{}'", args.store, text));
@@ -102,8 +102,10 @@ void AddInspectCommand(CLI::App& app, int* status) {
   command->add_option("--worst", args->worst, "how many worst images to list and draw")
       ->capture_default_str()
       ->check(CLI::Range(size_t{0}, size_t{10000}));
-  command->add_option("--images", args->images,
-                      "images to score and draw instead of the worst: '<sequence> <frame> <l|r>'");
+  command->add_option("--image", args->images,
+                      "an image to score and draw instead of the worst: '<sequence> <frame> "
+                      "<l|r>' (repeat for more)");
+  command->add_option("--images", args->images)->group("");  // its name before 0.3
   command->add_option("--kitti-root", args->kitti_root,
                       "where the input images are (default: the store's source root)");
   command->add_flag("--quiet", args->quiet, "no progress output");

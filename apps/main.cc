@@ -7,6 +7,7 @@ int main(int argc, char** argv) {
   CLI::App app{"depth-hints: fused-SGM Depth Hints (Watson et al., ICCV 2019) for stereo corpora"};
   app.set_version_flag("--version", DEPTH_HINTS_VERSION);
   app.require_subcommand(1);
+  app.footer(ExitStatusHelp());
   int status = kExitOk;
   AddGenerateCommand(app, &status);
   AddExportCommand(app, &status);
@@ -18,5 +19,6 @@ int main(int argc, char** argv) {
   AddSampleCommand(app, &status);
   AddSplitCommand(app, &status);
   AddMergeCommand(app, &status);
+  AddTrainerCommandListing(app);
   return RunCommandLine(app, argc, argv, status);
 }

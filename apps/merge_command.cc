@@ -70,7 +70,8 @@ void AddMergeCommand(CLI::App& app, int* status) {
   command
       ->add_option("--out", args->out_path,
                    "the merged store: the --out given to every shard of generate")
-      ->required();
+      ->required()
+      ->check(InExistingFolder());
   command->add_option("shards", args->shard_paths,
                       "shard stores (default: every <out stem>.shard-K-of-N.h5 beside --out)");
   command->callback([args, status] {

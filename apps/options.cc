@@ -1,22 +1,144 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <optional>
+#include <string_view>
+#include <vector>
 
 #include "commands.h"
 
 namespace depth_hints::cli {
+namespace {
+
+// Edit distance with insertions, deletions, substitutions and swaps of two neighbours (the
+// usual typos), each costing 1.
+size_t TypoDistance(std::string_view a, std::string_view b) {
+  std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t substitute = d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, substitute});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+// The long option names (with "--") of a command, hidden aliases included.
+std::vector<std::string> LongOptionNames(const CLI::App& command) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : command.get_options()) {
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+  }
+  return names;
+}
+
+std::vector<std::string> CommandNames(CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+    names.push_back(command->get_name());
+  }
+  return names;
+}
+
+// One message for a command line CLI11 refused: what is wrong, the likely intended name for a
+// misspelt command or option, and where the help is.
+std::string UsageErrorMessage(CLI::App& app, int argc, char** argv, const CLI::ParseError& error) {
+  const std::string program = std::filesystem::path(argv[0]).filename().string();
+  const std::vector<std::string> commands = CommandNames(app);
+  const std::string first = argc > 1 ? argv[1] : "";
+  if (!first.empty() && first[0] != '-' &&
+      std::find(commands.begin(), commands.end(), first) == commands.end()) {
+    const std::optional<std::string> nearest = NearestName(first, commands);
+    return fmt::format("unknown command '{}'{}; the commands are: {} ('{} --help' says more)",
+                       first, nearest ? fmt::format(" (did you mean '{}'?)", *nearest) : "",
+                       fmt::join(commands, ", "), program);
+  }
+  CLI::App* command = first.empty() ? nullptr : app.get_subcommand(first);
+  std::string message = error.what();
+  if (command != nullptr) {
+    const std::vector<std::string> known = LongOptionNames(*command);
+    std::vector<std::string> unknown;
+    for (int i = 2; i < argc; ++i) {
+      const std::string_view arg = argv[i];
+      if (arg.size() < 3 || arg.substr(0, 2) != "--") continue;
+      const std::string name(arg.substr(0, arg.find('=')));
+      if (std::find(known.begin(), known.end(), name) != known.end() || name == "--help") continue;
+      const std::optional<std::string> nearest = NearestName(name, known);
+      unknown.push_back(fmt::format("'{}'{}", name,
+                                    nearest ? fmt::format(" (did you mean '{}'?)", *nearest) : ""));
+    }
+    if (!unknown.empty()) {
+      message = fmt::format("{} does not take the option{} {}", first,
+                            unknown.size() > 1 ? "s" : "", fmt::join(unknown, ", "));
+    }
+  }
+  return fmt::format("{}\nrun '{} {}--help' for the options", message, program,
+                     command ? first + " " : "");
+}
+
+}  // namespace
+
+std::optional<std::string> NearestName(const std::string& word,
+                                       const std::vector<std::string>& names) {
+  const size_t allowed = std::clamp<size_t>(word.size() / 3, 1, 3);
+  std::optional<std::string> nearest;
+  size_t best = allowed + 1;
+  for (const std::string& name : names) {
+    const size_t distance = TypoDistance(word, name);
+    if (distance < best) {
+      best = distance;
+      nearest = name;
+    }
+  }
+  return nearest;
+}
 
 int RunCommandLine(CLI::App& app, int argc, char** argv, const int& status) {
+  const std::string program = std::filesystem::path(argv[0]).filename().string();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    return app.exit(error);
+    // --help and --version arrive as "errors" with a success status.
+    if (error.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(error);
+    fmt::print(stderr, "{}: error: {}\n", program, UsageErrorMessage(app, argc, argv, error));
+    return kExitError;
   } catch (const std::exception& error) {
-    fmt::print(stderr, "depth-hints: error: {}\n", error.what());
+    fmt::print(stderr, "{}: error: {}\n", program, error.what());
     return kExitError;
   }
   return status;
+}
+
+std::string ExitStatusHelp() {
+  return "Exit status: 0 all done; 1 nothing or not all done (bad options, unreadable input, I/O "
+         "error: one message names the file); 3 the job ran but some images failed (each named "
+         "in the summary); 75 stopped by a signal (SIGINT, SIGTERM, SIGHUP, SIGUSR1; twice: at "
+         "once), run the same command again to resume; verify: 4 incomplete, 5 damaged, 6 does "
+         "not match the split.";
+}
+
+CLI::Validator InExistingFolder() {
+  return CLI::Validator(
+      [](std::string& path) -> std::string {
+        const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+        if (folder.empty()) return {};
+        std::error_code error;
+        if (std::filesystem::is_directory(folder, error)) return {};
+        if (std::filesystem::exists(folder, error)) {
+          return fmt::format("{}: {} is not a folder", path, folder.string());
+        }
+        return fmt::format("{}: the folder {} does not exist (create it first)", path,
+                           folder.string());
+      },
+      "PATH in an existing folder", "InExistingFolder");
 }
 
 cv::Size ParseSize(const std::string& text) {

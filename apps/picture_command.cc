@@ -4,9 +4,9 @@
 #include <memory>
 
 #include "commands.h"
-#include "dataset/kitti_layout.h"
 #include "dataset/split_list.h"
 #include "image/image_io.h"
+#include "report/base_image.h"
 #include "report/hint_picture.h"
 #include "store/hint_store_reader.h"
 
@@ -21,12 +21,16 @@ void AddPictureCommand(CLI::App& app, int* status) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = app.add_subcommand(
-      "picture", "Draw one image of a store: the input above its colour-mapped hint");
+      "picture",
+      "Draw one image of a store (any layout): a title, its coverage, the input image and its "
+      "colour-mapped hint with a colour bar in px");
   command->add_option("STORE", args->store, "hint store (.h5)")->required();
   command->add_option("--image", args->image,
                       "'<sequence> <frame> <l|r>' (default: the first image with a hint)");
-  command->add_option("--out", args->out_path, "PNG to write")->required();
-  command->add_option("--kitti-root", args->kitti_root,
+  command->add_option("--out", args->out_path, "PNG to write")
+      ->required()
+      ->check(InExistingFolder());
+  command->add_option("--kitti-root,--root", args->kitti_root,
                       "where the input images are (default: the store's source root)");
   command->callback([args, status] {
     const HintStoreReader store(args->store);
@@ -42,17 +46,25 @@ void AddPictureCommand(CLI::App& app, int* status) {
       row = store.Find(*line.id);
       if (!row) throw std::runtime_error(fmt::format("{} does not list {}", args->store, args->image));
     }
-    const ImageId& id = store.record(*row).id;
-    const std::string root =
-        args->kitti_root.empty() ? store.attributes().source_root : args->kitti_root;
-    const std::optional<std::string> input = FindKittiImage(root, id.sequence, id.frame, id.side);
-    if (!input) throw std::runtime_error(fmt::format("input image of {} not found under {}",
-                                                     ToString(id), root));
-    const cv::Mat picture = HintPicture(ReadRgbImage(*input), store.ReadDisparity(*row));
-    if (!cv::imwrite(args->out_path, picture)) {
-      throw std::runtime_error(fmt::format("cannot write {}", args->out_path));
+    const ImageRecord& record = store.record(*row);
+    if (record.status != ImageStatus::kDone) {
+      throw std::runtime_error(fmt::format("{}: {} has no hint (its status is {})", args->store,
+                                           ToString(record.id), StatusName(record.status)));
     }
-    fmt::print("picture: {} -> {}\n", ToString(id), args->out_path);
+    BaseImageFinder finder(store, args->kitti_root);
+    const BaseImage input = finder.Find(*row);
+    if (!input.path) throw std::runtime_error(input.error);
+    const cv::Size size(store.attributes().camera.width, store.attributes().camera.height);
+    const cv::Mat picture =
+        HintPicture(fmt::format("{} (row {} of {})", ToString(record.id), *row, args->store),
+                    ReadRgbImage(*input.path), store.ReadDisparity(*row), "hint disparity",
+                    fmt::format("px at {}x{}", size.width, size.height));
+    if (!cv::imwrite(args->out_path, picture)) {
+      throw std::runtime_error(fmt::format(
+          "{}: cannot write the PNG (the name must end in .png, in a folder you can write)",
+          args->out_path));
+    }
+    fmt::print("picture: {} ({}) -> {}\n", ToString(record.id), *input.path, args->out_path);
     *status = kExitOk;
   });
 }

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 
@@ -28,7 +29,8 @@ struct Job {
   std::string out_stem;  // without extension
 };
 
-// Writes <stem>.npy (depth, float32 (1,H,W)) and <stem>.png (colour-mapped disparity).
+// Writes <stem>.npy (depth, float32 (1,H,W)) and <stem>.png (the input above its colour-mapped
+// inverse depth, with a colour bar in 1/m).
 void PredictOne(const DepthPredictor& predictor, const PredictArgs& args, const Job& job) {
   const cv::Mat rgb = ReadRgbImage(job.input);
   const cv::Mat disparity = predictor.PredictDisparity(rgb, rgb.size(), args.post_process);
@@ -36,7 +38,12 @@ void PredictOne(const DepthPredictor& predictor, const PredictArgs& args, const 
   cv::divide(args.scale, disparity, depth);
   std::filesystem::create_directories(std::filesystem::path(job.out_stem).parent_path());
   WriteNpyDepth(job.out_stem + ".npy", depth);
-  if (!cv::imwrite(job.out_stem + ".png", ColourMapDisparity(disparity))) {
+  const cv::Mat inverse_depth = disparity / args.scale;
+  const cv::Mat picture =
+      HintPicture(fmt::format("{} (predicted by {})", job.input, args.checkpoint), rgb,
+                  inverse_depth, "predicted inverse depth",
+                  fmt::format("1/m (depth = {} / disparity)", args.scale));
+  if (!cv::imwrite(job.out_stem + ".png", picture)) {
     throw std::runtime_error(fmt::format("{}.png: cannot write", job.out_stem));
   }
 }
@@ -47,8 +54,17 @@ int Run(const PredictArgs& args) {
   }
   std::vector<Job> jobs;
   const std::filesystem::path out(args.out_dir);
+  std::map<std::string, std::string> input_of_stem;
   for (const std::string& image : args.images) {
-    jobs.push_back({image, (out / std::filesystem::path(image).stem()).string()});
+    const std::string stem = (out / std::filesystem::path(image).stem()).string();
+    const auto [earlier, is_new] = input_of_stem.emplace(stem, image);
+    if (!is_new) {
+      throw CLI::ValidationError(
+          "--image", fmt::format("{} and {} would both be written as {}.npy/.png: predict them "
+                                 "into different --out folders, or rename one",
+                                 earlier->second, image, stem));
+    }
+    jobs.push_back({image, stem});
   }
   if (!args.split_path.empty()) {
     if (args.kitti_root.empty()) throw CLI::ValidationError("--split needs --kitti-root");

@@ -17,7 +17,9 @@ void AddSplitCommand(CLI::App& app, int* status) {
   CLI::App* command = app.add_subcommand(
       "split", "Write a split list of every stereo frame (both sides) of a KITTI raw tree");
   command->add_option("--kitti-root", args->kitti_root, "KITTI raw root")->required();
-  command->add_option("--out", args->out_path, "split list to write")->required();
+  command->add_option("--out", args->out_path, "split list to write")
+      ->required()
+      ->check(InExistingFolder());
   command->callback([args, status] {
     const std::vector<ImageId> images = ScanKittiRaw(args->kitti_root);
     WriteSplitList(args->out_path, images);

@@ -38,4 +38,13 @@ int HandOverToTrainer(char** argv) {
   return kExitError;
 }
 
+void AddTrainerCommandListing(CLI::App& app) {
+  app.add_subcommand("train",
+                     "Train a monocular depth network (monodepth2-style ResNet-18) with the hints "
+                     "(run by depth-hints-train: 'depth-hints train --help' lists its options)");
+  app.add_subcommand("predict",
+                     "Depth of images from a trained checkpoint (run by depth-hints-train: "
+                     "'depth-hints predict --help' lists its options)");
+}
+
 }  // namespace depth_hints::cli

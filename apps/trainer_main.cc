@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   CLI::App app{"depth-hints-train: train and run a monocular depth network on Depth Hints"};
   app.set_version_flag("--version", DEPTH_HINTS_VERSION);
   app.require_subcommand(1);
+  app.footer(ExitStatusHelp());
   int status = kExitOk;
   AddTrainCommand(app, &status);
   AddPredictCommand(app, &status);

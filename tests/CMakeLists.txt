@@ -157,7 +157,7 @@ set_tests_properties(python_reader.reader_confidence_test PROPERTIES
 # The speed script runs (one pass, so it is quick) and reports; its figures are not asserted.
 add_test(NAME python_reader.benchmark_script
   COMMAND ${python_reader_venv}/bin/python ${PROJECT_SOURCE_DIR}/pipelines/python/benchmark_reader.py
-    ${python_reader_dir}/kitti.h5 --images 4 --repeats 1 --json)
+    ${python_reader_dir}/kitti.h5 --max-images 4 --repeats 1 --json)
 set_tests_properties(python_reader.benchmark_script PROPERTIES
   FIXTURES_REQUIRED "python_reader_store;python_reader_package" TIMEOUT 300 LABELS system
   PASS_REGULAR_EXPRESSION "\"images\": 4,.*\"ratio_to_bare_read\".*\"goal_met\": (true|false)")

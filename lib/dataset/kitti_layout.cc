@@ -41,6 +41,18 @@ std::string KittiImageStem(const std::string& root, const std::string& sequence,
       .string();
 }
 
+const char* ImageExtensionName(ImageExtension extension) {
+  switch (extension) {
+    case ImageExtension::kPng:
+      return "png";
+    case ImageExtension::kJpg:
+      return "jpg";
+    case ImageExtension::kAuto:
+      break;
+  }
+  return "auto";
+}
+
 std::optional<std::string> FindKittiImage(const std::string& root, const std::string& sequence,
                                           int frame, Side camera) {
   const std::string stem = KittiImageStem(root, sequence, frame, camera);
@@ -49,6 +61,43 @@ std::optional<std::string> FindKittiImage(const std::string& root, const std::st
     if (fs::is_regular_file(stem + extension, error)) return stem + extension;
   }
   return std::nullopt;
+}
+
+FoundImage FindKittiImageFile(const std::string& root, const std::string& sequence, int frame,
+                              Side camera, ImageExtension extension) {
+  const std::string stem = KittiImageStem(root, sequence, frame, camera);
+  const auto existing = [&](std::initializer_list<const char*> extensions) {
+    for (const char* candidate : extensions) {
+      std::error_code error;
+      if (fs::is_regular_file(stem + candidate, error)) return std::optional(stem + candidate);
+    }
+    return std::optional<std::string>();
+  };
+  const std::optional<std::string> png = existing({".png"});
+  const std::optional<std::string> jpg = existing({".jpg", ".jpeg"});
+  switch (extension) {
+    case ImageExtension::kPng:
+      if (png) return {png, {}};
+      return {std::nullopt, fmt::format("missing image {}.png{}", stem,
+                                        jpg ? fmt::format(" ({} exists: --image-ext jpg reads it)",
+                                                          fs::path(*jpg).filename().string())
+                                            : "")};
+    case ImageExtension::kJpg:
+      if (jpg) return {jpg, {}};
+      return {std::nullopt, fmt::format("missing image {}.jpg{}", stem,
+                                        png ? " (a .png exists: --image-ext png reads it)" : "")};
+    case ImageExtension::kAuto:
+      break;
+  }
+  if (png && jpg) {
+    return {std::nullopt,
+            fmt::format("both {} and {} exist (their hints differ): choose one with --image-ext "
+                        "png or --image-ext jpg",
+                        *png, *jpg)};
+  }
+  if (png) return {png, {}};
+  if (jpg) return {jpg, {}};
+  return {std::nullopt, fmt::format("missing image {}.png (nor .jpg)", stem)};
 }
 
 std::vector<ImageId> ScanKittiRaw(const std::string& root) {

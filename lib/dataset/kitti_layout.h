@@ -14,9 +14,23 @@ namespace depth_hints {
 std::string KittiImageStem(const std::string& root, const std::string& sequence, int frame,
                            Side camera);
 
+// Which image files of a frame are read: .png, .jpg (or .jpeg), or the one that exists.
+enum class ImageExtension { kAuto, kPng, kJpg };
+// "auto", "png", "jpg".
+const char* ImageExtensionName(ImageExtension extension);
+
 // The existing file for the frame: .png first, then .jpg, .jpeg; nullopt if none exists.
 std::optional<std::string> FindKittiImage(const std::string& root, const std::string& sequence,
                                           int frame, Side camera);
+
+// The file of the frame with the chosen extension, or why there is none: the file that was
+// looked for is missing, or (kAuto) both a .png and a .jpg exist and the choice is the user's.
+struct FoundImage {
+  std::optional<std::string> path;
+  std::string error;  // set when path is not
+};
+FoundImage FindKittiImageFile(const std::string& root, const std::string& sequence, int frame,
+                              Side camera, ImageExtension extension);
 
 // Every frame of the tree that has both a left and a right image, both sides, sorted by
 // sequence and frame. Throws std::runtime_error when `root` is not a readable folder.

@@ -425,7 +425,8 @@ std::optional<StereoLayout> LayoutOfListing(const std::string& listing) {
   return FindStereoLayout(std::string_view(listing).substr(0, separator));
 }
 
-StereoManifest KittiRawManifest(const std::string& root, const SplitList& split) {
+StereoManifest KittiRawManifest(const std::string& root, const SplitList& split,
+                                ImageExtension extension) {
   StereoManifest manifest;
   manifest.source = root;
   manifest.sha256 = split.sha256;
@@ -448,11 +449,11 @@ StereoManifest KittiRawManifest(const std::string& root, const SplitList& split)
     pair.only_side = id.side;
     std::string error;
     for (const Side camera : {Side::kLeft, Side::kRight}) {
-      const std::optional<std::string> found = FindKittiImage(root, id.sequence, id.frame, camera);
+      const FoundImage found = FindKittiImageFile(root, id.sequence, id.frame, camera, extension);
       const std::string stem = KittiImageStem(root, id.sequence, id.frame, camera);
-      if (!found && error.empty()) error = fmt::format("missing image {}.png (nor .jpg)", stem);
+      if (!found.path && error.empty()) error = found.error;
       (camera == Side::kLeft ? pair.left_path : pair.right_path) =
-          AbsoluteNormal(found ? *found : stem + ".png");
+          AbsoluteNormal(found.path ? *found.path : stem + ".png");
     }
     if (error.empty()) error = CheckImagesReadable(pair);
     if (error.empty()) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "dataset/image_id.h"
+#include "dataset/kitti_layout.h"
 #include "dataset/split_list.h"
 #include "dataset/stereo_calibration.h"
 
@@ -75,8 +76,10 @@ std::optional<StereoLayout> LayoutOfListing(const std::string& listing);
 // calib_cam_to_cam when it and its calib_velo_to_cam are present; a file that is present but
 // unreadable makes the lines it calibrates bad.
 // kitti-raw: one line per split line, the pair of its frame, only_side its side; calibration
-// from <root>/<date>/calib_*.txt.
-StereoManifest KittiRawManifest(const std::string& root, const SplitList& split);
+// from <root>/<date>/calib_*.txt; the images of `extension` (see FindKittiImageFile: a frame
+// with no such file, or with both kinds under kAuto, makes its line bad).
+StereoManifest KittiRawManifest(const std::string& root, const SplitList& split,
+                                ImageExtension extension = ImageExtension::kAuto);
 // kitti-2015: <root>/{training,testing}/image_2/<name>.png with image_3/<name>.png, named
 // "<training|testing>/<name>"; calibration from <split>/calib_cam_to_cam/<scene>.txt (and
 // calib_velo_to_cam/) for <scene>_NN.png. Throws std::runtime_error when root has neither

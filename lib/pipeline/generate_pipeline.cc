@@ -85,6 +85,10 @@ void ValidateOptions(const GenerateOptions& options) {
         fmt::format("KITTI root {} is not a readable folder", options.kitti_root));
   }
   if (options.out_path.empty()) throw std::invalid_argument("no output store given");
+  if (options.restart && options.retry_failed) {
+    throw std::invalid_argument("--restart makes every row again, --retry-failed only the failed "
+                                "ones: give one of them");
+  }
   if (fs::is_directory(options.out_path, error)) {
     throw std::runtime_error(
         fmt::format("output {} is a folder; give the path of the store file", options.out_path));
@@ -119,7 +123,8 @@ StereoManifest ReadInputs(const GenerateOptions& options) {
   if (options.layout == StereoLayout::kMiddlebury2014) {
     return Middlebury2014Manifest(options.layout_root);
   }
-  return KittiRawManifest(options.kitti_root, ReadSplitList(options.split_path));
+  return KittiRawManifest(options.kitti_root, ReadSplitList(options.split_path),
+                          options.image_extension);
 }
 
 // The store rows of the manifest's lines, and their pairs' files: one row per side a line
@@ -249,6 +254,14 @@ Job PlanJob(const GenerateOptions& options) {
     attributes.split_path = fs::absolute(listing).string();
   }
   attributes.split_sha256 = manifest.sha256;
+  for (size_t row = 0; row < job.rows.size(); ++row) {
+    const PairFiles& pair = job.files[row];
+    const std::string& base = job.rows[row].id.side == Side::kLeft ? pair.left : pair.right;
+    if (!base.empty()) {
+      job.rows[row].image_path =
+          fs::path(base).lexically_relative(attributes.source_root).generic_string();
+    }
+  }
   job.store_path = options.out_path;
   if (options.shard) {
     const auto [first, end] = ShardRows(job.rows.size(), *options.shard);
@@ -274,6 +287,12 @@ std::string JobText(const Job& job, const GenerateOptions& options) {
   for (const auto& [name, value] : AttributeValues(job.attributes)) text[name] = value;
   text["deflate_level"] = options.deflate_level;
   text["rows"] = job.rows.size();
+  // Which kind of file each row reads (--image-ext): a journal of PNG hints is not resumed with
+  // JPEG images.
+  text["jpeg_rows"] = std::count_if(job.rows.begin(), job.rows.end(), [](const ImageRecord& row) {
+    const std::string extension = fs::path(row.image_path).extension().string();
+    return extension == ".jpg" || extension == ".jpeg";
+  });
   if (job.placement) {
     text["shard"] = fmt::format("{}/{}", job.placement->index, job.placement->count);
   }
@@ -340,6 +359,21 @@ void AssembleStore(const Job& job, const HintJournal& journal,
   }
 }
 
+// --retry-failed on a complete store of this job: its done rows become a journal, their chunks
+// encoded again from the store's hints (the same bytes: the same data at the same deflate
+// level), so that the run makes only the failed rows and the done ones stay as they are.
+void JournalDoneRows(const Job& job, const GenerateOptions& options) {
+  const HintStoreReader store(job.store_path);
+  HintJournal journal(job.journal_path, JobText(job, options));
+  for (size_t row = 0; row < store.size(); ++row) {
+    const ImageRecord& record = store.record(row);
+    if (record.status != ImageStatus::kDone) continue;
+    journal.Append(row, SplitText(record.id), record,
+                   EncodeHint(store.ReadHint(row), options.deflate_level));
+  }
+  journal.Sync();
+}
+
 // The summary of the store at job.store_path if it is complete and of this very job (same
 // attributes and rows), else nullopt.
 std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
@@ -355,7 +389,8 @@ std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
     double coverage_sum = 0;
     for (size_t row = 0; row < store.size(); ++row) {
       const ImageRecord& record = store.record(row);
-      if (!(record.id == job.rows[row].id) || record.status == ImageStatus::kPending) {
+      if (!(record.id == job.rows[row].id) || record.status == ImageStatus::kPending ||
+          record.image_path != job.rows[row].image_path) {
         return std::nullopt;
       }
       if (record.status == ImageStatus::kDone) {
@@ -394,7 +429,7 @@ std::string SummaryPath(const std::string& store_path) {
 }
 
 GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallback& progress,
-                            const StopCheck& stop) {
+                            const StopCheck& stop, std::atomic<int>* in_flight) {
   const auto start = Clock::now();
   ValidateOptions(options);
   const Job job = PlanJob(options);
@@ -402,11 +437,21 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   if (options.restart) {
     fs::remove(job.journal_path, error);
   } else if (!fs::exists(job.journal_path, error)) {
-    if (std::optional<GenerateSummary> complete = CompleteStoreOf(job)) {
+    std::optional<GenerateSummary> complete = CompleteStoreOf(job);
+    if (complete && (!options.retry_failed || complete->images_failed == 0)) {
       complete->shard = options.shard;
       complete->wall_seconds = SecondsSince(start);
       complete->peak_memory_mib = PeakMemoryMiB();
       return *complete;
+    }
+    if (options.retry_failed) {
+      if (!complete) {
+        throw std::invalid_argument(fmt::format(
+            "--retry-failed: {} is not a complete store of this job, and there is no journal "
+            "{} of it: there are no failed rows to retry (run without --retry-failed)",
+            job.store_path, job.journal_path));
+      }
+      JournalDoneRows(job, options);
     }
   }
   HintJournal journal(job.journal_path, JobText(job, options));
@@ -434,7 +479,9 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   const auto stop_signal = [&stop] { return stop ? stop() : 0; };
   std::vector<ImageTask> failures;
   size_t next_row = 0;
-  auto last_sync = Clock::now();
+  if (progress) progress(summary.images_done, 0, summary.images_total);
+  const auto pipeline_start = Clock::now();
+  auto last_sync = pipeline_start;
   try {
     tbb::parallel_pipeline(
         tokens,
@@ -456,7 +503,9 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
                 tbb::filter_mode::parallel,
                 [&](std::shared_ptr<ImageTask> task) -> std::shared_ptr<ImageTask> {
                   if (stop_signal() != 0) return nullptr;  // dropped: a re-run makes it
+                  if (in_flight) ++*in_flight;
                   ComputeImage(options, matcher, job.attributes.camera, &workspaces.local(), *task);
+                  if (in_flight) --*in_flight;
                   return task;
                 }) &
             tbb::make_filter<std::shared_ptr<ImageTask>, void>(
@@ -489,6 +538,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
                   }
                 }));
     journal.Sync();
+    summary.run_seconds = SecondsSince(pipeline_start);
   } catch (const StoreError& failure) {
     throw StoreError(
         fmt::format("{}; the {} images done so far are kept in {}: re-run the same "
@@ -503,8 +553,8 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
     fs::remove(job.journal_path, error);
   }
   summary.wall_seconds = SecondsSince(start);
-  const size_t computed = summary.images_done - summary.images_resumed;
-  summary.images_per_second = computed / std::max(summary.wall_seconds, 1e-9);
+  const size_t finished = summary.images_done - summary.images_resumed + summary.images_failed;
+  summary.images_per_second = finished / std::max(summary.run_seconds, 1e-9);
   summary.mean_coverage = summary.images_done > 0 ? coverage_sum / summary.images_done : 0.0;
   summary.store_bytes = summary.interrupted_by ? 0 : fs::file_size(job.store_path, error);
   summary.peak_memory_mib = PeakMemoryMiB();
@@ -530,6 +580,7 @@ std::string SummaryToJson(const GenerateSummary& summary) {
   json["images_pending"] = summary.images_total - summary.images_done - summary.images_failed;
   json["mean_coverage"] = summary.mean_coverage;
   json["wall_seconds"] = summary.wall_seconds;
+  json["run_seconds"] = summary.run_seconds;
   json["images_per_second"] = summary.images_per_second;
   const StageSeconds& s = summary.stage_seconds;
   json["stage_seconds"] = {{"read", s.read},

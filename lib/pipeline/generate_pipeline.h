@@ -11,6 +11,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <string>
@@ -37,9 +38,13 @@ struct GenerateOptions {
   std::optional<StereoLayout> layout;  // scanned layouts only: kitti-raw is kitti_root + split
   std::string layout_root;
   SideChoice sides = SideChoice::kBoth;  // of each pair of a manifest or scanned layout
+  ImageExtension image_extension = ImageExtension::kAuto;  // kitti-raw: which files to read
   std::string out_path;            // the store (for a shard: see ShardStorePath)
   std::optional<Shard> shard;      // set: make only this shard of the split list
   bool restart = false;            // make everything again: no resuming, no keeping the store
+  // Make the failed rows of a complete store of this job again, keeping its done rows (a
+  // journal of the job is resumed as always: its failed rows are made again anyway).
+  bool retry_failed = false;
   cv::Size hint_size{1024, 320};
   // Hints at the images' own size instead of hint_size: that of the first pair, which every
   // image must have (an image of another size fails, naming both sizes).
@@ -74,15 +79,19 @@ struct GenerateSummary {
   int interrupted_by = 0;          // the stop signal that ended the run early; 0: it completed
   bool was_complete = false;       // the store was already complete for this job: kept as it is
   double mean_coverage = 0;      // over done images
-  double wall_seconds = 0;
-  double images_per_second = 0;  // images made by this run (not resumed) / wall time
+  double wall_seconds = 0;       // of the whole command: planning, images, assembling the store
+  double run_seconds = 0;        // from the first image this run started to the last it wrote
+  // Images this run finished (made or failed; not those resumed) / run_seconds: the speed the
+  // progress reporter shows too.
+  double images_per_second = 0;
   StageSeconds stage_seconds;
   uint64_t store_bytes = 0;
   double peak_memory_mib = 0;    // peak resident set of the process
   std::vector<ImageFailure> failures;
 };
 
-// Called from the writing thread after each image, in split order.
+// Called once before the first image (done = the images of an earlier run, resumed), then
+// from the writing thread after each image, in split order.
 using ProgressCallback = std::function<void(size_t done, size_t failed, size_t total)>;
 // Polled while images are read in: a signal number to stop (see ScopedStopSignals), else 0.
 using StopCheck = std::function<int()>;
@@ -90,11 +99,12 @@ using StopCheck = std::function<int()>;
 // Checks every option before reading any image (throws std::invalid_argument or
 // std::runtime_error naming the problem), then runs. Failed images are recorded in the store
 // and the summary. When `stop` asks to, no more images are started, those in flight finish, the
-// journal is synced and the summary says interrupted_by (no store is made). An error writing
+// journal is synced and the summary says interrupted_by (no store is made). `in_flight`, when
+// given, is kept equal to the number of images being computed (for a stop message). An error writing
 // the journal or the store stops the run and throws StoreError, saying that a re-run resumes.
 // The summary JSON (SummaryPath) is written in every case but an error.
 GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallback& progress,
-                            const StopCheck& stop = {});
+                            const StopCheck& stop = {}, std::atomic<int>* in_flight = nullptr);
 
 // "<store stem>.summary.json" beside the store.
 std::string SummaryPath(const std::string& store_path);

@@ -1,5 +1,6 @@
 add_library(dh_report STATIC
   bar_chart.cc
+  base_image.cc
   drawing.cc
   hint_picture.cc
   inspection_pictures.cc

@@ -35,8 +35,8 @@ cv::Mat Caption(int width, const std::string& text, int height = kCaptionHeight,
   return strip;
 }
 
-// The disparity colour scale from 0 to `top` px, with ticks, as a strip of `width`.
-cv::Mat DisparityScale(int width, float top) {
+// The disparity colour scale from 0 to `top` `units`, with ticks, as a strip of `width`.
+cv::Mat DisparityScale(int width, float top, const std::string& units) {
   constexpr int kHeight = 44, kBar = 14, kMargin = 8;
   cv::Mat strip(kHeight, width, CV_8UC3, kSheetBackground);
   const int bar_width = width - 2 * kMargin;
@@ -49,7 +49,8 @@ cv::Mat DisparityScale(int width, float top) {
   for (int i = 0; i <= kTicks; ++i) {
     const int x = kMargin + (bar_width - 1) * i / kTicks;
     cv::line(strip, {x, 4 + kBar}, {x, 4 + kBar + 4}, drawing::kInk, 1);
-    const std::string label = fmt::format("{:.3g}", top * i / kTicks);
+    const std::string label =
+        fmt::format("{:.3g}{}", top * i / kTicks, i == kTicks ? " " + units : "");
     const int label_width = drawing::TextSize(label, 0.45).width;
     const int left = std::clamp(x - label_width / 2, 0, width - label_width);
     drawing::DrawText(strip, label, left, kHeight - 6, 0.45);
@@ -134,14 +135,29 @@ cv::Mat ColourMapDisparity(const cv::Mat& disparity) {
   return ColourMapDisparity(disparity, DisparityScaleTop(disparity));
 }
 
-cv::Mat HintPicture(const cv::Mat& input_rgb, const cv::Mat& disparity) {
-  cv::Mat input_bgr;
-  cv::cvtColor(input_rgb, input_bgr, cv::COLOR_RGB2BGR);
-  if (input_bgr.size() != disparity.size()) {
-    cv::resize(input_bgr, input_bgr, disparity.size(), 0, 0, cv::INTER_AREA);
-  }
+cv::Mat HintPicture(const std::string& title, const cv::Mat& input_rgb, const cv::Mat& map,
+                    const std::string& what, const std::string& units) {
+  const cv::Size size = map.size();
+  const int factor = std::max(1, (kMinSheetWidth + size.width - 1) / size.width);
+  const int width = size.width * factor;
+  cv::Mat input_panel;
+  cv::cvtColor(input_rgb, input_panel, cv::COLOR_RGB2BGR);
+  cv::resize(input_panel, input_panel, {width, size.height * factor}, 0, 0, cv::INTER_AREA);
+  cv::Mat values;
+  map.convertTo(values, CV_32F);
+  const double coverage = static_cast<double>(cv::countNonZero(values > 0)) / size.area();
+  const float top = DisparityScaleTop(values);
+  std::vector<cv::Mat> parts = {
+      Caption(width, title, 34, 0.7, 2),
+      Caption(width, fmt::format("coverage {:.1f} % (share of pixels with a value), {}x{}",
+                                 100 * coverage, size.width, size.height)),
+      input_panel,
+      Caption(width,
+              fmt::format("{} in {} (near is bright), black where there is none", what, units)),
+      Enlarged(ColourMapDisparity(values, top), factor),
+      DisparityScale(width, top, units)};
   cv::Mat picture;
-  cv::vconcat(input_bgr, ColourMapDisparity(disparity), picture);
+  cv::vconcat(parts, picture);
   return picture;
 }
 
@@ -203,7 +219,7 @@ cv::Mat HintSheet(const std::string& title, const std::string& subtitle, const c
       input_panel,
       Caption(width, "hint: disparity in px (near is bright), black where there is no hint"),
       Enlarged(ColourMapDisparity(disparity_px, top), factor),
-      DisparityScale(width, top),
+      DisparityScale(width, top, "px"),
       Caption(width, "winning sweep setting (block size x disparities), black where no hint"),
       Enlarged(ColourMapSettings(hint.setting, setting_names.size()), factor),
       SettingLegend(width, setting_names)};

@@ -20,9 +20,12 @@ cv::Mat ColourMapDisparity(const cv::Mat& disparity, float top);
 // The same scaled to the map's own DisparityScaleTop.
 cv::Mat ColourMapDisparity(const cv::Mat& disparity);
 
-// The RGB input image (resized to the hint's size) above ColourMapDisparity(disparity), as one
-// BGR picture ready for cv::imwrite.
-cv::Mat HintPicture(const cv::Mat& input_rgb, const cv::Mat& disparity);
+// One hint (or predicted inverse depth) for people, as a BGR picture at least 768 px wide ready
+// for cv::imwrite: `title`, the coverage (share of pixels > 0), the RGB input image, and `map`
+// colour-mapped (near is bright, black where <= 0), captioned "`what` in `units`", with a
+// colour bar labelled in `units`.
+cv::Mat HintPicture(const std::string& title, const cv::Mat& input_rgb, const cv::Mat& map,
+                    const std::string& what, const std::string& units);
 
 // The BGR colour that shows sweep setting `setting` of `settings` in setting maps and charts;
 // distinct colours for up to 19 settings, samples of a continuous map beyond.

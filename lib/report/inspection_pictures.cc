@@ -10,9 +10,9 @@
 #include <optional>
 #include <stdexcept>
 
-#include "dataset/kitti_layout.h"
 #include "image/image_io.h"
 #include "report/bar_chart.h"
+#include "report/base_image.h"
 #include "report/hint_picture.h"
 #include "report/inspection_report.h"
 #include "report/report_table.h"
@@ -166,14 +166,29 @@ std::string IndexHtml(const StoreInspection& inspection, const std::vector<std::
     html += fmt::format("<p class=\"header\">{}</p>\n", EscapeHtml(line));
   }
   html += "<p id=\"render-check\">pictures not checked yet</p>\n";
-  for (const ReportTable& table : InspectionGroupTables(inspection)) html += FormatTableHtml(table);
-  html += "<h2>Charts</h2>\n<div class=\"charts\">\n";
+  html +=
+      "<p class=\"note\">The pictures are the PNG files in this folder, beside index.html: "
+      "keep or share the folder as a whole.</p>\n";
+  const std::vector<ReportTable> group_tables = InspectionGroupTables(inspection);
+  const std::vector<ReportTable> image_tables = InspectionImageTables(inspection);
+  const std::string images_title = fmt::format("Images ({})", sheets.size());
+  html += "<nav><h2 id=\"contents\">Contents</h2>\n<ul>\n";
+  const auto entry = [&html](const std::string& title) {
+    html += fmt::format("<li><a href=\"#{}\">{}</a></li>\n", HtmlAnchor(title), EscapeHtml(title));
+  };
+  for (const ReportTable& table : group_tables) entry(table.title);
+  entry("Charts");
+  for (const ReportTable& table : image_tables) entry(table.title);
+  entry(images_title);
+  html += "</ul></nav>\n";
+  for (const ReportTable& table : group_tables) html += FormatTableHtml(table);
+  html += "<h2 id=\"charts\">Charts</h2>\n<div class=\"charts\">\n";
   for (const std::string& chart : charts) {
     html += fmt::format("<img src=\"{}\" alt=\"{}\">\n", EscapeHtml(chart), EscapeHtml(chart));
   }
   html += "</div>\n";
-  for (const ReportTable& table : InspectionImageTables(inspection)) html += FormatTableHtml(table);
-  html += fmt::format("<h2>Images ({})</h2>\n", sheets.size());
+  for (const ReportTable& table : image_tables) html += FormatTableHtml(table);
+  html += fmt::format("<h2 id=\"{}\">{}</h2>\n", HtmlAnchor(images_title), images_title);
   for (const Sheet& sheet : sheets) {
     html +=
         fmt::format("<figure><figcaption>{}</figcaption><img src=\"{}\" alt=\"{}\"></figure>\n",
@@ -221,8 +236,7 @@ WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
   WritePng(dir / charts[1], SettingChart(inspection), &written);
   WritePng(dir / charts[2], DisparityChart(inspection), &written);
 
-  const std::string root =
-      options.kitti_root.empty() ? inspection.attributes.source_root : options.kitti_root;
+  BaseImageFinder finder(store, options.kitti_root);
   const std::vector<std::string> names = SettingNames(inspection.attributes.sweep);
   std::vector<Sheet> sheets;
   for (const size_t row : options.rows) {
@@ -230,13 +244,12 @@ WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
     const std::string name = ToString(record.id);
     cv::Mat input;
     std::string missing;
-    const std::optional<std::string> input_path =
-        FindKittiImage(root, record.id.sequence, record.id.frame, record.id.side);
-    if (!input_path) {
-      missing = fmt::format("input image not found under {}", root);
+    const BaseImage input_path = finder.Find(row);
+    if (!input_path.path) {
+      missing = input_path.error;
     } else {
       try {
-        input = ReadRgbImage(*input_path);
+        input = ReadRgbImage(*input_path.path);
       } catch (const ImageError& image_error) {
         missing = image_error.what();
       }

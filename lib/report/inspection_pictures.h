@@ -1,6 +1,6 @@
-// The inspect report as pictures and one self-contained page: charts of coverage, setting usage
-// and disparity, a sheet per picked image (see HintSheet), and index.html showing them all with
-// the tables (pictures referenced relatively, no script or style from elsewhere).
+// The inspect report as pictures and one page: charts of coverage, setting usage and disparity,
+// a sheet per picked image (see HintSheet), and index.html showing them all with the tables and
+// a contents list (the PNGs referenced relatively beside it, no script or style from elsewhere).
 #pragma once
 
 #include <string>

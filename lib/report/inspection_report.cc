@@ -104,6 +104,25 @@ ReportTable SettingsTable(const StoreInspection& inspection) {
   table.note =
       "settings are block size x number of disparities; a pixel is won by the first "
       "setting with the lowest warp loss";
+  // OpenCV's StereoSGBM uses only blockSize / 2: settings equal in that and in the disparity
+  // count are one matcher, and the later of them never wins a pixel.
+  std::vector<std::string> equal;
+  for (size_t later = 0; later < settings.size(); ++later) {
+    for (size_t first = 0; first < later; ++first) {
+      if (settings[first].block_size / 2 == settings[later].block_size / 2 &&
+          settings[first].num_disparities == settings[later].num_disparities) {
+        equal.push_back(
+            fmt::format("{} = {}", SettingName(settings[later]), SettingName(settings[first])));
+        break;
+      }
+    }
+  }
+  if (!equal.empty()) {
+    table.note += fmt::format(
+        "; {} (OpenCV's SGBM uses only blockSize / 2, so these are the same matcher and the "
+        "later one shows 0 %)",
+        fmt::join(equal, ", "));
+  }
   table.columns = {"sequence"};
   for (const SweepSetting& setting : settings) table.columns.push_back(SettingName(setting));
   for (const GroupStatistics* group : Groups(inspection)) {
@@ -121,13 +140,15 @@ ReportTable ImagesTable(std::string title, std::string note,
   ReportTable table;
   table.title = std::move(title);
   table.note = std::move(note);
-  table.columns = {"row", "image", "status", "coverage", "holes band", "holes elsewhere"};
+  table.columns = {"row", "image", "status", "coverage", "holes band", "holes elsewhere",
+                   "file read"};
   for (const ImageScore& image : images) {
     const bool done = image.status == ImageStatus::kDone;
     table.rows.push_back({std::to_string(image.row), ToString(image.id), StatusName(image.status),
                           done ? Fraction(image.coverage) : "-",
                           done ? Percent(image.band_hole_share) : "-",
-                          done ? Percent(image.other_hole_share) : "-"});
+                          done ? Percent(image.other_hole_share) : "-",
+                          image.image_path.empty() ? "-" : image.image_path});
   }
   return table;
 }
@@ -210,6 +231,7 @@ json ImagesJson(const std::vector<ImageScore>& images) {
       entry["elsewhere_hole_share"] = image.other_hole_share;
     }
     if (!image.error.empty()) entry["error"] = image.error;
+    if (!image.image_path.empty()) entry["image_path"] = image.image_path;
     list.push_back(entry);
   }
   return list;
@@ -224,6 +246,24 @@ double DepthPercentile(const PixelCounts& counts, const HintCamera& camera, doub
   return camera.DepthFromRawDisparity(static_cast<int16_t>(std::max(raw, 1)));
 }
 
+// "images read: 20 .png, 4 .jpg" (of done images), or that the store does not record them.
+std::string ImageFilesLine(const StoreInspection& inspection) {
+  std::vector<std::string> kinds;
+  size_t unrecorded = 0;
+  for (const auto& [extension, count] : inspection.image_extensions) {
+    if (extension.empty()) {
+      unrecorded += count;
+    } else {
+      kinds.push_back(fmt::format("{} {}", count, extension));
+    }
+  }
+  if (unrecorded > 0) {
+    kinds.push_back(fmt::format("{} not recorded (a store before schema 3)", unrecorded));
+  }
+  if (kinds.empty()) return "image files read: none (no done image)";
+  return fmt::format("image files read: {} (per image: --image, --json)", fmt::join(kinds, ", "));
+}
+
 std::vector<std::string> InspectionHeader(const StoreInspection& inspection) {
   const StoreAttributes& attributes = inspection.attributes;
   const GroupStatistics& all = inspection.all;
@@ -235,6 +275,7 @@ std::vector<std::string> InspectionHeader(const StoreInspection& inspection) {
                       FormatSweepSettings(attributes.sweep.settings)),
           fmt::format("made by depth-hints {} from {} (split {})", attributes.tool_version,
                       attributes.source_root, attributes.split_path),
+          ImageFilesLine(inspection),
           fmt::format("blind band: the first {} columns of left images, the last {} of right ones, "
                       "where not every setting can match (none can in the first {})",
                       inspection.blind_band_columns, inspection.blind_band_columns,
@@ -286,6 +327,7 @@ std::string InspectionJson(const StoreInspection& inspection) {
       {"source_root", attributes.source_root},
       {"split_path", attributes.split_path},
       {"tool_version", attributes.tool_version},
+      {"image_extensions", inspection.image_extensions},
       {"blind_band_columns", inspection.blind_band_columns},
       {"all", GroupJson(inspection.all, inspection)},
       {"sequences", sequences},

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
+
 #include <algorithm>
 #include <cstdlib>
 
@@ -73,8 +75,22 @@ std::string FormatTableCsv(const ReportTable& table) {
   return text;
 }
 
+std::string HtmlAnchor(const std::string& title) {
+  std::string anchor;
+  for (const char c : title) {
+    if (std::isalnum(static_cast<unsigned char>(c))) {
+      anchor += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    } else if (!anchor.empty() && anchor.back() != '-') {
+      anchor += '-';
+    }
+  }
+  while (!anchor.empty() && anchor.back() == '-') anchor.pop_back();
+  return anchor;
+}
+
 std::string FormatTableHtml(const ReportTable& table) {
-  std::string html = fmt::format("<h2>{}</h2>\n", EscapeHtml(table.title));
+  std::string html = fmt::format("<h2 id=\"{}\">{}</h2>\n", HtmlAnchor(table.title),
+                                 EscapeHtml(table.title));
   if (!table.note.empty())
     html += fmt::format("<p class=\"note\">{}</p>\n", EscapeHtml(table.note));
   html += "<table>\n<thead><tr>";

@@ -18,8 +18,11 @@ struct ReportTable {
 std::string FormatTableText(const ReportTable& table);
 // RFC 4180: a header line of the columns, then one line per row; cells quoted when needed.
 std::string FormatTableCsv(const ReportTable& table);
-// <h2> title, <p> note, <table> with <thead> and <tbody>; all text HTML-escaped.
+// <h2 id="ANCHOR"> title, <p> note, <table> with <thead> and <tbody>; all text HTML-escaped.
+// ANCHOR is HtmlAnchor(title).
 std::string FormatTableHtml(const ReportTable& table);
+// A fragment name for `title`: its letters and digits lower-cased, other runs as one '-'.
+std::string HtmlAnchor(const std::string& title);
 
 // Text with &, <, >, " and ' escaped for HTML.
 std::string EscapeHtml(const std::string& text);

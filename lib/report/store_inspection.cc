@@ -1,6 +1,7 @@
 #include "report/store_inspection.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -208,6 +209,7 @@ StoreInspection InspectStore(const HintStoreReader& store, const std::string& pa
     score.id = record.id;
     score.status = record.status;
     score.error = record.error;
+    score.image_path = record.image_path;
     score.coverage = record.coverage;
     for (GroupStatistics* group : {&inspection.all, &sequence}) {
       ++group->images;
@@ -222,6 +224,7 @@ StoreInspection InspectStore(const HintStoreReader& store, const std::string& pa
       score.band_hole_share = image_counts.BandHoleShare();
       score.other_hole_share = image_counts.OtherHoleShare();
       all_coverage.push_back(record.coverage);
+      ++inspection.image_extensions[std::filesystem::path(record.image_path).extension().string()];
       sequence_coverage[record.id.sequence].push_back(record.coverage);
       const int bin = static_cast<int>(record.coverage * kCoverageBins);
       ++inspection.coverage_histogram[std::clamp(bin, 0, kCoverageBins - 1)];

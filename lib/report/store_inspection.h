@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,7 @@ struct ImageScore {
   ImageId id;
   ImageStatus status = ImageStatus::kPending;
   std::string error;  // of a failed image
+  std::string image_path;  // the base image read, relative to the source root (schema 3)
   float coverage = 0.f;
   double band_hole_share = 0, other_hole_share = 0;
 };
@@ -74,6 +76,8 @@ struct StoreInspection {
   GroupStatistics all;
   std::vector<GroupStatistics> sequences;        // sorted by name
   std::vector<size_t> coverage_histogram;        // done images per kCoverageBins bins of [0, 1]
+  // Done images per extension of the image file read (".png", ".jpg"; "" when not recorded).
+  std::map<std::string, size_t> image_extensions;
   std::vector<ImageScore> lowest_coverage;       // done images, lowest first
   std::vector<ImageScore> most_holes_elsewhere;  // done images, most holes outside the band first
   std::vector<ImageScore> failed;                // the first worst_count failed images

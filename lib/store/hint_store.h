@@ -5,14 +5,17 @@
 //   /hints/disparity  int16 [N,H,W]  SGBM fixed point (1/16 px) in the base view; 0 = no hint
 //   /hints/setting    uint8 [N,H,W]  index into the sweep of the winning setting; 255 = no hint
 //   /index/...        one entry per row: sequence, frame, side, source size, coverage, status,
-//                     error, and the pair's calibration fx, baseline, doffs (float32; NaN = none)
+//                     error, the pair's calibration fx, baseline, doffs (float32; NaN = none),
+//                     and (schema 3) image_path, the base image file read, relative to
+//                     source_root
 // Every image is resized from its source size to the store's H x W. Chunks are one image
 // (1,H,W), filtered with shuffle + deflate. Root attributes: see StoreAttributes, plus
 // schema_version, disparity_scale, hole_setting, hole_disparity, align_corners ("true") and
 // created_utc. Schema 3 adds the root attributes hole_rule ("reference" | "never-win": see
 // HoleRule) and inverse_intrinsics (how the warp's inverse intrinsics were made: see
-// HintCamera::WarpInverseIntrinsics). Schema 2 is schema 3 without them (its holes never won,
-// its inverse was exact); schema 1 is schema 2 without the calibration columns. All are read.
+// HintCamera::WarpInverseIntrinsics), and the index column image_path. Schema 2 is schema 3
+// without them (its holes never won, its inverse was exact); schema 1 is schema 2 without the
+// calibration columns. All are read.
 #pragma once
 
 #include <cstdint>
@@ -45,6 +48,9 @@ struct ImageRecord {
   ImageStatus status = ImageStatus::kPending;
   std::string error;                             // why the image failed; empty otherwise
   std::optional<StereoCalibration> calibration;  // of its stereo pair; none: not calibrated
+  // The base image file read (or to be read), relative to the store's source_root; empty in
+  // stores before schema 3 and for a line that names no image.
+  std::string image_path;
 };
 
 // Root attributes: what a reader needs, and what is needed to reproduce the store.

@@ -160,7 +160,7 @@ void HintStoreWriter::Close() {
   for (hdf5::Handle* dataset :
        {&impl.disparity, &impl.setting, &index.sequence, &index.frame, &index.side,
         &index.source_width, &index.source_height, &index.coverage, &index.status, &index.error,
-        &index.fx, &index.baseline, &index.doffs}) {
+        &index.fx, &index.baseline, &index.doffs, &index.image_path}) {
     hdf5::Check(dataset->Close(), impl.path, "cannot close a dataset of the hint store");
   }
   hdf5::Check(impl.file.Close(), impl.path, "cannot close the hint store");

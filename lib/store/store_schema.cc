@@ -195,21 +195,22 @@ IndexDatasets CreateIndex(hid_t index_group, size_t rows, const std::string& pat
           column("error", text.get()),
           column("fx", hdf5::TypeOf<float>::File()),
           column("baseline", hdf5::TypeOf<float>::File()),
-          column("doffs", hdf5::TypeOf<float>::File())};
+          column("doffs", hdf5::TypeOf<float>::File()),
+          column("image_path", text.get())};
 }
 
 IndexDatasets OpenIndex(hid_t index_group, size_t rows, const std::string& path) {
   const auto column = [&](const char* name) { return OpenColumn(index_group, name, rows, path); };
-  // A calibration column: absent from schema 1 stores.
-  const auto calibration = [&](const char* name) {
+  // A column newer than schema 1 (calibration) or 2 (image_path): absent from older stores.
+  const auto optional_column = [&](const char* name) {
     const htri_t exists = H5Lexists(index_group, name, H5P_DEFAULT);
     if (exists < 0) hdf5::Fail(path, fmt::format("cannot look for /{}/{}", kIndexGroup, name));
     return exists > 0 ? column(name) : hdf5::Handle();
   };
   return {column("sequence"),      column("frame"),        column("side"),
           column("source_width"),  column("source_height"), column("coverage"),
-          column("status"),        column("error"),         calibration("fx"),
-          calibration("baseline"), calibration("doffs")};
+          column("status"),        column("error"),         optional_column("fx"),
+          optional_column("baseline"), optional_column("doffs"), optional_column("image_path")};
 }
 
 void WriteIndexCalibration(const IndexDatasets& index, size_t first, const ImageRecord* records,
@@ -228,11 +229,12 @@ void WriteIndexCalibration(const IndexDatasets& index, size_t first, const Image
 
 void WriteIndexIds(const IndexDatasets& index, size_t first, const ImageRecord* records,
                    size_t count, const std::string& path) {
-  std::vector<const char*> sequence(count);
+  std::vector<const char*> sequence(count), image_path(count);
   std::vector<int32_t> frame(count);
   std::vector<char> side(count);
   for (size_t i = 0; i < count; ++i) {
     sequence[i] = records[i].id.sequence.c_str();
+    image_path[i] = records[i].image_path.c_str();
     frame[i] = records[i].id.frame;
     side[i] = SideLetter(records[i].id.side);
   }
@@ -242,6 +244,7 @@ void WriteIndexIds(const IndexDatasets& index, size_t first, const ImageRecord* 
   hdf5::WriteColumnRows(index.frame.get(), hdf5::TypeOf<int32_t>::Memory(), first, count,
                         frame.data(), path);
   hdf5::WriteColumnRows(index.side.get(), side_type.get(), first, count, side.data(), path);
+  hdf5::WriteColumnRows(index.image_path.get(), text.get(), first, count, image_path.data(), path);
 }
 
 void WriteIndexOutcomes(const IndexDatasets& index, size_t first, const ImageRecord* records,
@@ -273,6 +276,10 @@ std::vector<ImageRecord> ReadIndex(const IndexDatasets& index, size_t rows,
                                    const std::string& path) {
   const std::vector<std::string> sequence = hdf5::ReadStringColumn(index.sequence.get(), path);
   const std::vector<std::string> error = hdf5::ReadStringColumn(index.error.get(), path);
+  const std::vector<std::string> image_path =
+      index.image_path.get() != H5I_INVALID_HID
+          ? hdf5::ReadStringColumn(index.image_path.get(), path)
+          : std::vector<std::string>(rows);
   const std::vector<int32_t> frame = ReadNumbers<int32_t>(index.frame, rows, path);
   const std::vector<int32_t> source_width = ReadNumbers<int32_t>(index.source_width, rows, path);
   const std::vector<int32_t> source_height = ReadNumbers<int32_t>(index.source_height, rows, path);
@@ -308,6 +315,7 @@ std::vector<ImageRecord> ReadIndex(const IndexDatasets& index, size_t rows,
     record.coverage = coverage[row];
     record.status = static_cast<ImageStatus>(status[row]);
     record.error = error[row];
+    record.image_path = image_path[row];
     if (calibration.size() == std::size(kCalibrationColumns) && !std::isnan(calibration[0][row])) {
       StereoCalibration& stereo = record.calibration.emplace();
       for (size_t k = 0; k < calibration.size(); ++k) {

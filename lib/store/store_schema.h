@@ -27,6 +27,7 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path);
 struct IndexDatasets {
   hdf5::Handle sequence, frame, side, source_width, source_height, coverage, status, error;
   hdf5::Handle fx, baseline, doffs;
+  hdf5::Handle image_path;  // not open for stores before schema 3
 };
 
 IndexDatasets CreateIndex(hid_t index_group, size_t rows, const std::string& path);
@@ -35,7 +36,8 @@ IndexDatasets OpenIndex(hid_t index_group, size_t rows, const std::string& path)
 // Writes the calibration of records[0..count) to rows [first, first + count).
 void WriteIndexCalibration(const IndexDatasets& index, size_t first, const ImageRecord* records,
                            size_t count, const std::string& path);
-// Writes the ids (sequence, frame, side) of records[0..count) to rows [first, first + count).
+// Writes the ids (sequence, frame, side) and image paths of records[0..count) to rows
+// [first, first + count).
 void WriteIndexIds(const IndexDatasets& index, size_t first, const ImageRecord* records,
                    size_t count, const std::string& path);
 // Writes what became of records[0..count) (source size, coverage, status, and the error when

@@ -1,9 +1,11 @@
 // Progress of a long job: a redrawn bar with rate and ETA on a terminal, plain log lines at a
-// fixed interval otherwise (batch jobs, log files).
+// fixed interval otherwise (batch jobs, log files). Rate and ETA count only the items this run
+// finishes: items done before it started (a resumed job's) are given as `already_done`.
 #pragma once
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 namespace depth_hints {
@@ -11,21 +13,29 @@ namespace depth_hints {
 class ProgressReporter {
  public:
   // `label` starts every line; `stream` is usually stderr. A terminal is detected with isatty.
+  // The clock starts here.
   ProgressReporter(std::string label, size_t total, std::FILE* stream = stderr,
-                   double log_interval_seconds = 30.0);
-  // Reports `done` items finished so far, `failed` of them failed. Cheap when nothing is due.
+                   double log_interval_seconds = 30.0, size_t already_done = 0);
+  // Reports `done` items finished so far (already_done included), `failed` of them failed.
+  // Cheap when nothing is due.
   void Update(size_t done, size_t failed);
-  // Draws the final state and ends the line.
-  void Finish(size_t done, size_t failed);
+  // Draws the final state and ends the line. `items_per_second`, when given, is the speed
+  // shown (a summary's figure for the same run, so that both say the same); else this
+  // reporter's own.
+  void Finish(size_t done, size_t failed, std::optional<double> items_per_second = {});
+  // This run's items per second so far: (done - already_done) / seconds since construction.
+  double ItemsPerSecond(size_t done) const;
 
  private:
-  void Print(size_t done, size_t failed, bool final);
+  void Print(size_t done, size_t failed, bool final, double rate);
+  double Elapsed() const;
 
   std::string label_;
   size_t total_;
   std::FILE* stream_;
   bool terminal_;
   double interval_seconds_;
+  size_t already_done_;
   std::chrono::steady_clock::time_point start_, last_print_;
 };
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Times HintStore.hint() against a bare h5py read of the same chunk, on the images of a store.
 
-  benchmark_reader.py STORE [--images N] [--repeats R] [--json]
+  benchmark_reader.py STORE [--max-images N] [--repeats R] [--json]
 
 On the first N done images (default 8): the bare read `store["hints/disparity"][row]` on an
 already open dataset, `hint()` at the store's size, and `hint()` at monodepth2's 192x640 with a
@@ -39,15 +39,15 @@ def best_pass(repeats, images, read):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("store")
-    parser.add_argument("--images", type=int, default=8)
+    parser.add_argument("--max-images", type=int, default=8)
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args()
-    if args.images < 1 or args.repeats < 1:
-        parser.error("--images and --repeats must be at least 1")
+    if args.max_images < 1 or args.repeats < 1:
+        parser.error("--max-images and --repeats must be at least 1")
 
     store = depth_hints_store.HintStore(args.store)
-    images = store.images()[:args.images]
+    images = store.images()[:args.max_images]
     if not images:
         print(f"{args.store}: no done image to read", file=sys.stderr)
         return 1

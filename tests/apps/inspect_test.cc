@@ -114,7 +114,7 @@ TEST_F(InspectTest, TextAndCsvShowTheSameStore) {
 }
 
 TEST_F(InspectTest, ChosenImagesAreScoredAndBadOnesNamed) {
-  ASSERT_EQ(Inspect(std::string("--images '") + kSequence + " 3 r' '" + kSequence + " 2 r'"), 0)
+  ASSERT_EQ(Inspect(std::string("--image '") + kSequence + " 3 r' '" + kSequence + " 2 r'"), 0)
       << output_;
   EXPECT_NE(output_.find("Chosen images"), std::string::npos) << output_;
   EXPECT_TRUE(std::regex_search(
@@ -124,11 +124,11 @@ TEST_F(InspectTest, ChosenImagesAreScoredAndBadOnesNamed) {
       std::regex_search(output_, std::regex(std::string(R"(\n +5 )") + kSequence + " 2 r +failed")))
       << output_;
 
-  EXPECT_EQ(Inspect(std::string("--images '") + kSequence + " 42 l'"), 1) << output_;
+  EXPECT_EQ(Inspect(std::string("--image '") + kSequence + " 42 l'"), 1) << output_;
   EXPECT_NE(output_.find("does not hold the image '" + std::string(kSequence) + " 42 l'"),
             std::string::npos)
       << output_;
-  EXPECT_NE(Inspect("--images 'not an image line'"), 0) << output_;
+  EXPECT_NE(Inspect("--image 'not an image line'"), 0) << output_;
   EXPECT_EQ(testing::RunDepthHints("inspect " + (*root_ / "absent.h5").string(), &output_), 1);
   EXPECT_NE(output_.find("absent.h5"), std::string::npos) << output_;
 }

@@ -175,7 +175,7 @@ TEST(Resume, StopSignalsEndCleanlyWithTheResumableStatus) {
   const fs::path journal = store.string() + ".journal";
   const std::string command = "generate" + sample.inputs + kJob + " --out " + store.string();
   size_t journaled = 0;
-  for (int signal_number : {SIGTERM, SIGUSR1, SIGINT}) {
+  for (int signal_number : {SIGTERM, SIGUSR1, SIGINT, SIGHUP}) {
     const fs::path log = sample.dir / "stop.log";
     const pid_t pid = Start(command, log);
     // Signal once the run has journaled a new image, so it stops with work left.
@@ -187,7 +187,19 @@ TEST(Resume, StopSignalsEndCleanlyWithTheResumableStatus) {
     const int status = Wait(pid);
     const std::string text = ReadText(log);
     ASSERT_EQ(status, 75) << strsignal(signal_number) << ":\n" << text;
-    EXPECT_NE(text.find("re-run the same command to resume"), std::string::npos) << text;
+    // Acknowledged at once, with what happens next; the stop message does not call the images
+    // not made yet "kept".
+    EXPECT_NE(text.find(": stopping after the "), std::string::npos) << text;
+    EXPECT_NE(text.find(" images in flight ("), std::string::npos) << text;
+    EXPECT_NE(text.find(signal_number == SIGINT ? "(Ctrl-C again to stop now)"
+                                                : "(send it again to stop now)"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("are not made yet: run the same command again to make them"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("images made so far are kept in " + journal.string()), std::string::npos)
+        << text;
     EXPECT_FALSE(fs::exists(store));
     const auto summary = nlohmann::json::parse(ReadText(sample.dir / "stopped.summary.json"));
     EXPECT_EQ(summary["complete"], false);
@@ -197,6 +209,31 @@ TEST(Resume, StopSignalsEndCleanlyWithTheResumableStatus) {
   }
   ASSERT_EQ(testing::RunDepthHints(command, &output), 0) << output;
   testing::ExpectSameImages(reference.string(), store.string());
+}
+
+TEST(Resume, ASecondSignalStopsAtOnceWithTheResumableStatus) {
+  const Sample sample = MakeSample("resume_second_signal", 8);
+  const fs::path store = sample.dir / "stopped.h5";
+  const fs::path journal = store.string() + ".journal";
+  const std::string command = "generate" + sample.inputs + kJob + " --out " + store.string();
+  const fs::path log = sample.dir / "stop.log";
+  const pid_t pid = Start(command, log);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (JournaledImages(journal) == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(pid, SIGINT);
+  const int status = Wait(pid);
+  const std::string text = ReadText(log);
+  // Whether the first stop had finished or the second cut it short, the status is 75.
+  ASSERT_EQ(status, 75) << text;
+  EXPECT_NE(text.find("(Ctrl-C again to stop now)"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(store));
+  std::string output;
+  ASSERT_EQ(testing::RunDepthHints(command, &output), 0) << output;
+  EXPECT_TRUE(fs::exists(store));
 }
 
 // A size-limited tmpfs mounted for the test's lifetime.

@@ -10,13 +10,15 @@ namespace depth_hints {
 namespace {
 
 TEST(ScopedStopSignals, TurnsEachStopSignalIntoARequest) {
-  for (int signal_number : {SIGTERM, SIGINT, SIGUSR1}) {
+  for (int signal_number : {SIGTERM, SIGINT, SIGHUP, SIGUSR1}) {
     const ScopedStopSignals stop;
     EXPECT_EQ(ScopedStopSignals::StopSignal(), 0);
     std::raise(signal_number);
     EXPECT_EQ(ScopedStopSignals::StopSignal(), signal_number);
   }
   EXPECT_EQ(SignalName(SIGUSR1), "SIGUSR1");
+  EXPECT_EQ(SignalName(SIGHUP), "SIGHUP");
+  EXPECT_EQ(SignalName(SIGQUIT), "signal 3");
 }
 
 TEST(ScopedStopSignals, RestoresThePreviousHandlers) {

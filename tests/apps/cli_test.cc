@@ -1,0 +1,115 @@
+// The command line itself: misspelt commands and options get a suggestion, help is complete,
+// bad options exit 1 with a message naming the real cause.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_support.h"
+#include "test_support.h"
+
+namespace depth_hints {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+  int status = -1;
+  std::string output;
+};
+
+Run DepthHints(const std::string& args) {
+  Run run;
+  run.status = testing::RunDepthHints(args, &run.output);
+  return run;
+}
+
+#define EXPECT_OUTPUT_HAS(run, text) \
+  EXPECT_NE((run).output.find(text), std::string::npos) << "no '" << (text) << "' in\n" << (run).output
+
+TEST(CommandLine, AMisspeltCommandGetsTheNearestOne) {
+  const Run run = DepthHints("genrate --out x.h5");
+  EXPECT_EQ(run.status, 1);
+  EXPECT_OUTPUT_HAS(run, "unknown command 'genrate' (did you mean 'generate'?)");
+  EXPECT_OUTPUT_HAS(run, "train");  // the list of commands names the trainer's too
+  const Run far = DepthHints("frobnicate");
+  EXPECT_EQ(far.status, 1);
+  EXPECT_OUTPUT_HAS(far, "unknown command 'frobnicate'; the commands are: generate");
+  EXPECT_EQ(far.output.find("did you mean"), std::string::npos) << far.output;
+}
+
+TEST(CommandLine, AMisspeltOptionGetsTheNearestOne) {
+  const Run run = DepthHints("generate --kiti-root /tmp --split s.txt --out x.h5");
+  EXPECT_EQ(run.status, 1);
+  EXPECT_OUTPUT_HAS(run, "generate does not take the option '--kiti-root' (did you mean "
+                         "'--kitti-root'?)");
+  EXPECT_OUTPUT_HAS(run, "run 'depth-hints generate --help' for the options");
+  const Run inspect = DepthHints("inspect x.h5 --wrost 3");
+  EXPECT_EQ(inspect.status, 1);
+  EXPECT_OUTPUT_HAS(inspect, "'--wrost' (did you mean '--worst'?)");
+}
+
+TEST(CommandLine, OptionErrorsExitOneWithARealMessage) {
+  const Run missing = DepthHints("generate --kitti-root /tmp --split s.txt");
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_OUTPUT_HAS(missing, "--out is required");
+  const Run threads = DepthHints("generate --kitti-root /tmp --split s.txt --out x.h5 --threads -5");
+  EXPECT_EQ(threads.status, 1);
+  EXPECT_OUTPUT_HAS(threads, "--threads");
+  EXPECT_OUTPUT_HAS(threads, "-5");
+  EXPECT_EQ(threads.output.find("At Most"), std::string::npos) << threads.output;
+  const Run size = DepthHints("generate --kitti-root /tmp --split s.txt --out x.h5 --size 12");
+  EXPECT_EQ(size.status, 1);
+  EXPECT_OUTPUT_HAS(size, "size '12' is not WIDTHxHEIGHT");
+}
+
+TEST(CommandLine, AnOutputInAMissingFolderIsNamedAsSuch) {
+  const fs::path dir = testing::MakeScratchDir("cli_missing_folder");
+  const fs::path out = dir / "no" / "such" / "a.h5";
+  for (const std::string& command :
+       {"generate --kitti-root " + dir.string() + " --split s.txt --out " + out.string(),
+        "merge --out " + out.string(), "split --kitti-root " + dir.string() + " --out " +
+        out.string()}) {
+    const Run run = DepthHints(command);
+    EXPECT_EQ(run.status, 1) << command;
+    EXPECT_OUTPUT_HAS(run, "the folder " + (dir / "no" / "such").string() + " does not exist");
+    EXPECT_EQ(run.output.find(".journal"), std::string::npos) << run.output;
+  }
+}
+
+TEST(CommandLine, TopLevelHelpListsEveryCommandAndTheExitStatuses) {
+  const Run run = DepthHints("--help");
+  EXPECT_EQ(run.status, 0);
+  for (const char* command : {"generate", "export", "picture", "inspect", "verify", "evaluate",
+                              "merge", "bench", "sample", "split", "train", "predict"}) {
+    EXPECT_OUTPUT_HAS(run, std::string("  ") + command);
+  }
+  EXPECT_OUTPUT_HAS(run, "Exit status: 0 all done; 1 ");
+  EXPECT_OUTPUT_HAS(run, "75 stopped by a signal");
+}
+
+TEST(CommandLine, CommandHelpShowsRequiredOptionsAndAllOptions) {
+  const Run generate = DepthHints("generate --help");
+  EXPECT_EQ(generate.status, 0);
+  EXPECT_OUTPUT_HAS(generate, "--out");
+  EXPECT_OUTPUT_HAS(generate, "REQUIRED");
+  const Run evaluate = DepthHints("evaluate --help");
+  EXPECT_EQ(evaluate.status, 0);
+  for (const char* option : {"--checkpoint", "--median-scaling", "--post-process",
+                             "--synthetic-truth"}) {
+    EXPECT_OUTPUT_HAS(evaluate, option);
+  }
+}
+
+TEST(CommandLine, OneOptionNameMeansOneThing) {
+  // --images was a count in bench and a list in inspect: now --max-images and --image (the
+  // name picture uses for one image of a store). The old names still work, unlisted.
+  const Run bench = DepthHints("bench --help");
+  EXPECT_OUTPUT_HAS(bench, "--max-images");
+  EXPECT_EQ(bench.output.find("--images"), std::string::npos) << bench.output;
+  const Run inspect = DepthHints("inspect --help");
+  EXPECT_OUTPUT_HAS(inspect, "--image TEXT");
+  EXPECT_EQ(inspect.output.find("--images"), std::string::npos) << inspect.output;
+}
+
+}  // namespace
+}  // namespace depth_hints
