@@ -20,7 +20,7 @@ add_executable(depth-hints
 )
 target_include_directories(depth-hints PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(depth-hints PRIVATE dh_pipeline dh_report dh_eval dh_util CLI11::CLI11
-  fmt::fmt)
+  fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(depth-hints PRIVATE DEPTH_HINTS_VERSION="${PROJECT_VERSION}")
 
 # The trainer's commands, in a binary of their own because LibTorch takes seconds to load;

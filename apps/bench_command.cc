@@ -25,7 +25,9 @@ void AddBenchCommand(CLI::App& app, int* status) {
   command->add_option("--images", o.max_images)->group("");  // its name before 0.3
   command->add_option("--size", args->size, "hint resolution WIDTHxHEIGHT")
       ->capture_default_str();
-  command->add_option("--threads", o.threads, "threads (0: all cores)")->capture_default_str();
+  command->add_option("--threads", o.threads, "threads (0: all cores)")
+      ->check(CountOrZero("all cores"))
+      ->capture_default_str();
   command->add_option("--repeats", o.repeats, "alternate (a) and (b) this often; best counts")
       ->capture_default_str();
   command->add_option("--scratch", o.scratch_dir, "folder for the pipeline's store")

@@ -65,6 +65,8 @@ std::optional<std::string> NearestName(const std::string& word,
                                        const std::vector<std::string>& names);
 // The exit statuses, for the top-level help.
 std::string ExitStatusHelp();
+// For counts where 0 means a default (threads: all cores): a whole number >= 0.
+CLI::Validator CountOrZero(const std::string& zero_means);
 // For options naming a file to write: its folder must exist (the message says so).
 CLI::Validator InExistingFolder();
 

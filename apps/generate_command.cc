@@ -2,6 +2,9 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <memory>
 
 #include "commands.h"
@@ -9,6 +12,8 @@
 #include "pipeline/generate_pipeline.h"
 #include "util/progress.h"
 #include "pipeline/stop_signals.h"
+#include "stereo/sgbm_sweep.h"
+#include "store/hint_store_reader.h"
 
 namespace depth_hints::cli {
 namespace {
@@ -26,7 +31,105 @@ struct GenerateArgs {
   int shard_count = 0;    // for JOB_COMPLETION_INDEX
   double log_interval = 30.0;
   bool quiet = false;
+  bool check = false;
 };
+
+// Where generate records how fast this machine made hints, for --check's estimates:
+// $XDG_CACHE_HOME/depth-hints (or ~/.cache/depth-hints)/generate_speed.json.
+std::filesystem::path SpeedRecordPath() {
+  const char* cache = std::getenv("XDG_CACHE_HOME");
+  const char* home = std::getenv("HOME");
+  const std::filesystem::path base = cache != nullptr && *cache != '\0'
+                                         ? std::filesystem::path(cache)
+                                         : std::filesystem::path(home ? home : "/tmp") / ".cache";
+  return base / "depth-hints" / "generate_speed.json";
+}
+
+// Records the speed of a run that made images (best effort: a cache that cannot be written
+// only costs --check its estimate).
+void RecordSpeed(const GenerateSummary& s, const GenerateOptions& options) {
+  const size_t made = s.images_done - s.images_resumed;
+  if (made == 0 || s.interrupted_by || s.store_bytes == 0) return;
+  const HintStoreReader store(s.store_path);
+  const StoreAttributes& attributes = store.attributes();
+  const nlohmann::json record = {
+      {"seconds_per_image", s.run_seconds / made},
+      {"images", made},
+      {"width", attributes.camera.width},
+      {"height", attributes.camera.height},
+      {"sgbm_runs", PlanSweep(attributes.sweep).setting_of_run.size()},
+      {"threads", options.threads},
+      {"store_bytes_per_image", static_cast<double>(s.store_bytes) / s.images_done}};
+  std::error_code error;
+  const std::filesystem::path path = SpeedRecordPath();
+  std::filesystem::create_directories(path.parent_path(), error);
+  std::ofstream(path) << record.dump(2) << '\n';
+}
+
+std::string Megabytes(double bytes) { return fmt::format("{:.1f} MB", bytes / 1e6); }
+
+int RunCheck(const GenerateOptions& options) {
+  const InputCheck check = CheckInputs(options);
+  fmt::print("generate --check: {} of {} images present, {} missing or unreadable\n",
+             check.present, check.present + check.missing, check.missing);
+  for (const InputCheck::Group& group : check.groups) {
+    fmt::print("  {:<48} {:>7} present {:>7} missing\n", group.name, group.present,
+               group.missing);
+  }
+  constexpr size_t kListed = 20;
+  for (size_t i = 0; i < std::min(kListed, check.problems.size()); ++i) {
+    fmt::print("  missing: {}: {}\n", check.problems[i].image, check.problems[i].reason);
+  }
+  if (check.problems.size() > kListed) {
+    fmt::print("  ... and {} more\n", check.problems.size() - kListed);
+  }
+  if (check.present == 0) {
+    fmt::print("generate --check: no image found{}\n",
+               check.suggested_root
+                   ? fmt::format("; the split's images are under {}: did you mean --kitti-root {}?",
+                                 *check.suggested_root, *check.suggested_root)
+                   : "");
+    return kExitError;
+  }
+  if (check.source_size) {
+    fmt::print("  images       {}x{} on disk (header of the first), hints {}x{}, {} SGBM runs "
+               "each\n",
+               check.source_size->width, check.source_size->height, check.hint_size.width,
+               check.hint_size.height, check.distinct_runs);
+  }
+  const double pixels = static_cast<double>(check.hint_size.area());
+  const std::filesystem::path record_path = SpeedRecordPath();
+  std::ifstream record_file(record_path);
+  const nlohmann::json record = nlohmann::json::parse(record_file, nullptr, false);
+  if (record.is_object() && record.value("seconds_per_image", 0.0) > 0 &&
+      record.value("width", 0) > 0 && record.value("height", 0) > 0 &&
+      record.value("sgbm_runs", 0) > 0) {
+    const double recorded_pixels = record["width"].get<double>() * record["height"].get<double>();
+    const double work = pixels * check.distinct_runs /
+                        (recorded_pixels * record["sgbm_runs"].get<double>());
+    const double seconds = check.present * record["seconds_per_image"].get<double>() * work;
+    fmt::print("  time         about {} on this machine: the last generate here made {} images "
+               "of {}x{} at {:.2f} s each with {} SGBM runs (recorded in {}), scaled by pixels "
+               "and runs\n",
+               FormatDuration(seconds), record.value("images", 0), record["width"].get<int>(),
+               record["height"].get<int>(), record["seconds_per_image"].get<double>(),
+               record["sgbm_runs"].get<int>(), record_path.string());
+    fmt::print("  store        about {} ({:.0f} KB per image, as the last store made here, "
+               "scaled by pixels)\n",
+               Megabytes(check.present * record.value("store_bytes_per_image", 0.0) * pixels /
+                         recorded_pixels),
+               record.value("store_bytes_per_image", 0.0) * pixels / recorded_pixels / 1e3);
+  } else {
+    // 331 KB per 1024x320 image on the shared KITTI frames: about 1 byte per pixel.
+    fmt::print("  time         unknown: no generate has been timed on this machine yet (a run "
+               "records its speed in {})\n",
+               record_path.string());
+    fmt::print("  store        about {} (about 1 byte per hint pixel, as on KITTI frames)\n",
+               Megabytes(check.present * pixels * 331e3 / (1024.0 * 320.0)));
+  }
+  fmt::print("  room needed  about twice the store while it is made (journal plus store)\n");
+  return kExitOk;
+}
 
 // The shard asked for by --shard, else by the environment (Slurm array, Kubernetes Indexed
 // Job); prints where it came from.
@@ -152,6 +255,7 @@ int Run(GenerateArgs& args) {
   }
   options.fusion.hole_rule = *ParseHoleRule(args.holes);  // checked by CLI11
   options.tool_version = DEPTH_HINTS_VERSION;
+  if (args.check) return RunCheck(options);
   options.shard = ChooseShard(args);
 
   std::unique_ptr<ProgressReporter> reporter;
@@ -175,6 +279,7 @@ int Run(GenerateArgs& args) {
                      summary.images_per_second);
   }
   PrintSummary(summary);
+  RecordSpeed(summary, options);
   if (summary.interrupted_by) return kExitInterrupted;
   return summary.images_failed > 0 ? kExitSomeFailed : kExitOk;
 }
@@ -231,9 +336,11 @@ void AddGenerateCommand(CLI::App& app, int* status) {
       ->check(CLI::IsMember({"reference", "never-win"}))
       ->capture_default_str();
   command->add_option("--threads", o.threads, "worker threads (0: all cores)")
+      ->check(CountOrZero("all cores"))
       ->capture_default_str();
   command->add_option("--in-flight", o.images_in_flight,
                       "images in memory at once (0: 2 per thread)")
+      ->check(CountOrZero("2 per thread"))
       ->capture_default_str();
   command->add_option("--deflate-level", o.deflate_level, "store compression 0..9")
       ->capture_default_str();
@@ -256,6 +363,10 @@ void AddGenerateCommand(CLI::App& app, int* status) {
                  "complete store of this job, whose done rows are kept as they are, or of its "
                  "journal")
       ->excludes("--restart");
+  command->add_flag("--check", args->check,
+                    "read only folder listings and image headers: print per sequence the images "
+                    "present and missing, the time (from the speed generate measured on this "
+                    "machine) and store size; exit 1 when no image is found");
   command->add_flag("--quiet", args->quiet, "no progress output");
   command->callback([args, status] { *status = Run(*args); });
 }

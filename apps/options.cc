@@ -122,7 +122,21 @@ std::string ExitStatusHelp() {
          "error: one message names the file); 3 the job ran but some images failed (each named "
          "in the summary); 75 stopped by a signal (SIGINT, SIGTERM, SIGHUP, SIGUSR1; twice: at "
          "once), run the same command again to resume; verify: 4 incomplete, 5 damaged, 6 does "
-         "not match the split.";
+         "not match the split.\n";
+}
+
+CLI::Validator CountOrZero(const std::string& zero_means) {
+  return CLI::Validator(
+      [zero_means](std::string& text) -> std::string {
+        long long value = 0;
+        char rest = 0;
+        if (std::sscanf(text.c_str(), "%lld%c", &value, &rest) != 1 || value < 0) {
+          return fmt::format("'{}' is not a count: give 0 ({}) or a positive whole number", text,
+                             zero_means);
+        }
+        return {};
+      },
+      "COUNT", "CountOrZero");
 }
 
 CLI::Validator InExistingFolder() {

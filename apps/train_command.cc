@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "train/depth_network.h"
 #include "util/progress.h"
 #include "train/trainer.h"
 
@@ -35,6 +36,15 @@ void PrintSummary(const TrainSummary& s, const TrainerConfig& c) {
 int Run(TrainArgs& args) {
   TrainOptions& o = args.options;
   o.trainer.size = ParseSize(args.size);
+  for (const int side : {o.trainer.size.width, o.trainer.size.height}) {
+    if (side % kInputSideMultiple != 0 || side < kMinInputSide) {
+      throw CLI::ValidationError(
+          "--size", fmt::format("training size {}: width and height must be multiples of {} of "
+                                "at least {} (the network halves the image 5 times and its "
+                                "decoder needs 2 pixels at the smallest scale), e.g. 320x96",
+                                args.size, kInputSideMultiple, kMinInputSide));
+    }
+  }
   o.trainer.loss.kind = ParseLossKind(args.loss);
   o.trainer.loss.automask = !args.no_automask;
   o.data.flip = !args.no_flip;
@@ -99,6 +109,7 @@ void AddTrainCommand(CLI::App& app, int* status) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   command->add_option("--threads", o.threads, "torch threads (0: all cores)")
+      ->check(CountOrZero("all cores"))
       ->capture_default_str();
   command->add_option("--prefetch", o.prefetch, "batches loaded ahead, each on its own thread")
       ->capture_default_str();

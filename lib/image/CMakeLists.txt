@@ -1,4 +1,5 @@
 add_library(dh_image STATIC
+  image_header.cc
   image_io.cc
   pillow_resize.cc
   stereo_pair.cc

@@ -12,12 +12,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 
 #include "dataset/split_list.h"
+#include "image/image_header.h"
 #include "image/image_io.h"
 #include "pipeline/hint_job.h"
 #include "pipeline/stop_signals.h"
@@ -359,6 +361,28 @@ void AssembleStore(const Job& job, const HintJournal& journal,
   }
 }
 
+// A folder one level above or below `root` under which some of the first rows' images are.
+std::optional<std::string> NearbyKittiRoot(const std::string& root,
+                                           const std::vector<ImageRecord>& rows,
+                                           ImageExtension extension) {
+  std::vector<fs::path> candidates = {fs::absolute(root).lexically_normal().parent_path()};
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(root, error)) {
+    if (entry.is_directory(error)) candidates.push_back(entry.path());
+  }
+  constexpr size_t kTried = 8;
+  for (const fs::path& candidate : candidates) {
+    for (size_t row = 0; row < std::min(rows.size(), kTried); ++row) {
+      const ImageId& id = rows[row].id;
+      if (id.frame < 0) continue;
+      if (FindKittiImageFile(candidate.string(), id.sequence, id.frame, id.side, extension).path) {
+        return candidate.string();
+      }
+    }
+  }
+  return std::nullopt;
+}
+
 // --retry-failed on a complete store of this job: its done rows become a journal, their chunks
 // encoded again from the store's hints (the same bytes: the same data at the same deflate
 // level), so that the run makes only the failed rows and the done ones stay as they are.
@@ -423,6 +447,54 @@ void WriteSummary(const GenerateSummary& summary) {
 }
 
 }  // namespace
+
+InputCheck CheckInputs(const GenerateOptions& options) {
+  ValidateOptions(options);
+  const Job job = PlanJob(options);
+  InputCheck check;
+  check.hint_size = {job.attributes.camera.width, job.attributes.camera.height};
+  check.distinct_runs = PlanSweep(job.attributes.sweep).setting_of_run.size();
+  std::map<std::string, size_t> group_of_name;
+  for (size_t row = 0; row < job.rows.size(); ++row) {
+    const ImageRecord& record = job.rows[row];
+    std::string name = record.id.sequence;
+    if (options.kitti_root.empty()) {
+      const size_t slash = name.rfind('/');
+      name = slash == std::string::npos ? "(no folder)" : name.substr(0, slash);
+    }
+    const auto [known, is_new] = group_of_name.try_emplace(name, check.groups.size());
+    if (is_new) check.groups.push_back({name});
+    InputCheck::Group& group = check.groups[known->second];
+    std::string problem = record.error;
+    if (problem.empty()) {
+      try {
+        const cv::Size left = ReadImageSize(job.files[row].left);
+        const cv::Size right = ReadImageSize(job.files[row].right);
+        if (left != right) {
+          problem = fmt::format("left and right images differ in size ({}x{} vs {}x{}): {} / {}",
+                                left.width, left.height, right.width, right.height,
+                                job.files[row].left, job.files[row].right);
+        } else if (!check.source_size) {
+          check.source_size = left;
+        }
+      } catch (const ImageError& error) {
+        problem = error.what();
+      }
+    }
+    if (problem.empty()) {
+      ++group.present;
+      ++check.present;
+    } else {
+      ++group.missing;
+      ++check.missing;
+      check.problems.push_back({SplitText(record.id), problem});
+    }
+  }
+  if (check.present == 0 && !options.kitti_root.empty()) {
+    check.suggested_root = NearbyKittiRoot(options.kitti_root, job.rows, options.image_extension);
+  }
+  return check;
+}
 
 std::string SummaryPath(const std::string& store_path) {
   return fs::path(store_path).replace_extension(".summary.json").string();

@@ -12,6 +12,10 @@ namespace depth_hints {
 constexpr int kNumScales = 4;      // disparity outputs at 1, 1/2, 1/4 and 1/8 of the input size
 constexpr float kMinDepth = 0.1f;  // disp_to_depth range, in the hints' 0.1-baseline units
 constexpr float kMaxDepth = 100.f;
+// Input sides are multiples of 32 (the encoder's stride) of at least 64: the decoder pads its
+// 1/32-scale features by reflection, which needs them 2 pixels wide and high.
+constexpr int kInputSideMultiple = 32;
+constexpr int kMinInputSide = 64;
 
 // Input height and width must be multiples of 32. Parameter names of the encoder are those of
 // torchvision's resnet18 under "encoder." (conv1, bn1, layer1.0.conv1, ...).

@@ -12,13 +12,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct Outcome {
   int status = -1;
   std::string output;
 };
 
-Run DepthHints(const std::string& args) {
-  Run run;
+Outcome DepthHints(const std::string& args) {
+  Outcome run;
   run.status = testing::RunDepthHints(args, &run.output);
   return run;
 }
@@ -27,37 +27,37 @@ Run DepthHints(const std::string& args) {
   EXPECT_NE((run).output.find(text), std::string::npos) << "no '" << (text) << "' in\n" << (run).output
 
 TEST(CommandLine, AMisspeltCommandGetsTheNearestOne) {
-  const Run run = DepthHints("genrate --out x.h5");
+  const Outcome run = DepthHints("genrate --out x.h5");
   EXPECT_EQ(run.status, 1);
   EXPECT_OUTPUT_HAS(run, "unknown command 'genrate' (did you mean 'generate'?)");
   EXPECT_OUTPUT_HAS(run, "train");  // the list of commands names the trainer's too
-  const Run far = DepthHints("frobnicate");
+  const Outcome far = DepthHints("frobnicate");
   EXPECT_EQ(far.status, 1);
   EXPECT_OUTPUT_HAS(far, "unknown command 'frobnicate'; the commands are: generate");
   EXPECT_EQ(far.output.find("did you mean"), std::string::npos) << far.output;
 }
 
 TEST(CommandLine, AMisspeltOptionGetsTheNearestOne) {
-  const Run run = DepthHints("generate --kiti-root /tmp --split s.txt --out x.h5");
+  const Outcome run = DepthHints("generate --kiti-root /tmp --split s.txt --out x.h5");
   EXPECT_EQ(run.status, 1);
   EXPECT_OUTPUT_HAS(run, "generate does not take the option '--kiti-root' (did you mean "
                          "'--kitti-root'?)");
   EXPECT_OUTPUT_HAS(run, "run 'depth-hints generate --help' for the options");
-  const Run inspect = DepthHints("inspect x.h5 --wrost 3");
+  const Outcome inspect = DepthHints("inspect x.h5 --wrost 3");
   EXPECT_EQ(inspect.status, 1);
   EXPECT_OUTPUT_HAS(inspect, "'--wrost' (did you mean '--worst'?)");
 }
 
 TEST(CommandLine, OptionErrorsExitOneWithARealMessage) {
-  const Run missing = DepthHints("generate --kitti-root /tmp --split s.txt");
+  const Outcome missing = DepthHints("generate --kitti-root /tmp --split s.txt");
   EXPECT_EQ(missing.status, 1);
   EXPECT_OUTPUT_HAS(missing, "--out is required");
-  const Run threads = DepthHints("generate --kitti-root /tmp --split s.txt --out x.h5 --threads -5");
+  const Outcome threads = DepthHints("generate --kitti-root /tmp --split s.txt --out x.h5 --threads -5");
   EXPECT_EQ(threads.status, 1);
   EXPECT_OUTPUT_HAS(threads, "--threads");
   EXPECT_OUTPUT_HAS(threads, "-5");
   EXPECT_EQ(threads.output.find("At Most"), std::string::npos) << threads.output;
-  const Run size = DepthHints("generate --kitti-root /tmp --split s.txt --out x.h5 --size 12");
+  const Outcome size = DepthHints("generate --kitti-root /tmp --split s.txt --out x.h5 --size 12");
   EXPECT_EQ(size.status, 1);
   EXPECT_OUTPUT_HAS(size, "size '12' is not WIDTHxHEIGHT");
 }
@@ -69,7 +69,7 @@ TEST(CommandLine, AnOutputInAMissingFolderIsNamedAsSuch) {
        {"generate --kitti-root " + dir.string() + " --split s.txt --out " + out.string(),
         "merge --out " + out.string(), "split --kitti-root " + dir.string() + " --out " +
         out.string()}) {
-    const Run run = DepthHints(command);
+    const Outcome run = DepthHints(command);
     EXPECT_EQ(run.status, 1) << command;
     EXPECT_OUTPUT_HAS(run, "the folder " + (dir / "no" / "such").string() + " does not exist");
     EXPECT_EQ(run.output.find(".journal"), std::string::npos) << run.output;
@@ -77,7 +77,7 @@ TEST(CommandLine, AnOutputInAMissingFolderIsNamedAsSuch) {
 }
 
 TEST(CommandLine, TopLevelHelpListsEveryCommandAndTheExitStatuses) {
-  const Run run = DepthHints("--help");
+  const Outcome run = DepthHints("--help");
   EXPECT_EQ(run.status, 0);
   for (const char* command : {"generate", "export", "picture", "inspect", "verify", "evaluate",
                               "merge", "bench", "sample", "split", "train", "predict"}) {
@@ -88,11 +88,11 @@ TEST(CommandLine, TopLevelHelpListsEveryCommandAndTheExitStatuses) {
 }
 
 TEST(CommandLine, CommandHelpShowsRequiredOptionsAndAllOptions) {
-  const Run generate = DepthHints("generate --help");
+  const Outcome generate = DepthHints("generate --help");
   EXPECT_EQ(generate.status, 0);
   EXPECT_OUTPUT_HAS(generate, "--out");
   EXPECT_OUTPUT_HAS(generate, "REQUIRED");
-  const Run evaluate = DepthHints("evaluate --help");
+  const Outcome evaluate = DepthHints("evaluate --help");
   EXPECT_EQ(evaluate.status, 0);
   for (const char* option : {"--checkpoint", "--median-scaling", "--post-process",
                              "--synthetic-truth"}) {
@@ -103,12 +103,27 @@ TEST(CommandLine, CommandHelpShowsRequiredOptionsAndAllOptions) {
 TEST(CommandLine, OneOptionNameMeansOneThing) {
   // --images was a count in bench and a list in inspect: now --max-images and --image (the
   // name picture uses for one image of a store). The old names still work, unlisted.
-  const Run bench = DepthHints("bench --help");
+  const Outcome bench = DepthHints("bench --help");
   EXPECT_OUTPUT_HAS(bench, "--max-images");
   EXPECT_EQ(bench.output.find("--images"), std::string::npos) << bench.output;
-  const Run inspect = DepthHints("inspect --help");
+  const Outcome inspect = DepthHints("inspect --help");
   EXPECT_OUTPUT_HAS(inspect, "--image TEXT");
   EXPECT_EQ(inspect.output.find("--images"), std::string::npos) << inspect.output;
+}
+
+TEST(CommandLine, TrainRefusesASizeTheNetworkCannotTakeUpFront) {
+  if (!fs::exists(fs::path(testing::DepthHintsBinary()).parent_path() / "depth-hints-train")) {
+    GTEST_SKIP() << "depth-hints-train is not built (no LibTorch)";
+  }
+  for (const char* size : {"32x32", "320x48", "100x96"}) {
+    const Outcome run = DepthHints(std::string("train --kitti-root /nowhere --split s.txt --out o "
+                                           "--size ") +
+                               size);
+    EXPECT_EQ(run.status, 1) << size;
+    EXPECT_OUTPUT_HAS(run, std::string("training size ") + size +
+                               ": width and height must be multiples of 32 of at least 64");
+    EXPECT_EQ(run.output.find("libtorch"), std::string::npos) << run.output;
+  }
 }
 
 }  // namespace

@@ -210,5 +210,51 @@ TEST(RetryFailed, RedoesOnlyTheFailedRowsOfACompleteStore) {
   EXPECT_EQ(testing::RunDepthHints(job + " --retry-failed --restart --out x.h5", &output), 1);
 }
 
+TEST(Check, CountsWhatIsThereEstimatesFromThisMachinesSpeedAndSuggestsTheRoot) {
+  const fs::path root = testing::MakeScratchDir("workflow_check");
+  const fs::path kitti = root / "kitti";
+  ASSERT_TRUE(testing::MakeSampleTree(kitti, 3));
+  fs::remove(Frame(kitti, 2, "image_02", ".png"));
+  const std::string cache = " XDG_CACHE_HOME=" + (root / "cache").string() + " ";
+  const auto generate = [&](const std::string& args, std::string* output) {
+    return testing::RunShell(cache + testing::DepthHintsBinary() + " generate" + kSmallJob +
+                                 " --split " + (kitti / "split.txt").string() + args,
+                             output);
+  };
+  const std::string out = " --out " + (root / "hints.h5").string();
+  std::string output;
+  ASSERT_EQ(generate(" --check --kitti-root " + kitti.string() + out, &output), 0) << output;
+  EXPECT_NE(output.find("generate --check: 4 of 6 images present, 2 missing or unreadable"),
+            std::string::npos)
+      << output;
+  EXPECT_NE(output.find(kDrive), std::string::npos) << output;
+  EXPECT_NE(output.find("missing image " + Frame(kitti, 2, "image_02", ".png").string()),
+            std::string::npos)
+      << output;
+  EXPECT_NE(output.find("320x100 on disk"), std::string::npos) << output;
+  EXPECT_NE(output.find("time         unknown: no generate has been timed on this machine"),
+            std::string::npos)
+      << output;
+  EXPECT_FALSE(fs::exists(root / "hints.h5"));  // nothing written
+  EXPECT_FALSE(fs::exists(root / "hints.h5.journal"));
+
+  // A run records this machine's speed; the next check estimates from it.
+  ASSERT_EQ(generate(" --kitti-root " + kitti.string() + out, &output), 3) << output;
+  ASSERT_TRUE(fs::exists(root / "cache/depth-hints/generate_speed.json"));
+  ASSERT_EQ(generate(" --check --kitti-root " + kitti.string() + out, &output), 0) << output;
+  EXPECT_NE(output.find("on this machine: the last generate here made 4 images of 256x80"),
+            std::string::npos)
+      << output;
+  EXPECT_NE(output.find("as the last store made here"), std::string::npos) << output;
+
+  // A root one level too deep finds nothing and names the root that would have worked.
+  ASSERT_EQ(generate(" --check --kitti-root " + (kitti / "2000_01_01").string() + out, &output),
+            1)
+      << output;
+  EXPECT_NE(output.find("0 of 6 images present"), std::string::npos) << output;
+  EXPECT_NE(output.find("did you mean --kitti-root " + kitti.string() + "?"), std::string::npos)
+      << output;
+}
+
 }  // namespace
 }  // namespace depth_hints
