@@ -3,9 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <opencv2/core.hpp>
-
 #include <optional>
 #include <string>
 #include <vector>

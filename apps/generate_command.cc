@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "dataset/stereo_manifest.h"
@@ -70,11 +70,10 @@ std::string Megabytes(double bytes) { return fmt::format("{:.1f} MB", bytes / 1e
 
 int RunCheck(const GenerateOptions& options) {
   const InputCheck check = CheckInputs(options);
-  fmt::print("generate --check: {} of {} images present, {} missing or unreadable\n",
-             check.present, check.present + check.missing, check.missing);
+  fmt::print("generate --check: {} of {} images present, {} missing or unreadable\n", check.present,
+             check.present + check.missing, check.missing);
   for (const InputCheck::Group& group : check.groups) {
-    fmt::print("  {:<48} {:>7} present {:>7} missing\n", group.name, group.present,
-               group.missing);
+    fmt::print("  {:<48} {:>7} present {:>7} missing\n", group.name, group.present, group.missing);
   }
   constexpr size_t kListed = 20;
   for (size_t i = 0; i < std::min(kListed, check.problems.size()); ++i) {
@@ -92,10 +91,11 @@ int RunCheck(const GenerateOptions& options) {
     return kExitError;
   }
   if (check.source_size) {
-    fmt::print("  images       {}x{} on disk (header of the first), hints {}x{}, {} SGBM runs "
-               "each\n",
-               check.source_size->width, check.source_size->height, check.hint_size.width,
-               check.hint_size.height, check.distinct_runs);
+    fmt::print(
+        "  images       {}x{} on disk (header of the first), hints {}x{}, {} SGBM runs "
+        "each\n",
+        check.source_size->width, check.source_size->height, check.hint_size.width,
+        check.hint_size.height, check.distinct_runs);
   }
   const double pixels = static_cast<double>(check.hint_size.area());
   const std::filesystem::path record_path = SpeedRecordPath();
@@ -105,25 +105,28 @@ int RunCheck(const GenerateOptions& options) {
       record.value("width", 0) > 0 && record.value("height", 0) > 0 &&
       record.value("sgbm_runs", 0) > 0) {
     const double recorded_pixels = record["width"].get<double>() * record["height"].get<double>();
-    const double work = pixels * check.distinct_runs /
-                        (recorded_pixels * record["sgbm_runs"].get<double>());
+    const double work =
+        pixels * check.distinct_runs / (recorded_pixels * record["sgbm_runs"].get<double>());
     const double seconds = check.present * record["seconds_per_image"].get<double>() * work;
-    fmt::print("  time         about {} on this machine: the last generate here made {} images "
-               "of {}x{} at {:.2f} s each with {} SGBM runs (recorded in {}), scaled by pixels "
-               "and runs\n",
-               FormatDuration(seconds), record.value("images", 0), record["width"].get<int>(),
-               record["height"].get<int>(), record["seconds_per_image"].get<double>(),
-               record["sgbm_runs"].get<int>(), record_path.string());
-    fmt::print("  store        about {} ({:.0f} KB per image, as the last store made here, "
-               "scaled by pixels)\n",
-               Megabytes(check.present * record.value("store_bytes_per_image", 0.0) * pixels /
-                         recorded_pixels),
-               record.value("store_bytes_per_image", 0.0) * pixels / recorded_pixels / 1e3);
+    fmt::print(
+        "  time         about {} on this machine: the last generate here made {} images "
+        "of {}x{} at {:.2f} s each with {} SGBM runs (recorded in {}), scaled by pixels "
+        "and runs\n",
+        FormatDuration(seconds), record.value("images", 0), record["width"].get<int>(),
+        record["height"].get<int>(), record["seconds_per_image"].get<double>(),
+        record["sgbm_runs"].get<int>(), record_path.string());
+    fmt::print(
+        "  store        about {} ({:.0f} KB per image, as the last store made here, "
+        "scaled by pixels)\n",
+        Megabytes(check.present * record.value("store_bytes_per_image", 0.0) * pixels /
+                  recorded_pixels),
+        record.value("store_bytes_per_image", 0.0) * pixels / recorded_pixels / 1e3);
   } else {
     // 331 KB per 1024x320 image on the shared KITTI frames: about 1 byte per pixel.
-    fmt::print("  time         unknown: no generate has been timed on this machine yet (a run "
-               "records its speed in {})\n",
-               record_path.string());
+    fmt::print(
+        "  time         unknown: no generate has been timed on this machine yet (a run "
+        "records its speed in {})\n",
+        record_path.string());
     fmt::print("  store        about {} (about 1 byte per hint pixel, as on KITTI frames)\n",
                Megabytes(check.present * pixels * 331e3 / (1024.0 * 320.0)));
   }
@@ -165,18 +168,20 @@ void PrintSummary(const GenerateSummary& s) {
                s.store_path);
   }
   if (s.interrupted_by) {
-    fmt::print("generate: stopped by {}: the {} images made so far are kept in {}; {} are not "
-               "made yet: run the same command again to make them\n",
-               SignalName(s.interrupted_by), s.images_done, s.journal_path,
-               s.images_total - s.images_done - s.images_failed);
+    fmt::print(
+        "generate: stopped by {}: the {} images made so far are kept in {}; {} are not "
+        "made yet: run the same command again to make them\n",
+        SignalName(s.interrupted_by), s.images_done, s.journal_path,
+        s.images_total - s.images_done - s.images_failed);
   }
   fmt::print("  store        {} ({:.1f} MB, {:.0f} KB per image)\n", s.store_path,
              s.store_bytes / 1e6, s.images_done ? s.store_bytes / 1e3 / s.images_done : 0.0);
   fmt::print("  coverage     {:.4f} mean share of pixels with a hint\n", s.mean_coverage);
-  fmt::print("  speed        {:.2f} images/s (the {} images this run finished, made or failed, "
-             "in {}); {} wall\n",
-             s.images_per_second, s.images_done - s.images_resumed + s.images_failed,
-             FormatDuration(s.run_seconds), FormatDuration(s.wall_seconds));
+  fmt::print(
+      "  speed        {:.2f} images/s (the {} images this run finished, made or failed, "
+      "in {}); {} wall\n",
+      s.images_per_second, s.images_done - s.images_resumed + s.images_failed,
+      FormatDuration(s.run_seconds), FormatDuration(s.wall_seconds));
   fmt::print("  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
              "write {:.1f}s (summed over threads)\n",
              t.read, t.match, t.fuse, t.encode, t.write);
@@ -338,8 +343,8 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   command->add_option("--threads", o.threads, "worker threads (0: all cores)")
       ->check(CountOrZero("all cores"))
       ->capture_default_str();
-  command->add_option("--in-flight", o.images_in_flight,
-                      "images in memory at once (0: 2 per thread)")
+  command
+      ->add_option("--in-flight", o.images_in_flight, "images in memory at once (0: 2 per thread)")
       ->check(CountOrZero("2 per thread"))
       ->capture_default_str();
   command->add_option("--deflate-level", o.deflate_level, "store compression 0..9")

@@ -1,7 +1,7 @@
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
 #include "dataset/split_list.h"

@@ -88,8 +88,9 @@ void ValidateOptions(const GenerateOptions& options) {
   }
   if (options.out_path.empty()) throw std::invalid_argument("no output store given");
   if (options.restart && options.retry_failed) {
-    throw std::invalid_argument("--restart makes every row again, --retry-failed only the failed "
-                                "ones: give one of them");
+    throw std::invalid_argument(
+        "--restart makes every row again, --retry-failed only the failed "
+        "ones: give one of them");
   }
   if (fs::is_directory(options.out_path, error)) {
     throw std::runtime_error(

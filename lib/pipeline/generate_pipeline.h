@@ -9,10 +9,9 @@
 // `restart`).
 #pragma once
 
-#include <opencv2/core.hpp>
-
 #include <atomic>
 #include <functional>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -100,9 +99,9 @@ using StopCheck = std::function<int()>;
 // std::runtime_error naming the problem), then runs. Failed images are recorded in the store
 // and the summary. When `stop` asks to, no more images are started, those in flight finish, the
 // journal is synced and the summary says interrupted_by (no store is made). `in_flight`, when
-// given, is kept equal to the number of images being computed (for a stop message). An error writing
-// the journal or the store stops the run and throws StoreError, saying that a re-run resumes.
-// The summary JSON (SummaryPath) is written in every case but an error.
+// given, is kept equal to the number of images being computed (for a stop message). An error
+// writing the journal or the store stops the run and throws StoreError, saying that a re-run
+// resumes. The summary JSON (SummaryPath) is written in every case but an error.
 GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallback& progress,
                             const StopCheck& stop = {}, std::atomic<int>* in_flight = nullptr);
 

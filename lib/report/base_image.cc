@@ -20,8 +20,8 @@ BaseImage BaseImageFinder::Find(size_t row) {
     const std::string path = (fs::path(root_) / record.image_path).lexically_normal().string();
     std::error_code error;
     if (fs::is_regular_file(path, error)) return {path, {}};
-    return {std::nullopt, fmt::format("input image {} not found (the file the hint was made from)",
-                                      path)};
+    return {std::nullopt,
+            fmt::format("input image {} not found (the file the hint was made from)", path)};
   }
   if (const std::optional<std::string> kitti =
           FindKittiImage(root_, record.id.sequence, record.id.frame, record.id.side)) {

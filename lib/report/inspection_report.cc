@@ -140,8 +140,8 @@ ReportTable ImagesTable(std::string title, std::string note,
   ReportTable table;
   table.title = std::move(title);
   table.note = std::move(note);
-  table.columns = {"row", "image", "status", "coverage", "holes band", "holes elsewhere",
-                   "file read"};
+  table.columns = {"row",        "image",           "status",   "coverage",
+                   "holes band", "holes elsewhere", "file read"};
   for (const ImageScore& image : images) {
     const bool done = image.status == ImageStatus::kDone;
     table.rows.push_back({std::to_string(image.row), ToString(image.id), StatusName(image.status),

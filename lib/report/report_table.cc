@@ -2,9 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <cctype>
-
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 
 namespace depth_hints {
@@ -89,8 +88,8 @@ std::string HtmlAnchor(const std::string& title) {
 }
 
 std::string FormatTableHtml(const ReportTable& table) {
-  std::string html = fmt::format("<h2 id=\"{}\">{}</h2>\n", HtmlAnchor(table.title),
-                                 EscapeHtml(table.title));
+  std::string html =
+      fmt::format("<h2 id=\"{}\">{}</h2>\n", HtmlAnchor(table.title), EscapeHtml(table.title));
   if (!table.note.empty())
     html += fmt::format("<p class=\"note\">{}</p>\n", EscapeHtml(table.note));
   html += "<table>\n<thead><tr>";

@@ -1,8 +1,8 @@
 #include "report/store_inspection.h"
 
 #include <algorithm>
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <numeric>
 

@@ -207,10 +207,12 @@ IndexDatasets OpenIndex(hid_t index_group, size_t rows, const std::string& path)
     if (exists < 0) hdf5::Fail(path, fmt::format("cannot look for /{}/{}", kIndexGroup, name));
     return exists > 0 ? column(name) : hdf5::Handle();
   };
-  return {column("sequence"),      column("frame"),        column("side"),
-          column("source_width"),  column("source_height"), column("coverage"),
-          column("status"),        column("error"),         optional_column("fx"),
-          optional_column("baseline"), optional_column("doffs"), optional_column("image_path")};
+  return {column("sequence"),       column("frame"),
+          column("side"),           column("source_width"),
+          column("source_height"),  column("coverage"),
+          column("status"),         column("error"),
+          optional_column("fx"),    optional_column("baseline"),
+          optional_column("doffs"), optional_column("image_path")};
 }
 
 void WriteIndexCalibration(const IndexDatasets& index, size_t first, const ImageRecord* records,

@@ -67,8 +67,9 @@ void ProgressReporter::Print(size_t done, size_t failed, bool final, double rate
                failures);
     if (final) fmt::print(stream_, "\n");
   } else {
-    fmt::print(stream_, "{}: {}/{} images{}{}, {:.2f} images/s, {} {}\n", label_, done, total_, resumed,
-               failures, rate, final ? "took" : "ETA", final ? FormatDuration(elapsed) : eta);
+    fmt::print(stream_, "{}: {}/{} images{}{}, {:.2f} images/s, {} {}\n", label_, done, total_,
+               resumed, failures, rate, final ? "took" : "ETA",
+               final ? FormatDuration(elapsed) : eta);
   }
   std::fflush(stream_);
 }

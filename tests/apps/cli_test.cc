@@ -23,8 +23,9 @@ Outcome DepthHints(const std::string& args) {
   return run;
 }
 
-#define EXPECT_OUTPUT_HAS(run, text) \
-  EXPECT_NE((run).output.find(text), std::string::npos) << "no '" << (text) << "' in\n" << (run).output
+#define EXPECT_OUTPUT_HAS(run, text)                                                    \
+  EXPECT_NE((run).output.find(text), std::string::npos) << "no '" << (text) << "' in\n" \
+                                                        << (run).output
 
 TEST(CommandLine, AMisspeltCommandGetsTheNearestOne) {
   const Outcome run = DepthHints("genrate --out x.h5");
@@ -40,8 +41,9 @@ TEST(CommandLine, AMisspeltCommandGetsTheNearestOne) {
 TEST(CommandLine, AMisspeltOptionGetsTheNearestOne) {
   const Outcome run = DepthHints("generate --kiti-root /tmp --split s.txt --out x.h5");
   EXPECT_EQ(run.status, 1);
-  EXPECT_OUTPUT_HAS(run, "generate does not take the option '--kiti-root' (did you mean "
-                         "'--kitti-root'?)");
+  EXPECT_OUTPUT_HAS(run,
+                    "generate does not take the option '--kiti-root' (did you mean "
+                    "'--kitti-root'?)");
   EXPECT_OUTPUT_HAS(run, "run 'depth-hints generate --help' for the options");
   const Outcome inspect = DepthHints("inspect x.h5 --wrost 3");
   EXPECT_EQ(inspect.status, 1);
@@ -52,7 +54,8 @@ TEST(CommandLine, OptionErrorsExitOneWithARealMessage) {
   const Outcome missing = DepthHints("generate --kitti-root /tmp --split s.txt");
   EXPECT_EQ(missing.status, 1);
   EXPECT_OUTPUT_HAS(missing, "--out is required");
-  const Outcome threads = DepthHints("generate --kitti-root /tmp --split s.txt --out x.h5 --threads -5");
+  const Outcome threads =
+      DepthHints("generate --kitti-root /tmp --split s.txt --out x.h5 --threads -5");
   EXPECT_EQ(threads.status, 1);
   EXPECT_OUTPUT_HAS(threads, "--threads");
   EXPECT_OUTPUT_HAS(threads, "-5");
@@ -67,8 +70,8 @@ TEST(CommandLine, AnOutputInAMissingFolderIsNamedAsSuch) {
   const fs::path out = dir / "no" / "such" / "a.h5";
   for (const std::string& command :
        {"generate --kitti-root " + dir.string() + " --split s.txt --out " + out.string(),
-        "merge --out " + out.string(), "split --kitti-root " + dir.string() + " --out " +
-        out.string()}) {
+        "merge --out " + out.string(),
+        "split --kitti-root " + dir.string() + " --out " + out.string()}) {
     const Outcome run = DepthHints(command);
     EXPECT_EQ(run.status, 1) << command;
     EXPECT_OUTPUT_HAS(run, "the folder " + (dir / "no" / "such").string() + " does not exist");
@@ -94,8 +97,8 @@ TEST(CommandLine, CommandHelpShowsRequiredOptionsAndAllOptions) {
   EXPECT_OUTPUT_HAS(generate, "REQUIRED");
   const Outcome evaluate = DepthHints("evaluate --help");
   EXPECT_EQ(evaluate.status, 0);
-  for (const char* option : {"--checkpoint", "--median-scaling", "--post-process",
-                             "--synthetic-truth"}) {
+  for (const char* option :
+       {"--checkpoint", "--median-scaling", "--post-process", "--synthetic-truth"}) {
     EXPECT_OUTPUT_HAS(evaluate, option);
   }
 }
@@ -117,8 +120,8 @@ TEST(CommandLine, TrainRefusesASizeTheNetworkCannotTakeUpFront) {
   }
   for (const char* size : {"32x32", "320x48", "100x96"}) {
     const Outcome run = DepthHints(std::string("train --kitti-root /nowhere --split s.txt --out o "
-                                           "--size ") +
-                               size);
+                                               "--size ") +
+                                   size);
     EXPECT_EQ(run.status, 1) << size;
     EXPECT_OUTPUT_HAS(run, std::string("training size ") + size +
                                ": width and height must be multiples of 32 of at least 64");

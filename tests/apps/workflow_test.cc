@@ -73,17 +73,17 @@ TEST(ImageExtension, AutoRefusesAFrameWithBothKindsAndTheChoiceIsRecorded) {
       if (record.status != ImageStatus::kDone) continue;
       ++done;
       const std::string camera = record.id.side == Side::kLeft ? "image_02" : "image_03";
-      EXPECT_EQ(record.image_path, fs::relative(Frame(kitti, record.id.frame, camera.c_str(),
-                                                      ("." + kind).c_str()),
-                                                kitti)
-                                       .generic_string());
+      EXPECT_EQ(
+          record.image_path,
+          fs::relative(Frame(kitti, record.id.frame, camera.c_str(), ("." + kind).c_str()), kitti)
+              .generic_string());
     }
     EXPECT_EQ(done, kind == "png" ? 6u : 2u);
     if (kind == "jpg") {
-      EXPECT_NE(output.find("missing image " +
-                            (kitti / kDrive / "image_02/data/0000000000").string() +
-                            ".jpg (a .png exists: --image-ext png reads it)"),
-                std::string::npos)
+      EXPECT_NE(
+          output.find("missing image " + (kitti / kDrive / "image_02/data/0000000000").string() +
+                      ".jpg (a .png exists: --image-ext png reads it)"),
+          std::string::npos)
           << output;
     }
     ASSERT_EQ(testing::RunDepthHints("inspect --quiet --json " + store.string(), &output), 0)
@@ -99,8 +99,7 @@ TEST(ImageExtension, AutoRefusesAFrameWithBothKindsAndTheChoiceIsRecorded) {
   // A manifest names its files itself.
   EXPECT_EQ(testing::RunDepthHints("generate --manifest m.csv --image-ext jpg --out x.h5", &output),
             1);
-  EXPECT_NE(output.find("--image-ext: chooses among a KITTI raw tree's images"),
-            std::string::npos)
+  EXPECT_NE(output.find("--image-ext: chooses among a KITTI raw tree's images"), std::string::npos)
       << output;
 }
 
@@ -115,11 +114,11 @@ fs::path ManifestStore(const fs::path& root, const std::string& sweep) {
                           << kDrive << "/image_03/data/0000000001.png\n";
   const fs::path store = root / "manifest.h5";
   std::string output;
-  EXPECT_EQ(testing::RunDepthHints("generate --quiet --size 256x80 --sweep " + sweep +
-                                       " --manifest " + manifest.string() + " --out " +
-                                       store.string(),
-                                   &output),
-            0)
+  EXPECT_EQ(
+      testing::RunDepthHints("generate --quiet --size 256x80 --sweep " + sweep + " --manifest " +
+                                 manifest.string() + " --out " + store.string(),
+                             &output),
+      0)
       << output;
   return store;
 }
@@ -129,9 +128,9 @@ TEST(Pictures, PictureDrawsAManifestStoreWithTitleCoverageAndColourBar) {
   const fs::path store = ManifestStore(root, "1x32,3x32");
   const fs::path picture = root / "right.png";
   std::string output;
-  ASSERT_EQ(testing::RunDepthHints("picture " + store.string() + " --image 'street/b 0 r' --out " +
-                                       picture.string(),
-                                   &output),
+  ASSERT_EQ(testing::RunDepthHints(
+                "picture " + store.string() + " --image 'street/b 0 r' --out " + picture.string(),
+                &output),
             0)
       << output;
   EXPECT_NE(output.find("image_03/data/0000000001.png"), std::string::npos) << output;
@@ -153,9 +152,9 @@ TEST(Pictures, TheReportOfAManifestStoreHasItsInputsAContentsListAndTheEqualSett
   const fs::path root = testing::MakeScratchDir("workflow_report");
   const fs::path store = ManifestStore(root, "1x32,2x32,3x32");
   std::string output;
-  ASSERT_EQ(testing::RunDepthHints("inspect --quiet " + store.string() + " --pictures " +
-                                       (root / "report").string(),
-                                   &output),
+  ASSERT_EQ(testing::RunDepthHints(
+                "inspect --quiet " + store.string() + " --pictures " + (root / "report").string(),
+                &output),
             0)
       << output;
   EXPECT_EQ(output.find("warning"), std::string::npos) << output;  // every input image found
@@ -200,9 +199,9 @@ TEST(RetryFailed, RedoesOnlyTheFailedRowsOfACompleteStore) {
   testing::ExpectSameImages(reference.string(), store.string());
 
   // Nothing to retry: no store of this job and no journal.
-  EXPECT_EQ(testing::RunDepthHints(job + " --retry-failed --out " + (root / "new.h5").string(),
-                                   &output),
-            1);
+  EXPECT_EQ(
+      testing::RunDepthHints(job + " --retry-failed --out " + (root / "new.h5").string(), &output),
+      1);
   EXPECT_NE(output.find("--retry-failed: " + (root / "new.h5").string() +
                         " is not a complete store of this job"),
             std::string::npos)
@@ -248,8 +247,7 @@ TEST(Check, CountsWhatIsThereEstimatesFromThisMachinesSpeedAndSuggestsTheRoot) {
   EXPECT_NE(output.find("as the last store made here"), std::string::npos) << output;
 
   // A root one level too deep finds nothing and names the root that would have worked.
-  ASSERT_EQ(generate(" --check --kitti-root " + (kitti / "2000_01_01").string() + out, &output),
-            1)
+  ASSERT_EQ(generate(" --check --kitti-root " + (kitti / "2000_01_01").string() + out, &output), 1)
       << output;
   EXPECT_NE(output.find("0 of 6 images present"), std::string::npos) << output;
   EXPECT_NE(output.find("did you mean --kitti-root " + kitti.string() + "?"), std::string::npos)
