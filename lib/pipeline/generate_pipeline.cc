@@ -414,8 +414,10 @@ std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
     double coverage_sum = 0;
     for (size_t row = 0; row < store.size(); ++row) {
       const ImageRecord& record = store.record(row);
+      // A done row must have read the file this job would read (--image-ext); a failed row's
+      // file may have appeared since (what --retry-failed is for).
       if (!(record.id == job.rows[row].id) || record.status == ImageStatus::kPending ||
-          record.image_path != job.rows[row].image_path) {
+          (record.status == ImageStatus::kDone && record.image_path != job.rows[row].image_path)) {
         return std::nullopt;
       }
       if (record.status == ImageStatus::kDone) {

@@ -34,7 +34,8 @@ TEST(ReportTable, QuotesCsvCellsAndEscapesHtml) {
   ReportTable table{"T <1>", "", {"a", "b"}, {{"x,y", "say \"hi\""}, {"<b>&'", "2"}}};
   EXPECT_EQ(FormatTableCsv(table), "a,b\r\n\"x,y\",\"say \"\"hi\"\"\"\r\n<b>&',2\r\n");
   const std::string html = FormatTableHtml(table);
-  EXPECT_NE(html.find("<h2>T &lt;1&gt;</h2>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<h2 id=\"t-1\">T &lt;1&gt;</h2>"), std::string::npos) << html;
+  EXPECT_EQ(HtmlAnchor("Lowest coverage (2xN = 3xN)"), "lowest-coverage-2xn-3xn");
   EXPECT_NE(html.find("<td>&lt;b&gt;&amp;&#39;</td><td class=\"n\">2</td>"), std::string::npos)
       << html;
   EXPECT_EQ(html.find("<b>"), std::string::npos) << html;
