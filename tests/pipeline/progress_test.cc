@@ -1,6 +1,6 @@
 // The progress reporter's rate and ETA count only this run's items, and its last line can show
 // the speed a summary measured.
-#include "pipeline/progress.h"
+#include "util/progress.h"
 
 #include <gtest/gtest.h>
 
