@@ -1,7 +1,11 @@
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "dataset/input_text.h"
@@ -9,6 +13,8 @@
 #include "pipeline/generate_pipeline.h"
 #include "util/progress.h"
 #include "pipeline/stop_signals.h"
+#include "stereo/sgbm_sweep.h"
+#include "store/hint_store_reader.h"
 
 namespace depth_hints::cli {
 namespace {
@@ -19,6 +25,7 @@ struct GenerateArgs {
   std::string layout;
   std::string root;
   std::string sides = "both";
+  std::string image_ext = "auto";
   std::string sweep;
   std::string holes = "reference";
   std::string confidence_signal = ConfidenceSignalName(ConfidenceSignal::kCombined);
@@ -27,7 +34,108 @@ struct GenerateArgs {
   int shard_count = 0;    // for JOB_COMPLETION_INDEX
   double log_interval = 30.0;
   bool quiet = false;
+  bool check = false;
 };
+
+// Where generate records how fast this machine made hints, for --check's estimates:
+// $XDG_CACHE_HOME/depth-hints (or ~/.cache/depth-hints)/generate_speed.json.
+std::filesystem::path SpeedRecordPath() {
+  const char* cache = std::getenv("XDG_CACHE_HOME");
+  const char* home = std::getenv("HOME");
+  const std::filesystem::path base = cache != nullptr && *cache != '\0'
+                                         ? std::filesystem::path(cache)
+                                         : std::filesystem::path(home ? home : "/tmp") / ".cache";
+  return base / "depth-hints" / "generate_speed.json";
+}
+
+// Records the speed of a run that made images (best effort: a cache that cannot be written
+// only costs --check its estimate).
+void RecordSpeed(const GenerateSummary& s, const GenerateOptions& options) {
+  const size_t made = s.images_done - s.images_resumed;
+  if (made == 0 || s.interrupted_by || s.store_bytes == 0) return;
+  const HintStoreReader store(s.store_path);
+  const StoreAttributes& attributes = store.attributes();
+  const nlohmann::json record = {
+      {"seconds_per_image", s.run_seconds / made},
+      {"images", made},
+      {"width", attributes.camera.width},
+      {"height", attributes.camera.height},
+      {"sgbm_runs", PlanSweep(attributes.sweep).setting_of_run.size()},
+      {"threads", options.threads},
+      {"store_bytes_per_image", static_cast<double>(s.store_bytes) / s.images_done}};
+  std::error_code error;
+  const std::filesystem::path path = SpeedRecordPath();
+  std::filesystem::create_directories(path.parent_path(), error);
+  std::ofstream(path) << record.dump(2) << '\n';
+}
+
+std::string Megabytes(double bytes) { return fmt::format("{:.1f} MB", bytes / 1e6); }
+
+int RunCheck(const GenerateOptions& options) {
+  const InputCheck check = CheckInputs(options);
+  fmt::print("generate --check: {} of {} images present, {} missing or unreadable\n", check.present,
+             check.present + check.missing, check.missing);
+  for (const InputCheck::Group& group : check.groups) {
+    fmt::print("  {:<48} {:>7} present {:>7} missing\n", group.name, group.present, group.missing);
+  }
+  constexpr size_t kListed = 20;
+  for (size_t i = 0; i < std::min(kListed, check.problems.size()); ++i) {
+    fmt::print("  missing: {}: {}\n", check.problems[i].image, check.problems[i].reason);
+  }
+  if (check.problems.size() > kListed) {
+    fmt::print("  ... and {} more\n", check.problems.size() - kListed);
+  }
+  if (check.present == 0) {
+    fmt::print("generate --check: no image found{}\n",
+               check.suggested_root
+                   ? fmt::format("; the split's images are under {}: did you mean --kitti-root {}?",
+                                 *check.suggested_root, *check.suggested_root)
+                   : "");
+    return kExitError;
+  }
+  if (check.source_size) {
+    fmt::print(
+        "  images       {}x{} on disk (header of the first), hints {}x{}, {} SGBM runs "
+        "each\n",
+        check.source_size->width, check.source_size->height, check.hint_size.width,
+        check.hint_size.height, check.distinct_runs);
+  }
+  const double pixels = static_cast<double>(check.hint_size.area());
+  const std::filesystem::path record_path = SpeedRecordPath();
+  std::ifstream record_file(record_path);
+  const nlohmann::json record = nlohmann::json::parse(record_file, nullptr, false);
+  if (record.is_object() && record.value("seconds_per_image", 0.0) > 0 &&
+      record.value("width", 0) > 0 && record.value("height", 0) > 0 &&
+      record.value("sgbm_runs", 0) > 0) {
+    const double recorded_pixels = record["width"].get<double>() * record["height"].get<double>();
+    const double work =
+        pixels * check.distinct_runs / (recorded_pixels * record["sgbm_runs"].get<double>());
+    const double seconds = check.present * record["seconds_per_image"].get<double>() * work;
+    fmt::print(
+        "  time         about {} on this machine: the last generate here made {} images "
+        "of {}x{} at {:.2f} s each with {} SGBM runs (recorded in {}), scaled by pixels "
+        "and runs\n",
+        FormatDuration(seconds), record.value("images", 0), record["width"].get<int>(),
+        record["height"].get<int>(), record["seconds_per_image"].get<double>(),
+        record["sgbm_runs"].get<int>(), record_path.string());
+    fmt::print(
+        "  store        about {} ({:.0f} KB per image, as the last store made here, "
+        "scaled by pixels)\n",
+        Megabytes(check.present * record.value("store_bytes_per_image", 0.0) * pixels /
+                  recorded_pixels),
+        record.value("store_bytes_per_image", 0.0) * pixels / recorded_pixels / 1e3);
+  } else {
+    // 331 KB per 1024x320 image on the shared KITTI frames: about 1 byte per pixel.
+    fmt::print(
+        "  time         unknown: no generate has been timed on this machine yet (a run "
+        "records its speed in {})\n",
+        record_path.string());
+    fmt::print("  store        about {} (about 1 byte per hint pixel, as on KITTI frames)\n",
+               Megabytes(check.present * pixels * 331e3 / (1024.0 * 320.0)));
+  }
+  fmt::print("  room needed  about twice the store while it is made (journal plus store)\n");
+  return kExitOk;
+}
 
 // The shard asked for by --shard, else by the environment (Slurm array, Kubernetes Indexed
 // Job); prints where it came from.
@@ -65,20 +173,22 @@ void PrintSummary(const GenerateSummary& s) {
   }
   if (s.interrupted_by) {
     fmt::print(
-        "generate: stopped by {} with {} images to go; they are kept in {}: re-run the "
-        "same command to resume\n",
-        SignalName(s.interrupted_by), s.images_total - s.images_done - s.images_failed,
-        s.journal_path);
+        "generate: stopped by {}: the {} images made so far are kept in {}; {} are not "
+        "made yet: run the same command again to make them\n",
+        SignalName(s.interrupted_by), s.images_done, s.journal_path,
+        s.images_total - s.images_done - s.images_failed);
   }
   fmt::print("  store        {} ({:.1f} MB, {:.0f} KB per image)\n", s.store_path,
              s.store_bytes / 1e6, s.images_done ? s.store_bytes / 1e3 / s.images_done : 0.0);
   fmt::print("  coverage     {:.4f} mean share of pixels with a hint\n", s.mean_coverage);
-  fmt::print("  speed        {:.2f} images/s, {} wall\n", s.images_per_second,
-             FormatDuration(s.wall_seconds));
   fmt::print(
-      "  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
-      "write {:.1f}s (summed over threads)\n",
-      t.read, t.match, t.fuse, t.encode, t.write);
+      "  speed        {:.2f} images/s (the {} images this run finished, made or failed, "
+      "in {}); {} wall\n",
+      s.images_per_second, s.images_done - s.images_resumed + s.images_failed,
+      FormatDuration(s.run_seconds), FormatDuration(s.wall_seconds));
+  fmt::print("  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
+             "write {:.1f}s (summed over threads)\n",
+             t.read, t.match, t.fuse, t.encode, t.write);
   fmt::print("  peak memory  {:.0f} MiB\n", s.peak_memory_mib);
   constexpr size_t kListed = 20;
   for (size_t i = 0; i < std::min(kListed, s.failures.size()); ++i) {
@@ -131,6 +241,14 @@ void ChooseInputs(GenerateArgs& args) {
   if (split_listed && args.sides != "both") {
     throw CLI::ValidationError("--sides", "a split list names the side of every image itself");
   }
+  if (args.image_ext != "auto" && !split_listed) {
+    throw CLI::ValidationError("--image-ext",
+                               "chooses among a KITTI raw tree's images (--kitti-root); a "
+                               "manifest or layout names its files itself");
+  }
+  options.image_extension = args.image_ext == "png"   ? ImageExtension::kPng
+                            : args.image_ext == "jpg" ? ImageExtension::kJpg
+                                                      : ImageExtension::kAuto;
   options.sides = args.sides == "left"    ? SideChoice::kLeft
                   : args.sides == "right" ? SideChoice::kRight
                                           : SideChoice::kBoth;
@@ -149,24 +267,31 @@ int Run(GenerateArgs& args) {
   options.fusion.confidence_signal = *ParseConfidenceSignal(args.confidence_signal);
   options.fusion.min_confidence = static_cast<uint8_t>(args.min_confidence);
   options.tool_version = DEPTH_HINTS_VERSION;
+  if (args.check) return RunCheck(options);
   options.shard = ChooseShard(args);
 
   std::unique_ptr<ProgressReporter> reporter;
-  const ScopedStopSignals stop_signals;
+  std::atomic<int> in_flight{0};
+  const ScopedStopSignals stop_signals("generate", "images", &in_flight);
   const GenerateSummary summary = RunGenerate(
       options,
       [&](size_t done, size_t failed, size_t total) {
         if (args.quiet) return;
         if (!reporter) {
-          reporter =
-              std::make_unique<ProgressReporter>("generate", total, stderr, args.log_interval);
+          // The first call comes before the first image, with the images of earlier runs.
+          reporter = std::make_unique<ProgressReporter>("generate", total, stderr,
+                                                        args.log_interval, done);
+          return;
         }
         reporter->Update(done, failed);
       },
-      &ScopedStopSignals::StopSignal);
-  if (reporter)
-    reporter->Finish(summary.images_done + summary.images_failed, summary.images_failed);
+      &ScopedStopSignals::StopSignal, &in_flight);
+  if (reporter) {
+    reporter->Finish(summary.images_done + summary.images_failed, summary.images_failed,
+                     summary.images_per_second);
+  }
   PrintSummary(summary);
+  RecordSpeed(summary, options);
   if (summary.interrupted_by) return kExitInterrupted;
   return summary.images_failed > 0 ? kExitSomeFailed : kExitOk;
 }
@@ -184,6 +309,13 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   CLI::Option* kitti_root = command->add_option("--kitti-root", o.kitti_root,
                                                 "KITTI raw root (holds <date>/<drive>/...)");
   command->add_option("--split", o.split_path, "split list: '<sequence> <frame> <l|r>' lines");
+  command
+      ->add_option("--image-ext", args->image_ext,
+                   "which KITTI images to read: png, jpg (or .jpeg), or auto: the one that "
+                   "exists (a frame with both fails, naming them: their hints differ). The file "
+                   "read is recorded per row (inspect shows it)")
+      ->check(CLI::IsMember({"auto", "png", "jpg"}))
+      ->capture_default_str();
   CLI::Option* manifest =
       command->add_option("--manifest", o.manifest_path, "CSV of stereo pairs (see below)")
           ->excludes(kitti_root);
@@ -196,7 +328,9 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   command->add_option("--sides", args->sides, "the images of each pair to make hints for")
       ->check(CLI::IsMember({"left", "right", "both"}))
       ->capture_default_str();
-  command->add_option("--out", o.out_path, "the store to write (.h5)")->required();
+  command->add_option("--out", o.out_path, "the store to write (.h5)")
+      ->required()
+      ->check(InExistingFolder());
   CLI::Option* size = command->add_option("--size", args->size, "hint resolution WIDTHxHEIGHT")
                           ->capture_default_str();
   command
@@ -228,9 +362,11 @@ void AddGenerateCommand(CLI::App& app, int* status) {
       ->check(CLI::Range(1, 255))
       ->capture_default_str();
   command->add_option("--threads", o.threads, "worker threads (0: all cores)")
+      ->check(CountOrZero("all cores"))
       ->capture_default_str();
   command
       ->add_option("--in-flight", o.images_in_flight, "images in memory at once (0: 2 per thread)")
+      ->check(CountOrZero("2 per thread"))
       ->capture_default_str();
   command->add_option("--deflate-level", o.deflate_level, "store compression 0..9")
       ->capture_default_str();
@@ -248,6 +384,16 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   command->add_flag("--restart", o.restart,
                     "make every image again: discard the journal of an unfinished run (instead "
                     "of resuming it) or a complete store (instead of keeping it)");
+  command
+      ->add_flag("--retry-failed", o.retry_failed,
+                 "make only the failed rows again (after adding the missing images, say): of a "
+                 "complete store of this job, whose done rows are kept as they are, or of its "
+                 "journal")
+      ->excludes("--restart");
+  command->add_flag("--check", args->check,
+                    "read only folder listings and image headers: print per sequence the images "
+                    "present and missing, the time (from the speed generate measured on this "
+                    "machine) and store size; exit 1 when no image is found");
   command->add_flag("--quiet", args->quiet, "no progress output");
   command->callback([args, status] { *status = Run(*args); });
 }

@@ -24,6 +24,7 @@
 
 #include "dataset/input_text.h"
 #include "dataset/split_list.h"
+#include "image/image_header.h"
 #include "image/image_io.h"
 #include "pipeline/hint_job.h"
 #include "pipeline/stop_signals.h"
@@ -91,6 +92,11 @@ void ValidateOptions(const GenerateOptions& options) {
         fmt::format("KITTI root {} is not a readable folder", options.kitti_root));
   }
   if (options.out_path.empty()) throw std::invalid_argument("no output store given");
+  if (options.restart && options.retry_failed) {
+    throw std::invalid_argument(
+        "--restart makes every row again, --retry-failed only the failed "
+        "ones: give one of them");
+  }
   if (fs::is_directory(options.out_path, error)) {
     throw std::runtime_error(
         fmt::format("output {} is a folder; give the path of the store file", options.out_path));
@@ -125,7 +131,8 @@ StereoManifest ReadInputs(const GenerateOptions& options) {
   if (options.layout == StereoLayout::kMiddlebury2014) {
     return Middlebury2014Manifest(options.layout_root);
   }
-  return KittiRawManifest(options.kitti_root, ReadSplitList(options.split_path));
+  return KittiRawManifest(options.kitti_root, ReadSplitList(options.split_path),
+                          options.image_extension);
 }
 
 // The store rows of the manifest's lines, and their pairs' files: one row per side a line
@@ -315,6 +322,14 @@ Job PlanJob(const GenerateOptions& options) {
     attributes.split_path = fs::absolute(listing).string();
   }
   attributes.split_sha256 = manifest.sha256;
+  for (size_t row = 0; row < job.rows.size(); ++row) {
+    const PairFiles& pair = job.files[row];
+    const std::string& base = job.rows[row].id.side == Side::kLeft ? pair.left : pair.right;
+    if (!base.empty()) {
+      job.rows[row].image_path =
+          fs::path(base).lexically_relative(attributes.source_root).generic_string();
+    }
+  }
   job.store_path = options.out_path;
   if (options.shard) job.store_path = ShardStorePath(options.out_path, *options.shard);
   CheckOutputIsNoInput(job.store_path, options, job.files);
@@ -341,6 +356,12 @@ std::string JobText(const Job& job, const GenerateOptions& options) {
   for (const auto& [name, value] : AttributeValues(job.attributes)) text[name] = value;
   text["deflate_level"] = options.deflate_level;
   text["rows"] = job.rows.size();
+  // Which kind of file each row reads (--image-ext): a journal of PNG hints is not resumed with
+  // JPEG images.
+  text["jpeg_rows"] = std::count_if(job.rows.begin(), job.rows.end(), [](const ImageRecord& row) {
+    const std::string extension = fs::path(row.image_path).extension().string();
+    return extension == ".jpg" || extension == ".jpeg";
+  });
   if (job.placement) {
     text["shard"] = fmt::format("{}/{}", job.placement->index, job.placement->count);
   }
@@ -441,6 +462,43 @@ void CheckStoreIsOurs(const Job& job, bool restart) {
   }
 }
 
+// A folder one level above or below `root` under which some of the first rows' images are.
+std::optional<std::string> NearbyKittiRoot(const std::string& root,
+                                           const std::vector<ImageRecord>& rows,
+                                           ImageExtension extension) {
+  std::vector<fs::path> candidates = {fs::absolute(root).lexically_normal().parent_path()};
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(root, error)) {
+    if (entry.is_directory(error)) candidates.push_back(entry.path());
+  }
+  constexpr size_t kTried = 8;
+  for (const fs::path& candidate : candidates) {
+    for (size_t row = 0; row < std::min(rows.size(), kTried); ++row) {
+      const ImageId& id = rows[row].id;
+      if (id.frame < 0) continue;
+      if (FindKittiImageFile(candidate.string(), id.sequence, id.frame, id.side, extension).path) {
+        return candidate.string();
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+// --retry-failed on a complete store of this job: its done rows become a journal, their chunks
+// encoded again from the store's hints (the same bytes: the same data at the same deflate
+// level), so that the run makes only the failed rows and the done ones stay as they are.
+void JournalDoneRows(const Job& job, const GenerateOptions& options) {
+  const HintStoreReader store(job.store_path);
+  HintJournal journal(job.journal_path, JobText(job, options));
+  for (size_t row = 0; row < store.size(); ++row) {
+    const ImageRecord& record = store.record(row);
+    if (record.status != ImageStatus::kDone) continue;
+    journal.Append(row, SplitText(record.id), record,
+                   EncodeHint(store.ReadHint(row), options.deflate_level));
+  }
+  journal.Sync();
+}
+
 // The summary of the store at job.store_path if it is complete and of this very job (same
 // attributes and rows), else nullopt.
 std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
@@ -456,7 +514,10 @@ std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
     double coverage_sum = 0;
     for (size_t row = 0; row < store.size(); ++row) {
       const ImageRecord& record = store.record(row);
-      if (!(record.id == job.rows[row].id) || record.status == ImageStatus::kPending) {
+      // A done row must have read the file this job would read (--image-ext); a failed row's
+      // file may have appeared since (what --retry-failed is for).
+      if (!(record.id == job.rows[row].id) || record.status == ImageStatus::kPending ||
+          (record.status == ImageStatus::kDone && record.image_path != job.rows[row].image_path)) {
         return std::nullopt;
       }
       if (record.status == ImageStatus::kDone) {
@@ -499,12 +560,60 @@ void WriteSummary(const GenerateSummary& summary) {
 
 }  // namespace
 
+InputCheck CheckInputs(const GenerateOptions& options) {
+  ValidateOptions(options);
+  const Job job = PlanJob(options);
+  InputCheck check;
+  check.hint_size = {job.attributes.camera.width, job.attributes.camera.height};
+  check.distinct_runs = PlanSweep(job.attributes.sweep).setting_of_run.size();
+  std::map<std::string, size_t> group_of_name;
+  for (size_t row = 0; row < job.rows.size(); ++row) {
+    const ImageRecord& record = job.rows[row];
+    std::string name = record.id.sequence;
+    if (options.kitti_root.empty()) {
+      const size_t slash = name.rfind('/');
+      name = slash == std::string::npos ? "(no folder)" : name.substr(0, slash);
+    }
+    const auto [known, is_new] = group_of_name.try_emplace(name, check.groups.size());
+    if (is_new) check.groups.push_back({name});
+    InputCheck::Group& group = check.groups[known->second];
+    std::string problem = record.error;
+    if (problem.empty()) {
+      try {
+        const cv::Size left = ReadImageSize(job.files[row].left);
+        const cv::Size right = ReadImageSize(job.files[row].right);
+        if (left != right) {
+          problem = fmt::format("left and right images differ in size ({}x{} vs {}x{}): {} / {}",
+                                left.width, left.height, right.width, right.height,
+                                job.files[row].left, job.files[row].right);
+        } else if (!check.source_size) {
+          check.source_size = left;
+        }
+      } catch (const ImageError& error) {
+        problem = error.what();
+      }
+    }
+    if (problem.empty()) {
+      ++group.present;
+      ++check.present;
+    } else {
+      ++group.missing;
+      ++check.missing;
+      check.problems.push_back({SplitText(record.id), problem});
+    }
+  }
+  if (check.present == 0 && !options.kitti_root.empty()) {
+    check.suggested_root = NearbyKittiRoot(options.kitti_root, job.rows, options.image_extension);
+  }
+  return check;
+}
+
 std::string SummaryPath(const std::string& store_path) {
   return fs::path(store_path).replace_extension(".summary.json").string();
 }
 
 GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallback& progress,
-                            const StopCheck& stop) {
+                            const StopCheck& stop, std::atomic<int>* in_flight) {
   const auto start = Clock::now();
   ValidateOptions(options);
   const Job job = PlanJob(options);
@@ -513,11 +622,21 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   if (options.restart) {
     fs::remove(job.journal_path, error);
   } else if (!fs::exists(job.journal_path, error)) {
-    if (std::optional<GenerateSummary> complete = CompleteStoreOf(job)) {
+    std::optional<GenerateSummary> complete = CompleteStoreOf(job);
+    if (complete && (!options.retry_failed || complete->images_failed == 0)) {
       complete->shard = options.shard;
       complete->wall_seconds = SecondsSince(start);
       complete->peak_memory_mib = PeakMemoryMiB();
       return *complete;
+    }
+    if (options.retry_failed) {
+      if (!complete) {
+        throw std::invalid_argument(fmt::format(
+            "--retry-failed: {} is not a complete store of this job, and there is no journal "
+            "{} of it: there are no failed rows to retry (run without --retry-failed)",
+            job.store_path, job.journal_path));
+      }
+      JournalDoneRows(job, options);
     }
   }
   HintJournal journal(job.journal_path, JobText(job, options));
@@ -545,7 +664,9 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   const auto stop_signal = [&stop] { return stop ? stop() : 0; };
   std::vector<ImageTask> failures;
   size_t next_row = 0;
-  auto last_sync = Clock::now();
+  if (progress) progress(summary.images_done, 0, summary.images_total);
+  const auto pipeline_start = Clock::now();
+  auto last_sync = pipeline_start;
   try {
     tbb::parallel_pipeline(
         tokens,
@@ -567,7 +688,9 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
                 tbb::filter_mode::parallel,
                 [&](std::shared_ptr<ImageTask> task) -> std::shared_ptr<ImageTask> {
                   if (stop_signal() != 0) return nullptr;  // dropped: a re-run makes it
+                  if (in_flight) ++*in_flight;
                   ComputeImage(options, matcher, job.attributes.camera, &workspaces.local(), *task);
+                  if (in_flight) --*in_flight;
                   return task;
                 }) &
             tbb::make_filter<std::shared_ptr<ImageTask>, void>(
@@ -600,6 +723,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
                   }
                 }));
     journal.Sync();
+    summary.run_seconds = SecondsSince(pipeline_start);
   } catch (const StoreError& failure) {
     throw StoreError(
         fmt::format("{}; the {} images done so far are kept in {}: re-run the same "
@@ -614,8 +738,8 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
     fs::remove(job.journal_path, error);
   }
   summary.wall_seconds = SecondsSince(start);
-  const size_t computed = summary.images_done - summary.images_resumed;
-  summary.images_per_second = computed / std::max(summary.wall_seconds, 1e-9);
+  const size_t finished = summary.images_done - summary.images_resumed + summary.images_failed;
+  summary.images_per_second = finished / std::max(summary.run_seconds, 1e-9);
   summary.mean_coverage = summary.images_done > 0 ? coverage_sum / summary.images_done : 0.0;
   summary.store_bytes = summary.interrupted_by ? 0 : fs::file_size(job.store_path, error);
   summary.peak_memory_mib = PeakMemoryMiB();
@@ -641,6 +765,7 @@ std::string SummaryToJson(const GenerateSummary& summary) {
   json["images_pending"] = summary.images_total - summary.images_done - summary.images_failed;
   json["mean_coverage"] = summary.mean_coverage;
   json["wall_seconds"] = summary.wall_seconds;
+  json["run_seconds"] = summary.run_seconds;
   json["images_per_second"] = summary.images_per_second;
   const StageSeconds& s = summary.stage_seconds;
   json["stage_seconds"] = {{"read", s.read},
