@@ -20,7 +20,6 @@ option(DEPTH_HINTS_BUILD_TRAINER "Build the LibTorch trainer (needs libtorch-dev
 if(DEPTH_HINTS_BUILD_TRAINER AND NOT Torch_FOUND)
   message(FATAL_ERROR "DEPTH_HINTS_BUILD_TRAINER needs LibTorch: install libtorch-dev (./setup.sh)")
 endif()
-option(DEPTH_HINTS_PORTABLE "Do not enable this CPU's AVX2/FMA instructions" OFF)
 option(DEPTH_HINTS_WERROR "Treat compiler warnings as errors (CI and ./setup.sh test)" OFF)
 
 include(cmake/CompilerOptions.cmake)

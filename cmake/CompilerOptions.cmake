@@ -6,9 +6,9 @@ if(DEPTH_HINTS_WERROR)
   add_compile_options(-Werror)
 endif()
 
-# std::fma must be a single instruction to be fast; enable the instruction sets this machine has.
+# The binary targets the x86-64 baseline, so that it runs on every node of a cluster. Code with
+# an AVX2 copy (the native SGBM kernels) is compiled a second time with DEPTH_HINTS_AVX2_FLAGS
+# and chosen at run time; both copies give the same bits.
 include(CheckCXXCompilerFlag)
-check_cxx_compiler_flag("-mavx2 -mfma" DEPTH_HINTS_HAS_AVX2_FMA)
-if(DEPTH_HINTS_HAS_AVX2_FMA AND NOT DEPTH_HINTS_PORTABLE)
-  add_compile_options(-mavx2 -mfma)
-endif()
+check_cxx_compiler_flag("-mavx2" DEPTH_HINTS_HAS_AVX2)
+set(DEPTH_HINTS_AVX2_FLAGS -mavx2)
