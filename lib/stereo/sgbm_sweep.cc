@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <map>
+#include <stdexcept>
 #include <utility>
 
 namespace depth_hints {
@@ -16,11 +17,20 @@ cv::Ptr<cv::StereoSGBM> CreateMatcher(const SweepConfig& config, int setting) {
   const SgbmCommonParams& c = config.common;
   return cv::StereoSGBM::create(c.min_disparity, s.num_disparities, s.block_size, c.p1, c.p2,
                                 c.disp12_max_diff, c.pre_filter_cap, c.uniqueness_ratio,
-                                c.speckle_window_size, c.speckle_range,
-                                cv::StereoSGBM::MODE_SGBM);
+                                c.speckle_window_size, c.speckle_range, cv::StereoSGBM::MODE_SGBM);
 }
 
 }  // namespace
+
+const char* MatcherName(MatcherKind kind) {
+  return kind == MatcherKind::kNative ? "native" : "opencv";
+}
+
+MatcherKind ParseMatcherKind(const std::string& text) {
+  if (text == "native") return MatcherKind::kNative;
+  if (text == "opencv") return MatcherKind::kOpenCv;
+  throw std::invalid_argument("unknown matcher '" + text + "' (expected native or opencv)");
+}
 
 SweepPlan PlanSweep(const SweepConfig& config) {
   SweepPlan plan;
@@ -35,8 +45,12 @@ SweepPlan PlanSweep(const SweepConfig& config) {
   return plan;
 }
 
-SweepMatcher::SweepMatcher(const SweepConfig& config)
-    : config_(config), plan_(PlanSweep(config)) {}
+SweepMatcher::SweepMatcher(const SweepConfig& config, MatcherKind kind, KernelIsa isa)
+    : config_(config), plan_(PlanSweep(config)), kind_(kind) {
+  if (kind_ == MatcherKind::kNative) {
+    native_ = std::make_unique<NativeSweep>(config_, plan_.setting_of_run, isa);
+  }
+}
 
 cv::Mat SweepMatcher::MatchRun(int run, const cv::Mat& left_rgb, const cv::Mat& right_rgb,
                                Side side) const {
@@ -61,8 +75,9 @@ cv::Mat SweepMatcher::MatchRun(int run, const cv::Mat& left_rgb, const cv::Mat& 
 std::vector<cv::Mat> SweepMatcher::MatchAll(const cv::Mat& left_rgb, const cv::Mat& right_rgb,
                                             Side side) const {
   std::vector<cv::Mat> runs(plan_.setting_of_run.size());
+  if (native_) native_->MatchInto(left_rgb, right_rgb, side, &runs);
   tbb::parallel_for(size_t{0}, runs.size(), [&](size_t run) {
-    runs[run] = MatchRun(static_cast<int>(run), left_rgb, right_rgb, side);
+    if (runs[run].empty()) runs[run] = MatchRun(static_cast<int>(run), left_rgb, right_rgb, side);
   });
   return runs;
 }

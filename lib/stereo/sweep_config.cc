@@ -31,8 +31,8 @@ std::vector<SweepSetting> ParseSweepSettings(const std::string& text) {
     std::stringstream fields(item);
     if (!(fields >> setting.block_size >> separator >> setting.num_disparities) ||
         separator != 'x' || (fields >> rest)) {
-      throw std::invalid_argument(fmt::format(
-          "bad sweep setting '{}': expected BLOCKxDISPARITIES, e.g. 3x128", item));
+      throw std::invalid_argument(
+          fmt::format("bad sweep setting '{}': expected BLOCKxDISPARITIES, e.g. 3x128", item));
     }
     if (setting.block_size < 1 || setting.block_size > 11) {
       throw std::invalid_argument(
