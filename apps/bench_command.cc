@@ -12,17 +12,22 @@ void AddBenchCommand(CLI::App& app, int* status) {
   struct Args {
     BenchmarkOptions options;
     std::string size = "1024x320";
+    std::string matcher = MatcherName(kDefaultMatcher);
   };
   auto args = std::make_shared<Args>();
   BenchmarkOptions& o = args->options;
   o.scratch_dir = (std::filesystem::temp_directory_path() / "depth_hints_bench").string();
   CLI::App* command = app.add_subcommand(
-      "bench", "Time (a) the bare SGBM runs on all cores and (b) the whole pipeline");
+      "bench",
+      "Time (a) the bare OpenCV SGBM runs on all cores, (b) the whole pipeline and (c) the bare "
+      "native sweep on all cores");
   command->add_option("--kitti-root", o.kitti_root, "KITTI raw root")->required();
   command->add_option("--split", o.split_path, "split list of the frames to time")->required();
   command->add_option("--images", o.max_images, "first N images of the split (0: all)")
       ->capture_default_str();
-  command->add_option("--size", args->size, "hint resolution WIDTHxHEIGHT")
+  command->add_option("--size", args->size, "hint resolution WIDTHxHEIGHT")->capture_default_str();
+  command->add_option("--matcher", args->matcher, "the matcher of the pipeline run (b)")
+      ->check(CLI::IsMember({"native", "opencv"}))
       ->capture_default_str();
   command->add_option("--threads", o.threads, "threads (0: all cores)")->capture_default_str();
   command->add_option("--repeats", o.repeats, "alternate (a) and (b) this often; best counts")
@@ -31,17 +36,23 @@ void AddBenchCommand(CLI::App& app, int* status) {
       ->capture_default_str();
   command->callback([args, status] {
     args->options.hint_size = ParseSize(args->size);
+    args->options.matcher = ParseMatcherKind(args->matcher);
     const BenchmarkResult r = RunBenchmark(args->options);
     fmt::print("bench: {} images at {}, {} distinct SGBM runs each, {} threads\n", r.images,
                args->size, r.runs_per_image, r.threads);
-    fmt::print("  (a) bare SGBM runs, all cores   {:7.3f} images/s\n", r.sgbm_images_per_second);
-    fmt::print("  (b) whole pipeline              {:7.3f} images/s\n",
-               r.pipeline_images_per_second);
-    fmt::print("  (b)/(a)                         {:7.1f} %\n",
-               100.0 * r.pipeline_images_per_second / r.sgbm_images_per_second);
-    fmt::print("  one thread, per image: SGBM {:.0f} ms, fusion {:.0f} ms ({:.1f} % of SGBM)\n",
-               r.sgbm_ms_per_image, r.fuse_ms_per_image,
-               100.0 * r.fuse_ms_per_image / r.sgbm_ms_per_image);
+    fmt::print("  (a) bare OpenCV SGBM runs, all cores  {:7.3f} images/s\n",
+               r.sgbm_images_per_second);
+    fmt::print("  (b) whole pipeline, {:6} matcher   {:7.3f} images/s   (b)/(a) {:5.2f}\n",
+               args->matcher, r.pipeline_images_per_second,
+               r.pipeline_images_per_second / r.sgbm_images_per_second);
+    fmt::print("  (c) bare native sweep ({}), all cores {:7.3f} images/s   (c)/(a) {:5.2f}\n",
+               r.native_kernels, r.native_images_per_second,
+               r.native_images_per_second / r.sgbm_images_per_second);
+    fmt::print(
+        "  one thread, per image: OpenCV SGBM {:.0f} ms, native {:.0f} ms ({:.2f}x), "
+        "fusion {:.0f} ms\n",
+        r.sgbm_ms_per_image, r.native_ms_per_image, r.sgbm_ms_per_image / r.native_ms_per_image,
+        r.fuse_ms_per_image);
     fmt::print("  store {:.0f} KB per image, peak memory {:.0f} MiB\n", r.store_kb_per_image,
                r.peak_memory_mib);
     *status = kExitOk;

@@ -20,6 +20,7 @@ struct GenerateArgs {
   std::string sides = "both";
   std::string sweep;
   std::string holes = "reference";
+  std::string matcher = MatcherName(kDefaultMatcher);
   std::string shard;      // "K/N", "off", or empty: from the environment
   int shard_count = 0;    // for JOB_COMPLETION_INDEX
   double log_interval = 30.0;
@@ -55,24 +56,27 @@ void PrintSummary(const GenerateSummary& s) {
              s.images_failed,
              s.images_resumed ? fmt::format(" ({} done by an earlier run)", s.images_resumed) : "");
   if (s.was_complete) {
-    fmt::print("generate: {} was already complete for this job and is kept as it is (--restart "
-               "makes it again)\n",
-               s.store_path);
+    fmt::print(
+        "generate: {} was already complete for this job and is kept as it is (--restart "
+        "makes it again)\n",
+        s.store_path);
   }
   if (s.interrupted_by) {
-    fmt::print("generate: stopped by {} with {} images to go; they are kept in {}: re-run the "
-               "same command to resume\n",
-               SignalName(s.interrupted_by), s.images_total - s.images_done - s.images_failed,
-               s.journal_path);
+    fmt::print(
+        "generate: stopped by {} with {} images to go; they are kept in {}: re-run the "
+        "same command to resume\n",
+        SignalName(s.interrupted_by), s.images_total - s.images_done - s.images_failed,
+        s.journal_path);
   }
   fmt::print("  store        {} ({:.1f} MB, {:.0f} KB per image)\n", s.store_path,
              s.store_bytes / 1e6, s.images_done ? s.store_bytes / 1e3 / s.images_done : 0.0);
   fmt::print("  coverage     {:.4f} mean share of pixels with a hint\n", s.mean_coverage);
   fmt::print("  speed        {:.2f} images/s, {} wall\n", s.images_per_second,
              FormatDuration(s.wall_seconds));
-  fmt::print("  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
-             "write {:.1f}s (summed over threads)\n",
-             t.read, t.match, t.fuse, t.encode, t.write);
+  fmt::print(
+      "  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
+      "write {:.1f}s (summed over threads)\n",
+      t.read, t.match, t.fuse, t.encode, t.write);
   fmt::print("  peak memory  {:.0f} MiB\n", s.peak_memory_mib);
   constexpr size_t kListed = 20;
   for (size_t i = 0; i < std::min(kListed, s.failures.size()); ++i) {
@@ -139,6 +143,7 @@ int Run(GenerateArgs& args) {
     options.sweep.settings = ParseSweepSettings(args.sweep);
   }
   options.fusion.hole_rule = *ParseHoleRule(args.holes);  // checked by CLI11
+  options.matcher = ParseMatcherKind(args.matcher);
   options.tool_version = DEPTH_HINTS_VERSION;
   options.shard = ChooseShard(args);
 
@@ -149,14 +154,14 @@ int Run(GenerateArgs& args) {
       [&](size_t done, size_t failed, size_t total) {
         if (args.quiet) return;
         if (!reporter) {
-          reporter = std::make_unique<ProgressReporter>("generate", total, stderr,
-                                                        args.log_interval);
+          reporter =
+              std::make_unique<ProgressReporter>("generate", total, stderr, args.log_interval);
         }
         reporter->Update(done, failed);
       },
       &ScopedStopSignals::StopSignal);
-  if (reporter) reporter->Finish(summary.images_done + summary.images_failed,
-                                 summary.images_failed);
+  if (reporter)
+    reporter->Finish(summary.images_done + summary.images_failed, summary.images_failed);
   PrintSummary(summary);
   if (summary.interrupted_by) return kExitInterrupted;
   return summary.images_failed > 0 ? kExitSomeFailed : kExitOk;
@@ -204,15 +209,21 @@ void AddGenerateCommand(CLI::App& app, int* status) {
                    "one (docs/hint-modes.md)")
       ->check(CLI::IsMember({"reference", "never-win"}))
       ->capture_default_str();
+  command
+      ->add_option("--matcher", args->matcher,
+                   "SGBM code: native (ours) or opencv; the same bits (docs/matcher.md)")
+      ->check(CLI::IsMember({"native", "opencv"}))
+      ->capture_default_str();
   command->add_option("--threads", o.threads, "worker threads (0: all cores)")
       ->capture_default_str();
-  command->add_option("--in-flight", o.images_in_flight,
-                      "images in memory at once (0: 2 per thread)")
+  command
+      ->add_option("--in-flight", o.images_in_flight, "images in memory at once (0: 2 per thread)")
       ->capture_default_str();
   command->add_option("--deflate-level", o.deflate_level, "store compression 0..9")
       ->capture_default_str();
-  command->add_option("--log-interval", args->log_interval,
-                      "seconds between progress lines when not on a terminal")
+  command
+      ->add_option("--log-interval", args->log_interval,
+                   "seconds between progress lines when not on a terminal")
       ->capture_default_str();
   command->add_option("--shard", args->shard,
                       "make only shard K/N (0 <= K < N) of the split, into "

@@ -144,3 +144,22 @@ option(DEPTH_HINTS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (nee
 if(DEPTH_HINTS_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# Micro-benchmarks of the kernels (Google Benchmark): built beside their tests, never run by ctest.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(stereo_benchmark stereo/sgbm_benchmark.cc)
+  target_link_libraries(stereo_benchmark PRIVATE dh_stereo benchmark::benchmark)
+  target_compile_definitions(stereo_benchmark PRIVATE
+    DEPTH_HINTS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+endif()
+
+# The baseline path on a CPU without AVX2, under qemu-user (label `system`; skips without qemu or
+# ../shared): matcher equality on a bounded set of images, the fusion tests, and a two-image
+# generate whose hints must equal the native run's.
+add_test(NAME system.qemu_baseline
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/qemu_baseline.sh $<TARGET_FILE:depth-hints>
+    $<TARGET_FILE:stereo_tests> $<TARGET_FILE:fusion_tests> ${PROJECT_SOURCE_DIR}/../shared
+    ${CMAKE_CURRENT_BINARY_DIR}/qemu_baseline)
+set_tests_properties(system.qemu_baseline PROPERTIES
+  LABELS system SKIP_RETURN_CODE 77 TIMEOUT 1800)

@@ -1,11 +1,12 @@
-// `bench`: on the same frames, in one run, (a) the bare distinct SGBM runs on all cores — the
-// limit of the job — and (b) the whole generate pipeline, and their ratio.
+// `bench`: on the same frames, in one run, (a) the bare distinct OpenCV SGBM runs on all cores,
+// (b) the whole generate pipeline with the chosen matcher, (c) the bare native sweep on all
+// cores, and their ratios to (a).
 #pragma once
 
 #include <opencv2/core.hpp>
-
 #include <string>
 
+#include "stereo/sgbm_sweep.h"
 #include "stereo/sweep_config.h"
 
 namespace depth_hints {
@@ -16,19 +17,23 @@ struct BenchmarkOptions {
   size_t max_images = 0;  // first N images of the split (0: all)
   cv::Size hint_size{1024, 320};
   SweepConfig sweep = SweepConfig::Reference();
-  int threads = 0;        // 0: all cores
-  int repeats = 1;        // (a) and (b) alternate this many times; the best time of each counts
+  MatcherKind matcher = kDefaultMatcher;  // of (b)
+  int threads = 0;                        // 0: all cores
+  int repeats = 1;  // (a), (b) and (c) alternate this many times; the best time of each counts
   std::string scratch_dir;  // where (b) writes its store
 };
 
 struct BenchmarkResult {
   size_t images = 0;
-  size_t runs_per_image = 0;          // distinct SGBM runs
+  size_t runs_per_image = 0;  // distinct SGBM runs
   int threads = 0;
-  double sgbm_images_per_second = 0;  // (a)
+  double sgbm_images_per_second = 0;      // (a)
   double pipeline_images_per_second = 0;  // (b), reading, matching, fusing, writing
-  double fuse_ms_per_image = 0;       // fusion alone, one thread
-  double sgbm_ms_per_image = 0;       // all distinct SGBM runs of one image, one thread
+  double native_images_per_second = 0;    // (c)
+  std::string native_kernels;             // "avx2" or "baseline"
+  double fuse_ms_per_image = 0;           // fusion alone, one thread
+  double sgbm_ms_per_image = 0;           // all distinct OpenCV SGBM runs of one image, one thread
+  double native_ms_per_image = 0;         // the native sweep of one image, one thread
   double store_kb_per_image = 0;
   double peak_memory_mib = 0;
 };

@@ -239,6 +239,7 @@ Job PlanJob(const GenerateOptions& options) {
   attributes.tool_version = options.tool_version;
   attributes.hole_rule = options.fusion.hole_rule;
   attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
+  attributes.matcher = MatcherName(options.matcher);
   if (options.layout) {
     attributes.source_root = fs::absolute(options.layout_root).string();
     attributes.split_path = LayoutListing(*options.layout, attributes.source_root);
@@ -418,7 +419,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
   const size_t tokens = options.images_in_flight > 0 ? options.images_in_flight : 2 * threads;
-  const SweepMatcher matcher(job.attributes.sweep);
+  const SweepMatcher matcher(job.attributes.sweep, options.matcher);
   // Fusion never waits on TBB, so a thread never uses its workspace for two images at once.
   tbb::enumerable_thread_specific<FusionWorkspace> workspaces;
 

@@ -9,9 +9,8 @@
 // `restart`).
 #pragma once
 
-#include <opencv2/core.hpp>
-
 #include <functional>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +18,7 @@
 #include "dataset/stereo_manifest.h"
 #include "fusion/fusion.h"
 #include "pipeline/shard.h"
+#include "stereo/sgbm_sweep.h"
 #include "stereo/sweep_config.h"
 #include "store/hint_encoding.h"
 
@@ -37,20 +37,21 @@ struct GenerateOptions {
   std::optional<StereoLayout> layout;  // scanned layouts only: kitti-raw is kitti_root + split
   std::string layout_root;
   SideChoice sides = SideChoice::kBoth;  // of each pair of a manifest or scanned layout
-  std::string out_path;            // the store (for a shard: see ShardStorePath)
-  std::optional<Shard> shard;      // set: make only this shard of the split list
-  bool restart = false;            // make everything again: no resuming, no keeping the store
+  std::string out_path;                  // the store (for a shard: see ShardStorePath)
+  std::optional<Shard> shard;            // set: make only this shard of the split list
+  bool restart = false;                  // make everything again: no resuming, no keeping the store
   cv::Size hint_size{1024, 320};
   // Hints at the images' own size instead of hint_size: that of the first pair, which every
   // image must have (an image of another size fails, naming both sizes).
   bool native_size = false;
   SweepConfig sweep = SweepConfig::Reference();
   FusionOptions fusion;  // the hole rule
+  MatcherKind matcher = kDefaultMatcher;  // both give the same bits; native is faster
   // Scale the sweep's disparity counts by hint width / 1024 (the width the reference sweep is
   // made for), rounded to multiples of 16; for a sweep that was not given explicitly.
   bool scale_sweep = false;
-  int threads = 0;                 // 0: all cores
-  int images_in_flight = 0;        // 0: 2 per thread
+  int threads = 0;           // 0: all cores
+  int images_in_flight = 0;  // 0: 2 per thread
   int deflate_level = kDefaultDeflateLevel;
   std::string tool_version;
 };
@@ -66,19 +67,19 @@ struct StageSeconds {
 };
 
 struct GenerateSummary {
-  std::string store_path;          // the store made (or, when interrupted, to be made)
+  std::string store_path;  // the store made (or, when interrupted, to be made)
   std::string journal_path;
   std::optional<Shard> shard;
   size_t images_total = 0, images_done = 0, images_failed = 0;
-  size_t images_resumed = 0;       // of images_done, those taken from the journal of a run before
-  int interrupted_by = 0;          // the stop signal that ended the run early; 0: it completed
-  bool was_complete = false;       // the store was already complete for this job: kept as it is
-  double mean_coverage = 0;      // over done images
+  size_t images_resumed = 0;  // of images_done, those taken from the journal of a run before
+  int interrupted_by = 0;     // the stop signal that ended the run early; 0: it completed
+  bool was_complete = false;  // the store was already complete for this job: kept as it is
+  double mean_coverage = 0;   // over done images
   double wall_seconds = 0;
   double images_per_second = 0;  // images made by this run (not resumed) / wall time
   StageSeconds stage_seconds;
   uint64_t store_bytes = 0;
-  double peak_memory_mib = 0;    // peak resident set of the process
+  double peak_memory_mib = 0;  // peak resident set of the process
   std::vector<ImageFailure> failures;
 };
 

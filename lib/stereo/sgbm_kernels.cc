@@ -22,11 +22,14 @@ namespace depth_hints::sgbm_kernels::DEPTH_HINTS_SGBM_ISA {
 namespace {
 
 typedef int16_t V __attribute__((vector_size(32)));
+typedef int16_t V8 __attribute__((vector_size(16)));
 typedef uint8_t Bytes16 __attribute__((vector_size(16)));
 constexpr int kLanes = 16;
 constexpr int kMaxCost = 32767;
 constexpr int kInvalid = -16;  // (minDisparity - 1) * 16
-constexpr int kPadLead = 16;   // elements before each path vector (its d = -1 is a pad)
+// Path vectors of D values lie kPad apart, the gap between two holding the pads (d = -1 of one,
+// d = D of the other); a block of n vectors takes n * PathStride(D) + kPad elements.
+constexpr int kPad = 16;
 
 inline V Load(const int16_t* p) {
   V v;
@@ -43,14 +46,48 @@ inline V Splat(int x) {
   const int16_t s = static_cast<int16_t>(x);
   return V{s, s, s, s, s, s, s, s, s, s, s, s, s, s, s, s};
 }
-inline V Min(V a, V b) { return a < b ? a : b; }
+inline V Min(V a, V b) { return a < b ? a : b; }  // pminsw / vpminsw on every path
 inline V Max(V a, V b) { return a > b ? a : b; }
+// Lane masks (-1 / 0). Without AVX2, GCC would compare a 32-byte vector lane by lane in scalar
+// code, so the baseline compares two 16-byte halves (the same result).
+#if defined(__AVX2__)
+inline V Less(V a, V b) { return a < b; }
+inline V Equal(V a, V b) { return a == b; }
+#else
+template <typename Compare>
+inline V ByHalves(V a, V b, Compare compare) {
+  V8 a0, a1, b0, b1;
+  __builtin_memcpy(&a0, &a, sizeof a0);
+  __builtin_memcpy(&a1, reinterpret_cast<const char*>(&a) + sizeof a0, sizeof a1);
+  __builtin_memcpy(&b0, &b, sizeof b0);
+  __builtin_memcpy(&b1, reinterpret_cast<const char*>(&b) + sizeof b0, sizeof b1);
+  const V8 r0 = compare(a0, b0), r1 = compare(a1, b1);
+  V r;
+  __builtin_memcpy(&r, &r0, sizeof r0);
+  __builtin_memcpy(reinterpret_cast<char*>(&r) + sizeof r0, &r1, sizeof r1);
+  return r;
+}
+inline V Less(V a, V b) {
+  return ByHalves(a, b, [](V8 x, V8 y) { return V8(x < y); });
+}
+inline V Equal(V a, V b) {
+  return ByHalves(a, b, [](V8 x, V8 y) { return V8(x == y); });
+}
+#endif
+inline V Select(V mask, V a, V b) { return (a & mask) | (b & ~mask); }
+// Reduced in 8-lane halves: shuffles of 16-byte vectors are single SSE2 instructions.
 inline int HMin(V v) {
-  v = Min(v, __builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7));
-  v = Min(v, __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11));
-  v = Min(v, __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13));
-  v = Min(v, __builtin_shufflevector(v, v, 1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14));
-  return v[0];
+  V8 m, high;
+  __builtin_memcpy(&m, &v, sizeof m);
+  __builtin_memcpy(&high, reinterpret_cast<const char*>(&v) + sizeof m, sizeof high);
+  m = m < high ? m : high;
+  V8 s = __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
+  m = m < s ? m : s;
+  s = __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5);
+  m = m < s ? m : s;
+  s = __builtin_shufflevector(m, m, 1, 0, 3, 2, 5, 4, 7, 6);
+  m = m < s ? m : s;
+  return m[0];
 }
 inline int MinInt(int a, int b) { return a < b ? a : b; }
 inline int MaxInt(int a, int b) { return a > b ? a : b; }
@@ -71,7 +108,8 @@ struct Layout {
   int box_owner[kMaxSettings] = {};
 };
 
-size_t PathStride(int d) { return static_cast<size_t>(d) + 2 * kPadLead; }
+size_t PathStride(int d) { return static_cast<size_t>(d) + kPad; }
+size_t PathBlock(size_t vectors, int d) { return vectors * PathStride(d) + kPad; }
 int Width1(const KernelInput& in, int s) { return in.width - in.settings[s].num_disparities; }
 
 Layout MakeLayout(const KernelInput& in) {
@@ -104,13 +142,12 @@ Layout MakeLayout(const KernelInput& in) {
   l.cost_ring = take(cost_row * static_cast<size_t>(l.ring_rows));
   l.disp2 = take(w);
   l.disp2_cost = take(w);
-  l.zero_path = take(PathStride(l.max_d));
+  l.zero_path = take(PathBlock(1, l.max_d));
   for (int s = 0; s < in.num_settings; ++s) {
     const KernelSetting& st = in.settings[s];
     const int w1 = Width1(in, s);
     if (w1 <= 0) continue;
     const size_t d = static_cast<size_t>(st.num_disparities);
-    const size_t stride = PathStride(st.num_disparities);
     l.box_owner[s] = s;
     for (int o = 0; o < s; ++o) {
       if (Width1(in, o) > 0 && in.settings[o].half_window == st.half_window) {
@@ -123,12 +160,12 @@ Layout MakeLayout(const KernelInput& in) {
       l.box[s] = take(cost_row);
     }
     const size_t slots = static_cast<size_t>(w1) + 2;
-    l.paths[s] = take(2 * slots * 3 * stride);
+    l.paths[s] = take(PathBlock(2 * slots * 3, st.num_disparities));
     l.path_mins[s] = take(2 * slots * 3);
     l.sums[s] = take(static_cast<size_t>(w1) * d);
     l.edge[s] = take(static_cast<size_t>(st.half_window) * d);
-    l.left_path[s] = take(2 * stride);
-    l.right_path[s] = take(2 * stride);
+    l.left_path[s] = take(PathBlock(2, st.num_disparities));
+    l.right_path[s] = take(PathBlock(2, st.num_disparities));
     l.pixel_sum[s] = take(d);
   }
   l.total = at + kLanes;  // room to align the base pointer
@@ -248,11 +285,11 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
   const size_t row_elements = (static_cast<size_t>(w1) + 2) * 3 * stride;
   const size_t row_mins = (static_cast<size_t>(w1) + 2) * 3;
   // Paths of the previous row (slot i + 1 holds column i; slots 0 and w1 + 1 are zero).
-  const int16_t* prev = paths + (y & 1) * row_elements + kPadLead;
-  int16_t* cur = paths + ((y + 1) & 1) * row_elements + kPadLead;
+  const int16_t* prev = paths + (y & 1) * row_elements + kPad;
+  int16_t* cur = paths + ((y + 1) & 1) * row_elements + kPad;
   const int16_t* prev_min = path_mins + (y & 1) * row_mins;
   int16_t* cur_min = path_mins + ((y + 1) & 1) * row_mins;
-  const int16_t* zero_path = ws + l.zero_path + kPadLead;
+  const int16_t* zero_path = ws + l.zero_path + kPad;
   int16_t* sums = ws + l.sums[s];
   int16_t* pixel_sum = ws + l.pixel_sum[s];
   int16_t* disp2 = ws + l.disp2;
@@ -264,7 +301,7 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
     const int16_t* p = zero_path;
     int m = 0;
     for (int i = w1 - 1; i >= 0; --i) {
-      int16_t* out = ws + l.right_path[s] + (i & 1) * stride + kPadLead;
+      int16_t* out = ws + l.right_path[s] + (i & 1) * stride + kPad;
       const int16_t* c = cost_of(i);
       int16_t* srow = sums + static_cast<size_t>(i) * nd;
       const V mv = Splat(m), limit = Splat(m + p2);
@@ -302,7 +339,7 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
     const int m1 = prev_min[(slot - 1) * 3 + 0];
     const int m2 = prev_min[slot * 3 + 1];
     const int m3 = prev_min[(slot + 1) * 3 + 2];
-    int16_t* o0 = ws + l.left_path[s] + (i & 1) * stride + kPadLead;
+    int16_t* o0 = ws + l.left_path[s] + (i & 1) * stride + kPad;
     int16_t* o1 = cur + (slot * 3 + 0) * stride;
     int16_t* o2 = cur + (slot * 3 + 1) * stride;
     int16_t* o3 = cur + (slot * 3 + 2) * stride;
@@ -312,6 +349,7 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
     const V lim0 = Splat(m0 + p2), lim1 = Splat(m1 + p2), lim2 = Splat(m2 + p2),
             lim3 = Splat(m3 + p2);
     V low0 = Splat(kMaxCost), low1 = low0, low2 = low0, low3 = low0, low_sum = low0;
+    V first = Splat(0);  // per lane, the first disparity of its least sum
     for (int j = 0; j < nv; ++j) {
       const int d = j * kLanes;
       const V cv = Load(c + d);
@@ -336,6 +374,7 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
       low3 = Min(low3, l3);
       const V total = Load(srow + d) + l0 + l1 + l2 + l3;
       Store(pixel_sum + d, total);
+      first = Select(Less(total, low_sum), iota + Splat(d), first);
       low_sum = Min(low_sum, total);
     }
     m0 = HMin(low0);
@@ -346,22 +385,17 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
 
     // The first disparity of least cost.
     const int min_sum = HMin(low_sum);
-    const V min_sum_v = Splat(min_sum);
-    V first = Splat(kMaxCost);
-    for (int j = 0; j < nv; ++j) {
-      const V at = iota + Splat(j * kLanes);
-      first = Min(first, Load(pixel_sum + j * kLanes) == min_sum_v ? at : Splat(kMaxCost));
-    }
-    const int best = HMin(first);
+    const int best = HMin(Select(Equal(low_sum, Splat(min_sum)), first, Splat(kMaxCost)));
     // Unique when no disparity further than 1 from it has S * (100 - ratio) < min * 100,
     // i.e. S <= floor((min * 100 - 1) / (100 - ratio)).
     const int scaled = min_sum * 100 - 1;
-    const int threshold = scaled < 0 ? -1 : MinInt(scaled / ratio_base, kMaxCost);
-    const V threshold_v = Splat(threshold), below = Splat(best - 1), above = Splat(best + 1);
+    // (S stays below 32767, so capping the threshold there changes nothing.)
+    const int threshold = scaled < 0 ? -1 : MinInt(scaled / ratio_base, kMaxCost - 1);
+    const V limit = Splat(threshold + 1), below = Splat(best - 1), above = Splat(best + 1);
     V rival = Splat(0);
     for (int j = 0; j < nv; ++j) {
       const V at = iota + Splat(j * kLanes);
-      rival |= (Load(pixel_sum + j * kLanes) <= threshold_v) & ((at < below) | (at > above));
+      rival |= Less(Load(pixel_sum + j * kLanes), limit) & (Less(at, below) | Less(above, at));
     }
     if (HMin(rival) < 0) continue;
 
@@ -409,14 +443,10 @@ void MatchSettings(const KernelInput& in, int16_t* workspace) {
 
   // Paths start at zero; every pad holds `pad`.
   auto init_paths = [&](int16_t* block, size_t vectors, int nd) {
-    const size_t stride = PathStride(nd);
+    for (size_t k = 0; k < PathBlock(vectors, nd); ++k) block[k] = static_cast<int16_t>(pad);
     for (size_t v = 0; v < vectors; ++v) {
-      int16_t* p = block + v * stride;
-      for (size_t k = 0; k < stride; ++k) {
-        const bool data =
-            k >= static_cast<size_t>(kPadLead) && k < static_cast<size_t>(kPadLead + nd);
-        p[k] = static_cast<int16_t>(data ? 0 : pad);
-      }
+      int16_t* data = block + kPad + v * PathStride(nd);
+      for (int d = 0; d < nd; ++d) data[d] = 0;
     }
   };
   if (l.max_d > 0) init_paths(ws + l.zero_path, 1, l.max_d);

@@ -12,7 +12,8 @@
 // created_utc. Schema 3 adds the root attributes hole_rule ("reference" | "never-win": see
 // HoleRule) and inverse_intrinsics (how the warp's inverse intrinsics were made: see
 // HintCamera::WarpInverseIntrinsics). Schema 2 is schema 3 without them (its holes never won,
-// its inverse was exact); schema 1 is schema 2 without the calibration columns. All are read.
+// its inverse was exact); schema 1 is schema 2 without the calibration columns. Schema 3 also has
+// `matcher` ("opencv" | "native"; absent from stores made before it). All are read.
 #pragma once
 
 #include <cstdint>
@@ -58,6 +59,9 @@ struct StoreAttributes {
   // Schema 3; what a schema 1 or 2 store was made with: holes never won, exact inverse.
   HoleRule hole_rule = HoleRule::kNeverWin;
   std::string inverse_intrinsics = "exact";  // HintCamera::WarpInverseIntrinsicsName()
+  // The matcher that made the disparities, "opencv" or "native" (same bits; schema 3; stores of
+  // schema 1 and 2 were all made by OpenCV and read as "opencv").
+  std::string matcher = "opencv";
 };
 
 // An I/O or format problem with a store; the message names the file.

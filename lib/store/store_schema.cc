@@ -119,6 +119,7 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
   for (const TextField& field : kTextFields) {
     hdf5::WriteAttribute(file, field.name, attributes.*field.member, path);
   }
+  hdf5::WriteAttribute(file, "matcher", attributes.matcher, path);
   hdf5::WriteAttribute(file, "align_corners", std::string("true"), path);
   hdf5::WriteAttribute(file, kHoleRule, std::string(HoleRuleName(attributes.hole_rule)), path);
   hdf5::WriteAttribute(file, kInverseIntrinsics, attributes.inverse_intrinsics, path);
@@ -176,6 +177,9 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
     attributes.hole_rule = *hole_rule;
     attributes.inverse_intrinsics = hdf5::ReadStringAttribute(file, kInverseIntrinsics, path);
   }
+  if (hdf5::HasAttribute(file, "matcher", path)) {
+    attributes.matcher = hdf5::ReadStringAttribute(file, "matcher", path);
+  }
   return attributes;
 }
 
@@ -206,7 +210,7 @@ IndexDatasets OpenIndex(hid_t index_group, size_t rows, const std::string& path)
     if (exists < 0) hdf5::Fail(path, fmt::format("cannot look for /{}/{}", kIndexGroup, name));
     return exists > 0 ? column(name) : hdf5::Handle();
   };
-  return {column("sequence"),      column("frame"),        column("side"),
+  return {column("sequence"),      column("frame"),         column("side"),
           column("source_width"),  column("source_height"), column("coverage"),
           column("status"),        column("error"),         calibration("fx"),
           calibration("baseline"), calibration("doffs")};
@@ -221,8 +225,8 @@ void WriteIndexCalibration(const IndexDatasets& index, size_t first, const Image
         values[i] = static_cast<float>(*records[i].calibration.*calibration.value);
       }
     }
-    hdf5::WriteColumnRows((index.*calibration.dataset).get(), hdf5::TypeOf<float>::Memory(),
-                          first, count, values.data(), path);
+    hdf5::WriteColumnRows((index.*calibration.dataset).get(), hdf5::TypeOf<float>::Memory(), first,
+                          count, values.data(), path);
   }
 }
 

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
@@ -79,6 +80,16 @@ std::vector<std::pair<fs::path, fs::path>> KittiRawPairs() {
   }
   std::sort(pairs.begin(), pairs.end());
   return pairs;
+}
+
+// DEPTH_HINTS_EXPECT_KERNELS (set by the qemu test) names the kernels this CPU must get.
+TEST(NativeSgbm, ReportsItsKernels) {
+  const std::string best = BestKernelIsaName();
+  EXPECT_TRUE(best == "avx2" || best == "baseline") << best;
+  if (const char* expected = std::getenv("DEPTH_HINTS_EXPECT_KERNELS")) {
+    EXPECT_EQ(best, expected);
+  }
+  std::printf("native SGBM kernels on this CPU: %s\n", best.c_str());
 }
 
 TEST(NativeSgbm, HandlesTheReferenceSweep) {

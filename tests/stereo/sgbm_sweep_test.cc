@@ -1,6 +1,7 @@
 #include "stereo/sgbm_sweep.h"
 
 #include <gtest/gtest.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
