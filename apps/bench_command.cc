@@ -40,13 +40,13 @@ void AddBenchCommand(CLI::App& app, int* status) {
     const BenchmarkResult r = RunBenchmark(args->options);
     fmt::print("bench: {} images at {}, {} distinct SGBM runs each, {} threads\n", r.images,
                args->size, r.runs_per_image, r.threads);
-    fmt::print("  (a) bare OpenCV SGBM runs, all cores  {:7.3f} images/s\n",
+    fmt::print("  (a) bare OpenCV SGBM runs            {:7.3f} images/s\n",
                r.sgbm_images_per_second);
     fmt::print("  (b) whole pipeline, {:6} matcher   {:7.3f} images/s   (b)/(a) {:5.2f}\n",
                args->matcher, r.pipeline_images_per_second,
                r.pipeline_images_per_second / r.sgbm_images_per_second);
-    fmt::print("  (c) bare native sweep ({}), all cores {:7.3f} images/s   (c)/(a) {:5.2f}\n",
-               r.native_kernels, r.native_images_per_second,
+    fmt::print("  (c) bare native sweep, {:8} {:7.3f} images/s   (c)/(a) {:5.2f}\n",
+               r.native_kernels + " kernels", r.native_images_per_second,
                r.native_images_per_second / r.sgbm_images_per_second);
     fmt::print(
         "  one thread, per image: OpenCV SGBM {:.0f} ms, native {:.0f} ms ({:.2f}x), "

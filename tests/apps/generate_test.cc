@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "cli_support.h"
 #include "store/hint_store_reader.h"
@@ -142,6 +144,40 @@ TEST(Generate, ReadsJpegCopiesOfKittiFrames) {
     EXPECT_EQ(reader.record(row).source_width, 1242);
     EXPECT_GT(reader.record(row).coverage, 0.7f);
   }
+}
+
+TEST(Generate, BothMatchersMakeTheSameHintsAndTheStoreSaysWhich) {
+  DEPTH_HINTS_REQUIRE_SHARED();
+  const fs::path dir = testing::MakeScratchDir("generate_matchers");
+  const std::string sequence = "2011_09_26/2011_09_26_drive_0001_sync";
+  std::ofstream(dir / "split.txt") << sequence << " 5 l\n" << sequence << " 5 r\n";
+  std::vector<std::unique_ptr<HintStoreReader>> readers;
+  for (const char* matcher : {"native", "opencv"}) {
+    const fs::path store = dir / (std::string(matcher) + ".h5");
+    std::string output;
+    ASSERT_EQ(testing::RunDepthHints("generate --quiet --kitti-root " +
+                                         (testing::SharedDir() / "data/kitti_raw").string() +
+                                         " --split " + (dir / "split.txt").string() + " --out " +
+                                         store.string() + " --size 512x160 --matcher " + matcher,
+                                     &output),
+              0)
+        << output;
+    readers.push_back(std::make_unique<HintStoreReader>(store.string()));
+    EXPECT_EQ(readers.back()->attributes().matcher, matcher);
+  }
+  for (size_t row = 0; row < 2; ++row) {
+    const FusedHint native = readers[0]->ReadHint(row), opencv = readers[1]->ReadHint(row);
+    EXPECT_EQ(cv::countNonZero(native.disparity != opencv.disparity), 0) << row;
+    EXPECT_EQ(cv::countNonZero(native.setting != opencv.setting), 0) << row;
+    EXPECT_GT(cv::countNonZero(native.disparity > 0), 512 * 160 / 2) << row;
+  }
+  std::string output;
+  EXPECT_NE(
+      testing::RunDepthHints("generate --kitti-root . --split " + (dir / "split.txt").string() +
+                                 " --out " + (dir / "x.h5").string() + " --matcher fast",
+                             &output),
+      0);
+  EXPECT_NE(output.find("--matcher"), std::string::npos) << output;
 }
 
 }  // namespace

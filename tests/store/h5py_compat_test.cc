@@ -75,7 +75,7 @@ for name, values in [('sweep_block_size', {block_sizes}),
 for name, value in [('tool_version', {tool_version}), ('source_root', {source_root}),
                     ('split_path', {split_path}), ('split_sha256', {split_sha256}),
                     ('align_corners', 'true'), ('hole_rule', {hole_rule}),
-                    ('inverse_intrinsics', {inverse_intrinsics})]:
+                    ('inverse_intrinsics', {inverse_intrinsics}), ('matcher', 'opencv')]:
     assert isinstance(a[name], str) and a[name] == value, (name, a[name])
 assert re.fullmatch(r'\d{{4}}-\d\d-\d\dT\d\d:\d\d:\d\dZ', a['created_utc']), a['created_utc']
 
