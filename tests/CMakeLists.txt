@@ -29,6 +29,8 @@ set(system_tests
 set(integration_tests
   StereoCorpusTest.*         # depth-hints generate/verify/inspect/evaluate on KITTI 2015, Middlebury
   DisparityBenchmarkTest.*   # sweep + fusion + scores on the shared KITTI 2015 / Middlebury frames
+  # Both matchers on every shared KITTI pair and on KITTI 2015 / Middlebury (minutes):
+  NativeSgbm.EqualsOpenCvOnSharedKitti* NativeSgbm.EqualsOpenCvOnKitti2015AndMiddleburyAtNativeSize
   # The trainer's loop end to end (hundreds of steps; minutes on 2 cores):
   Training.StepsOnOneSyntheticPairDriveTheLossDownAndTheDepthTowardTheTruth
   Training.CheckpointResumeGivesTheSameNextStep
@@ -58,6 +60,7 @@ endfunction()
 # One test binary per folder; the folders mirror lib/ (and apps/ for the command line). Some
 # tests make their inputs with later stages: fusion's with the sweep, eval's with the pipeline.
 set(fusion_test_links dh_stereo dh_image)
+set(stereo_test_links dh_image)  # the native matcher's equality tests read and resize images
 set(eval_test_links dh_pipeline)
 foreach(stage dataset image stereo fusion store pipeline report eval apps)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cc)
@@ -95,7 +98,10 @@ if(DEPTH_HINTS_BUILD_BENCHMARKS)
     file(GLOB benchmark_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_benchmark.cc)
     if(benchmark_sources)
       add_executable(${stage}_benchmarks ${benchmark_sources})
-      target_link_libraries(${stage}_benchmarks PRIVATE dh_${stage} benchmark::benchmark_main)
+      target_link_libraries(${stage}_benchmarks PRIVATE dh_${stage} ${${stage}_test_links}
+        benchmark::benchmark_main)
+      target_compile_definitions(${stage}_benchmarks PRIVATE
+        DEPTH_HINTS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
     endif()
   endforeach()
 endif()
@@ -143,15 +149,6 @@ endforeach()
 option(DEPTH_HINTS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
 if(DEPTH_HINTS_BUILD_FUZZERS)
   add_subdirectory(fuzz)
-endif()
-
-# Micro-benchmarks of the kernels (Google Benchmark): built beside their tests, never run by ctest.
-find_package(benchmark QUIET)
-if(benchmark_FOUND)
-  add_executable(stereo_benchmark stereo/sgbm_benchmark.cc)
-  target_link_libraries(stereo_benchmark PRIVATE dh_stereo benchmark::benchmark)
-  target_compile_definitions(stereo_benchmark PRIVATE
-    DEPTH_HINTS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 endif()
 
 # The baseline path on a CPU without AVX2, under qemu-user (label `system`; skips without qemu or

@@ -1,18 +1,18 @@
 # The native SGBM kernels, compiled once per instruction set (sgbm_kernels.cc explains why this
 # is safe); native_sgbm.cc picks one at run time.
-add_library(dh_stereo_kernels_baseline OBJECT sgbm_kernels.cc)
-target_compile_definitions(dh_stereo_kernels_baseline PRIVATE DEPTH_HINTS_SGBM_ISA=baseline)
+add_library(sgbm_kernels_baseline OBJECT sgbm_kernels.cc)
+target_compile_definitions(sgbm_kernels_baseline PRIVATE DEPTH_HINTS_SGBM_ISA=baseline)
 # Its internal helpers pass 32-byte vectors by value; no call crosses the file, so -Wpsabi's ABI
 # note does not apply.
-target_compile_options(dh_stereo_kernels_baseline PRIVATE -Wno-psabi)
-set(stereo_kernel_objects $<TARGET_OBJECTS:dh_stereo_kernels_baseline>)
+target_compile_options(sgbm_kernels_baseline PRIVATE -Wno-psabi)
+set(stereo_kernel_objects $<TARGET_OBJECTS:sgbm_kernels_baseline>)
 if(DEPTH_HINTS_HAS_AVX2)
-  add_library(dh_stereo_kernels_avx2 OBJECT sgbm_kernels.cc)
-  target_compile_definitions(dh_stereo_kernels_avx2 PRIVATE DEPTH_HINTS_SGBM_ISA=avx2)
-  target_compile_options(dh_stereo_kernels_avx2 PRIVATE ${DEPTH_HINTS_AVX2_FLAGS})
-  list(APPEND stereo_kernel_objects $<TARGET_OBJECTS:dh_stereo_kernels_avx2>)
+  add_library(sgbm_kernels_avx2 OBJECT sgbm_kernels.cc)
+  target_compile_definitions(sgbm_kernels_avx2 PRIVATE DEPTH_HINTS_SGBM_ISA=avx2)
+  target_compile_options(sgbm_kernels_avx2 PRIVATE ${DEPTH_HINTS_AVX2_FLAGS})
+  list(APPEND stereo_kernel_objects $<TARGET_OBJECTS:sgbm_kernels_avx2>)
 endif()
-foreach(kernels dh_stereo_kernels_baseline dh_stereo_kernels_avx2)
+foreach(kernels sgbm_kernels_baseline sgbm_kernels_avx2)
   if(TARGET ${kernels})
     target_include_directories(${kernels} PRIVATE ${PROJECT_SOURCE_DIR}/lib)
   endif()

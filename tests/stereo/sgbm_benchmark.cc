@@ -1,6 +1,6 @@
 // Google Benchmark of the sweep matchers on one image side (not a test; built in Release):
 // OpenCV's 8 distinct reference runs one after another against the native kernels (both
-// instruction sets), on one thread. Run: build/tests/stereo_benchmark [--benchmark_filter=...].
+// instruction sets), on one thread. Run: build/tests/stereo_benchmarks [--benchmark_filter=...].
 // Uses the first shared KITTI pair at 1024x320, or the synthetic street without ../shared.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -61,5 +61,3 @@ BENCHMARK_CAPTURE(MatchSweep, native_baseline, MatcherKind::kNative, KernelIsa::
 
 }  // namespace
 }  // namespace depth_hints
-
-BENCHMARK_MAIN();
