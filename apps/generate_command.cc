@@ -30,6 +30,7 @@ struct GenerateArgs {
   std::string holes = "reference";
   std::string confidence_signal = ConfidenceSignalName(ConfidenceSignal::kCombined);
   int min_confidence = kDefaultMinConfidence;
+  std::string matcher = MatcherName(kDefaultMatcher);
   std::string shard;      // "K/N", "off", or empty: from the environment
   int shard_count = 0;    // for JOB_COMPLETION_INDEX
   double log_interval = 30.0;
@@ -266,6 +267,7 @@ int Run(GenerateArgs& args) {
   options.fusion.hole_rule = *ParseHoleRule(args.holes);  // checked by CLI11
   options.fusion.confidence_signal = *ParseConfidenceSignal(args.confidence_signal);
   options.fusion.min_confidence = static_cast<uint8_t>(args.min_confidence);
+  options.matcher = ParseMatcherKind(args.matcher);
   options.tool_version = DEPTH_HINTS_VERSION;
   if (args.check) return RunCheck(options);
   options.shard = ChooseShard(args);
@@ -360,6 +362,11 @@ void AddGenerateCommand(CLI::App& app, int* status) {
       ->add_option("--min-confidence", args->min_confidence,
                    "with --holes confidence: no hint where the confidence is below this")
       ->check(CLI::Range(1, 255))
+      ->capture_default_str();
+  command
+      ->add_option("--matcher", args->matcher,
+                   "SGBM code: native (ours) or opencv; the same bits (docs/matcher.md)")
+      ->check(CLI::IsMember({"native", "opencv"}))
       ->capture_default_str();
   command->add_option("--threads", o.threads, "worker threads (0: all cores)")
       ->check(CountOrZero("all cores"))

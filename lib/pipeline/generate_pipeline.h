@@ -19,6 +19,7 @@
 #include "dataset/stereo_manifest.h"
 #include "fusion/fusion.h"
 #include "pipeline/shard.h"
+#include "stereo/sgbm_sweep.h"
 #include "stereo/sweep_config.h"
 #include "store/hint_encoding.h"
 
@@ -50,11 +51,12 @@ struct GenerateOptions {
   bool native_size = false;
   SweepConfig sweep = SweepConfig::Reference();
   FusionOptions fusion;  // the hole rule, and whether the store keeps the confidence
+  MatcherKind matcher = kDefaultMatcher;  // both give the same bits; native is faster
   // Scale the sweep's disparity counts by hint width / 1024 (the width the reference sweep is
   // made for), rounded to multiples of 16; for a sweep that was not given explicitly.
   bool scale_sweep = false;
-  int threads = 0;                 // 0: all cores
-  int images_in_flight = 0;        // 0: 2 per thread
+  int threads = 0;           // 0: all cores
+  int images_in_flight = 0;  // 0: 2 per thread
   int deflate_level = kDefaultDeflateLevel;
   std::string tool_version;
 };
@@ -70,7 +72,7 @@ struct StageSeconds {
 };
 
 struct GenerateSummary {
-  std::string store_path;          // the store made (or, when interrupted, to be made)
+  std::string store_path;  // the store made (or, when interrupted, to be made)
   std::string journal_path;
   std::optional<Shard> shard;
   size_t images_total = 0, images_done = 0, images_failed = 0;
@@ -85,7 +87,7 @@ struct GenerateSummary {
   double images_per_second = 0;
   StageSeconds stage_seconds;
   uint64_t store_bytes = 0;
-  double peak_memory_mib = 0;    // peak resident set of the process
+  double peak_memory_mib = 0;  // peak resident set of the process
   std::vector<ImageFailure> failures;
 };
 

@@ -19,7 +19,8 @@
 // else 1..255, higher = more likely right; the root attribute confidence_scale says in words how
 // the value is made from the sweep (see ConfidenceScale in fusion.h). Schema 2 is schema 3
 // without them (its holes never won, its inverse was exact); schema 1 is schema 2 without the
-// calibration columns. All are read.
+// calibration columns. Schema 3 also has `matcher` ("opencv" | "native"; absent from
+// stores made before it). All are read.
 #pragma once
 
 #include <cstdint>
@@ -71,6 +72,9 @@ struct StoreAttributes {
   int confidence_threshold = 0;  // hole rule "confidence": no hint below this confidence
   // What a /hints/confidence value means (ConfidenceScale); empty: the store has no confidence.
   std::string confidence_scale;
+  // The matcher that made the disparities, "opencv" or "native" (same bits; schema 3; stores of
+  // schema 1 and 2 were all made by OpenCV and read as "opencv").
+  std::string matcher = "opencv";
 };
 
 // An I/O or format problem with a store; the message names the file.

@@ -124,6 +124,7 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
   for (const TextField& field : kTextFields) {
     hdf5::WriteAttribute(file, field.name, attributes.*field.member, path);
   }
+  hdf5::WriteAttribute(file, "matcher", attributes.matcher, path);
   hdf5::WriteAttribute(file, "align_corners", std::string("true"), path);
   hdf5::WriteAttribute(file, kHoleRule, std::string(HoleRuleName(attributes.hole_rule)), path);
   hdf5::WriteAttribute(file, kInverseIntrinsics, attributes.inverse_intrinsics, path);
@@ -193,6 +194,9 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
     if (hdf5::HasAttribute(file, kConfidenceScale, path)) {
       attributes.confidence_scale = hdf5::ReadStringAttribute(file, kConfidenceScale, path);
     }
+  }
+  if (hdf5::HasAttribute(file, "matcher", path)) {
+    attributes.matcher = hdf5::ReadStringAttribute(file, "matcher", path);
   }
   return attributes;
 }
