@@ -239,5 +239,64 @@ TEST(Trust, EvaluateWithNothingScoredIsAnError) {
   EXPECT_NE(output.find("evaluate: no image was scored: of 2, "), std::string::npos) << output;
 }
 
+// A hint size no image may have is refused with the options, before a journal or store exists.
+TEST(Trust, AHintSizeBeyondTheImageLimitsIsRefusedUpFront) {
+  const fs::path dir = testing::MakeScratchDir("trust_size");
+  const fs::path manifest = SampleManifest(dir, 1);
+  std::string output;
+  EXPECT_EQ(testing::RunDepthHints("generate --quiet --manifest " + manifest.string() + " --out " +
+                                       (dir / "hints.h5").string() + " --size 100000x100000",
+                                   &output),
+            1)
+      << output;
+  EXPECT_NE(output.find("size '100000x100000' is beyond the largest image this tool makes"),
+            std::string::npos)
+      << output;
+  EXPECT_FALSE(fs::exists(dir / "hints.h5.journal"));
+  EXPECT_FALSE(fs::exists(dir / "hints.h5"));
+}
+
+// picture --out naming a folder says so, instead of OpenCV's "could not find a writer".
+TEST(Trust, APictureWrittenToAFolderSaysItIsAFolder) {
+  const fs::path dir = testing::MakeScratchDir("trust_picture");
+  const fs::path manifest = SampleManifest(dir, 1);
+  const fs::path store = dir / "hints.h5";
+  std::string output;
+  ASSERT_EQ(testing::RunDepthHints(
+                "generate --manifest " + manifest.string() + " --out " + store.string() + kSmallJob,
+                &output),
+            0)
+      << output;
+  fs::create_directories(dir / "pictures");
+  EXPECT_EQ(testing::RunDepthHints(
+                "picture " + store.string() + " --out " + (dir / "pictures").string(), &output),
+            1)
+      << output;
+  EXPECT_NE(output.find("cannot write: it is a folder"), std::string::npos) << output;
+}
+
+// A calibration that float32 (the store's type) cannot hold fails its line, named, and the other
+// lines are done: fx 1e308 would be stored as inf.
+TEST(Trust, ACalibrationBeyondFloat32FailsItsLineOnly) {
+  const fs::path dir = testing::MakeScratchDir("trust_calibration");
+  SampleManifest(dir, 2);
+  const std::string left0 = LeftImage(dir, 0).string(), left1 = LeftImage(dir, 1).string();
+  std::string right0 = left0, right1 = left1;
+  right0.replace(right0.find("image_02"), 8, "image_03");
+  right1.replace(right1.find("image_02"), 8, "image_03");
+  std::ofstream(dir / "calibrated.csv", std::ios::binary)
+      << "id,left,right,fx,baseline\n"
+      << "far/0," << left0 << "," << right0 << ",1e308,0.54\n"
+      << "near/1," << left1 << "," << right1 << ",721.5,0.54\n";
+  std::string output;
+  EXPECT_EQ(testing::RunDepthHints("generate --manifest " + (dir / "calibrated.csv").string() +
+                                       " --out " + (dir / "hints.h5").string() + kSmallJob,
+                                   &output),
+            3)
+      << output;
+  EXPECT_NE(output.find("is not a positive float32 number"), std::string::npos) << output;
+  EXPECT_NE(output.find("2 of 4 images done, 2 failed"), std::string::npos) << output;
+}
+
 }  // namespace
 }  // namespace depth_hints
