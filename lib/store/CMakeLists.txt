@@ -12,5 +12,5 @@ add_library(dh_store STATIC
   store_verify.cc
 )
 target_include_directories(dh_store PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(dh_store PUBLIC dh_fusion dh_stereo dh_dataset ${OpenCV_LIBS}
+target_link_libraries(dh_store PUBLIC dh_fusion dh_stereo dh_image dh_dataset ${OpenCV_LIBS}
   PRIVATE hdf5::hdf5 ZLIB::ZLIB)

@@ -45,8 +45,10 @@ void PrintRow(const std::string& image, const DisparityScore& score, const BadPi
              score.epe, rule.Name());
 }
 
-// The sweep scaled to 1242 px: 80, 112, 160, 192 disparities. Measured (coverage / D1 / EPE px):
-// 000000_10 0.887 / 0.194 / 2.62, 000001_10 0.915 / 0.119 / 1.71, 000046_10 0.938 / 0.058 / 1.27.
+// The sweep scaled to 1242 px: 80, 112, 160, 192 disparities. Measured with the default (reference)
+// hole rule (coverage / D1 / EPE px): 000000_10 0.814 / 0.158 / 2.04, 000001_10 0.867 / 0.102 /
+// 1.51, 000046_10 0.917 / 0.051 / 1.19 (with --holes never-win: 0.887 / 0.194 / 2.62, 0.915 /
+// 0.119 / 1.71, 0.938 / 0.058 / 1.27).
 TEST(StereoCorpusTest, Kitti2015NativeHintsAgainstDispOcc) {
   DEPTH_HINTS_REQUIRE_SHARED();
   const fs::path root = SharedDir() / "data/kitti2015";
@@ -68,9 +70,9 @@ TEST(StereoCorpusTest, Kitti2015NativeHintsAgainstDispOcc) {
         ReadKitti16BitPng((root / "training/disp_occ_0" / (std::string(name) + ".png")).string());
     const DisparityScore score = ScoreDisparity(store.ReadDisparity(*row), truth, rule);
     PrintRow(std::string("KITTI 2015 ") + name, score, rule);
-    EXPECT_GT(score.coverage, 0.85);
-    EXPECT_LT(score.bad, 0.22);
-    EXPECT_LT(score.epe, 2.8);
+    EXPECT_GT(score.coverage, 0.78);
+    EXPECT_LT(score.bad, 0.18);
+    EXPECT_LT(score.epe, 2.3);
     gt_pixels += score.gt_pixels;
     scored_pixels += score.scored_pixels;
     bad_pixels += score.bad * static_cast<double>(score.scored_pixels);
@@ -115,8 +117,8 @@ TEST(StereoCorpusTest, Kitti2015NativeHintsAgainstDispOcc) {
 }
 
 // The sweep scaled to 741 px: 48, 64, 96, 112 disparities (the 48 ones cannot reach the scene's
-// 63 px). Measured (coverage / bad-2.0 / EPE px; metric depth abs rel): Motorcycle 0.920 / 0.106 /
-// 1.80; 0.027.
+// 63 px). Measured (coverage / bad-2.0 / EPE px): Motorcycle 0.902 / 0.094 / 1.55 with the default
+// hole rule, 0.920 / 0.106 / 1.80 with never-win (metric depth abs rel 0.027 then).
 TEST(StereoCorpusTest, Middlebury2014NativeHintsAgainstDisp0GT) {
   DEPTH_HINTS_REQUIRE_SHARED();
   const fs::path root = SharedDir() / "data/middlebury";
