@@ -47,7 +47,7 @@ void PredictOne(const DepthPredictor& predictor, const PredictArgs& args, const 
 
 int Run(const PredictArgs& args) {
   if (args.images.empty() == args.split_path.empty()) {
-    throw CLI::ValidationError("predict needs either --image or --split (with --kitti-root)");
+    throw CLI::ValidationError("predict needs either --input or --split (with --kitti-root)");
   }
   std::vector<Job> jobs;
   const std::filesystem::path out(args.out_dir);
@@ -57,7 +57,7 @@ int Run(const PredictArgs& args) {
     const auto [earlier, is_new] = input_of_stem.emplace(stem, image);
     if (!is_new) {
       throw CLI::ValidationError(
-          "--image", fmt::format("{} and {} would both be written as {}.npy/.png: predict them "
+          "--input", fmt::format("{} and {} would both be written as {}.npy/.png: predict them "
                                  "into different --out folders, or rename one",
                                  earlier->second, image, stem));
     }
@@ -104,7 +104,9 @@ void AddPredictCommand(CLI::App& app, int* status) {
   CLI::App* command = app.add_subcommand(
       "predict", "Depth of images from a trained checkpoint, as .npy and a colour-mapped .png");
   command->add_option("--checkpoint", args->checkpoint, "checkpoint written by train")->required();
-  command->add_option("--image", args->images, "image file(s) to predict");
+  // --image names a row of a store in picture and inspect; here the inputs are image files.
+  command->add_option("--input", args->images, "image file(s) to predict");
+  command->add_option("--image", args->images)->group("");  // its name before 0.3
   command->add_option("--kitti-root", args->kitti_root, "KITTI raw root, with --split");
   command->add_option("--split", args->split_path, "split list of images to predict");
   command->add_option("--out", args->out_dir, "output folder")->required();
