@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "dataset/synthetic_sequence.h"
 #include "image/image_io.h"
 #include "image/pillow_resize.h"
 #include "stereo/sgbm_sweep.h"
 #include "test_support.h"
+#include "synthetic_pair.h"
 
 namespace depth_hints {
 namespace {
@@ -159,15 +159,7 @@ TEST(NativeSgbm, EqualsOpenCvOnKitti2015AndMiddleburyAtNativeSize) {
 }
 
 TEST(NativeSgbm, EqualsOpenCvOnTheSyntheticStreet) {
-  SyntheticSequenceOptions options;
-  options.num_frames = 1;
-  options.width = 1024;
-  options.height = 320;
-  options.supersampling = 1;
-  const SyntheticFrame frame = RenderSyntheticFrame(options, 0);
-  cv::Mat left, right;
-  cv::cvtColor(frame.left.image, left, cv::COLOR_BGR2RGB);
-  cv::cvtColor(frame.right.image, right, cv::COLOR_BGR2RGB);
+  const auto [left, right] = testing::SyntheticRgbPair(1024, 320);
   ExpectEqualToOpenCv(SweepConfig::Reference(), left, right, "synthetic frame 0");
 }
 

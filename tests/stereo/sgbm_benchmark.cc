@@ -9,10 +9,10 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "dataset/synthetic_sequence.h"
 #include "image/image_io.h"
 #include "image/pillow_resize.h"
 #include "stereo/sgbm_sweep.h"
+#include "synthetic_pair.h"
 
 namespace depth_hints {
 namespace {
@@ -26,16 +26,7 @@ std::pair<cv::Mat, cv::Mat> BenchmarkPair() {
     return {PillowLanczosResize(ReadRgbImage(left.string()), {1024, 320}),
             PillowLanczosResize(ReadRgbImage(right.string()), {1024, 320})};
   }
-  SyntheticSequenceOptions options;
-  options.num_frames = 1;
-  options.width = 1024;
-  options.height = 320;
-  options.supersampling = 1;
-  const SyntheticFrame frame = RenderSyntheticFrame(options, 0);
-  cv::Mat l, r;
-  cv::cvtColor(frame.left.image, l, cv::COLOR_BGR2RGB);
-  cv::cvtColor(frame.right.image, r, cv::COLOR_BGR2RGB);
-  return {l, r};
+  return testing::SyntheticRgbPair(1024, 320);
 }
 
 void MatchSweep(benchmark::State& state, MatcherKind kind, KernelIsa isa) {
