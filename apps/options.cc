@@ -32,10 +32,12 @@ size_t TypoDistance(std::string_view a, std::string_view b) {
   return d[a.size()][b.size()];
 }
 
-// The long option names (with "--") of a command, hidden aliases included.
-std::vector<std::string> LongOptionNames(const CLI::App& command) {
+// The long option names (with "--") of a command; hidden aliases (options without a help group,
+// kept for old command lines) only when asked, so that no suggestion names one.
+std::vector<std::string> LongOptionNames(const CLI::App& command, bool include_hidden) {
   std::vector<std::string> names;
   for (const CLI::Option* option : command.get_options()) {
+    if (!include_hidden && option->get_group().empty()) continue;
     for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
   }
   return names;
@@ -65,14 +67,15 @@ std::string UsageErrorMessage(CLI::App& app, int argc, char** argv, const CLI::P
   CLI::App* command = first.empty() ? nullptr : app.get_subcommand(first);
   std::string message = error.what();
   if (command != nullptr) {
-    const std::vector<std::string> known = LongOptionNames(*command);
+    const std::vector<std::string> known = LongOptionNames(*command, /*include_hidden=*/true);
+    const std::vector<std::string> suggestible = LongOptionNames(*command, false);
     std::vector<std::string> unknown;
     for (int i = 2; i < argc; ++i) {
       const std::string_view arg = argv[i];
       if (arg.size() < 3 || arg.substr(0, 2) != "--") continue;
       const std::string name(arg.substr(0, arg.find('=')));
       if (std::find(known.begin(), known.end(), name) != known.end() || name == "--help") continue;
-      const std::optional<std::string> nearest = NearestName(name, known);
+      const std::optional<std::string> nearest = NearestName(name, suggestible);
       unknown.push_back(fmt::format("'{}'{}", name,
                                     nearest ? fmt::format(" (did you mean '{}'?)", *nearest) : ""));
     }

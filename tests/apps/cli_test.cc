@@ -50,6 +50,14 @@ TEST(CommandLine, AMisspeltOptionGetsTheNearestOne) {
   EXPECT_OUTPUT_HAS(inspect, "'--wrost' (did you mean '--worst'?)");
 }
 
+TEST(CommandLine, NoSuggestionNamesAHiddenOldOptionName) {
+  // bench still accepts --images (its name before 0.3), but a typo of it must not be pointed there.
+  const Outcome run = DepthHints("bench --kitti-root /tmp --split s.txt --imagess 3");
+  EXPECT_EQ(run.status, 1);
+  EXPECT_OUTPUT_HAS(run, "bench does not take the option '--imagess'");
+  EXPECT_EQ(run.output.find("did you mean '--images'"), std::string::npos) << run.output;
+}
+
 TEST(CommandLine, OptionErrorsExitOneWithARealMessage) {
   const Outcome missing = DepthHints("generate --kitti-root /tmp --split s.txt");
   EXPECT_EQ(missing.status, 1);
