@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang + ASan/UBSan (libraries instrumented too) and runs each
 # for a bounded time from seeds made here (split lists, the shared KITTI calibration files,
-# small PNGs and JPEGs). Usage: tests/fuzz/run_fuzzers.sh BUILD_DIR [SECONDS_EACH]
+# small PNGs and JPEGs), warnings as errors. Usage: tests/fuzz/run_fuzzers.sh BUILD_DIR [SECONDS_EACH]
 set -euo pipefail
 build=$1
 seconds=${2:-20}
@@ -9,7 +9,7 @@ source=$(cd "$(dirname "$0")/../.." && pwd)
 mkdir -p "$build"
 sanitizers="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"
 CC=clang CXX=clang++ cmake -S "$source" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DDEPTH_HINTS_BUILD_FUZZERS=ON -DCMAKE_CXX_FLAGS="$sanitizers" -DCMAKE_C_FLAGS="$sanitizers" \
+  -DDEPTH_HINTS_BUILD_FUZZERS=ON -DDEPTH_HINTS_WERROR=ON -DCMAKE_CXX_FLAGS="$sanitizers" -DCMAKE_C_FLAGS="$sanitizers" \
   >"$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j2 --target split_list_fuzzer calibration_fuzzer image_fuzzer
 
