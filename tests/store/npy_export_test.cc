@@ -137,17 +137,7 @@ TEST(NpyExportTest, RefusesSequencesThatLeaveTheFolderAndRepeatedImages) {
     std::vector<ImageRecord> records = {TestRecord(0), TestRecord(1)};
     records[1].id.sequence = sequence;
     const std::string path = (case_dir / "hints.h5").string();
-    {
-      HintStoreWriter writer(path, attributes, records);
-      std::mt19937 rng(5);
-      for (size_t row = 0; row < records.size(); ++row) {
-        const FusedHint hint = RandomHint(rng, {16, 8}, 0.2);
-        records[row].status = ImageStatus::kDone;
-        records[row].coverage = Coverage(hint);
-        writer.WriteHint(row, EncodeHint(hint), records[row]);
-      }
-      writer.Close();
-    }
+    WriteAllDoneStore(path, attributes, records, 5);
     const std::filesystem::path out = case_dir / "ex" / "deep" / "t";
     try {
       ExportNpy(HintStoreReader(path), out.string());
@@ -164,17 +154,7 @@ TEST(NpyExportTest, RefusesSequencesThatLeaveTheFolderAndRepeatedImages) {
   StoreAttributes attributes = TestAttributes(16, 8);
   std::vector<ImageRecord> records = {TestRecord(0), TestRecord(1), TestRecord(0)};
   const std::string path = (dir / "twice.h5").string();
-  {
-    HintStoreWriter writer(path, attributes, records);
-    std::mt19937 rng(6);
-    for (size_t row = 0; row < records.size(); ++row) {
-      const FusedHint hint = RandomHint(rng, {16, 8}, 0.2);
-      records[row].status = ImageStatus::kDone;
-      records[row].coverage = Coverage(hint);
-      writer.WriteHint(row, EncodeHint(hint), records[row]);
-    }
-    writer.Close();
-  }
+  WriteAllDoneStore(path, attributes, records, 6);
   try {
     ExportNpy(HintStoreReader(path), (dir / "twice").string());
     ADD_FAILURE() << "no StoreError for a repeated image";

@@ -141,6 +141,22 @@ inline TestStore WriteTestStore(const std::filesystem::path& dir, cv::Size size,
   return store;
 }
 
+// Writes a store at `path` whose rows are all done with random hints (20% holes) drawn from
+// `seed`; `records` get the status and coverage the store holds.
+inline void WriteAllDoneStore(const std::string& path, const StoreAttributes& attributes,
+                              std::vector<ImageRecord>& records, unsigned seed) {
+  HintStoreWriter writer(path, attributes, records);
+  std::mt19937 rng(seed);
+  for (size_t row = 0; row < records.size(); ++row) {
+    const FusedHint hint =
+        RandomHint(rng, {attributes.camera.width, attributes.camera.height}, 0.2);
+    records[row].status = ImageStatus::kDone;
+    records[row].coverage = Coverage(hint);
+    writer.WriteHint(row, EncodeHint(hint), records[row]);
+  }
+  writer.Close();
+}
+
 inline void WriteBytes(const std::filesystem::path& path, const void* data, size_t size) {
   std::ofstream(path, std::ios::binary).write(static_cast<const char*>(data), size);
 }
