@@ -37,6 +37,13 @@ fs::path SampleManifest(const fs::path& dir, int frames, const std::string& extr
   return dir / "pairs.csv";
 }
 
+// Runs `depth-hints ARGS` with its standard output alone (the JSON of --json) written to `file`;
+// returns its exit status.
+int RunWithStdoutTo(const std::string& args, const fs::path& file, std::string* output) {
+  return testing::RunShell(
+      "(" + testing::DepthHintsBinary() + " " + args + " 2>/dev/null) > " + file.string(), output);
+}
+
 fs::path LeftImage(const fs::path& dir, int frame) {
   char stem[16];
   std::snprintf(stem, sizeof(stem), "%010d.png", frame);
@@ -127,11 +134,7 @@ TEST(Trust, ABadLineThatIsNotUtf8LeavesAWholeSummaryAndInspectJson) {
   const nlohmann::json summary = nlohmann::json::parse(summary_text);
   ASSERT_EQ(summary["failures"].size(), 1u);
   EXPECT_EQ(summary["failures"][0]["image"], "bad\\xff\\xfe,missing.png");
-  EXPECT_EQ(
-      testing::RunShell("(" + testing::DepthHintsBinary() + " inspect --json " + store.string() +
-                            " 2>/dev/null) > " + (dir / "inspect.json").string(),
-                        &output),
-      0)
+  EXPECT_EQ(RunWithStdoutTo("inspect --json " + store.string(), dir / "inspect.json", &output), 0)
       << output;
   EXPECT_NO_THROW(nlohmann::json::parse(ReadFile(dir / "inspect.json")))
       << ReadFile(dir / "inspect.json");
@@ -178,10 +181,8 @@ TEST(Trust, ExportCountsAndNamesTheImagesWithoutAHint) {
       << output;
   EXPECT_NE(output.find("gone/1 0 l: failed: "), std::string::npos) << output;
   EXPECT_TRUE(fs::exists(dir / "ex/pair/0/image_02/0000000000.npy"));
-  EXPECT_EQ(testing::RunShell("(" + testing::DepthHintsBinary() + " export --json " +
-                                  store.string() + " " + (dir / "ex2").string() +
-                                  " 2>/dev/null) > " + (dir / "export.json").string(),
-                              &output),
+  EXPECT_EQ(RunWithStdoutTo("export --json " + store.string() + " " + (dir / "ex2").string(),
+                            dir / "export.json", &output),
             3)
       << output;
   const nlohmann::json json = nlohmann::json::parse(ReadFile(dir / "export.json"));
@@ -213,10 +214,7 @@ TEST(Trust, VerifyListsTwentyFailuresAndCountsTheRest) {
       << output;
   EXPECT_NE(output.find("52 images (2 done, 50 failed, 0 pending)"), std::string::npos) << output;
   EXPECT_EQ(
-      testing::RunShell("(" + testing::DepthHintsBinary() + " verify --quiet --json " +
-                            store.string() + " 2>/dev/null) > " + (dir / "verify.json").string(),
-                        &output),
-      3)
+      RunWithStdoutTo("verify --quiet --json " + store.string(), dir / "verify.json", &output), 3)
       << output;
   const nlohmann::json json = nlohmann::json::parse(ReadFile(dir / "verify.json"));
   EXPECT_EQ(json["failed"], 50);
