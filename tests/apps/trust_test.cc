@@ -37,6 +37,12 @@ fs::path SampleManifest(const fs::path& dir, int frames, const std::string& extr
   return dir / "pairs.csv";
 }
 
+// generate, a small job, from `manifest` to `store`; returns its exit status.
+int GenerateFromManifest(const fs::path& manifest, const fs::path& store, std::string* output) {
+  return testing::RunDepthHints(
+      "generate --manifest " + manifest.string() + " --out " + store.string() + kSmallJob, output);
+}
+
 // Runs `depth-hints ARGS` with its standard output alone (the JSON of --json) written to `file`;
 // returns its exit status.
 int RunWithStdoutTo(const std::string& args, const fs::path& file, std::string* output) {
@@ -124,11 +130,7 @@ TEST(Trust, ABadLineThatIsNotUtf8LeavesAWholeSummaryAndInspectJson) {
   const fs::path manifest = SampleManifest(dir, 1, "bad\xff\xfe,missing.png\n");
   const fs::path store = dir / "hints.h5";
   std::string output;
-  EXPECT_EQ(testing::RunDepthHints(
-                "generate --manifest " + manifest.string() + " --out " + store.string() + kSmallJob,
-                &output),
-            3)
-      << output;
+  EXPECT_EQ(GenerateFromManifest(manifest, store, &output), 3) << output;
   const std::string summary_text = ReadFile(dir / "hints.summary.json");
   ASSERT_FALSE(summary_text.empty());
   const nlohmann::json summary = nlohmann::json::parse(summary_text);
@@ -167,11 +169,7 @@ TEST(Trust, ExportCountsAndNamesTheImagesWithoutAHint) {
       SampleManifest(dir, 1, "gone/1,nope_l.png,nope_r.png\ngone/2,nope_l.png,nope_r.png\n");
   const fs::path store = dir / "hints.h5";
   std::string output;
-  ASSERT_EQ(testing::RunDepthHints(
-                "generate --manifest " + manifest.string() + " --out " + store.string() + kSmallJob,
-                &output),
-            3)
-      << output;
+  ASSERT_EQ(GenerateFromManifest(manifest, store, &output), 3) << output;
   EXPECT_EQ(
       testing::RunDepthHints("export " + store.string() + " " + (dir / "ex").string(), &output), 3)
       << output;
@@ -198,11 +196,7 @@ TEST(Trust, VerifyListsTwentyFailuresAndCountsTheRest) {
   const fs::path manifest = SampleManifest(dir, 1, missing);
   const fs::path store = dir / "hints.h5";
   std::string output;
-  ASSERT_EQ(testing::RunDepthHints(
-                "generate --manifest " + manifest.string() + " --out " + store.string() + kSmallJob,
-                &output),
-            3)
-      << output;
+  ASSERT_EQ(GenerateFromManifest(manifest, store, &output), 3) << output;
   EXPECT_EQ(testing::RunDepthHints("verify --quiet " + store.string(), &output), 3) << output;
   size_t listed = 0;
   for (size_t at = output.find(": failed: "); at != std::string::npos;
@@ -228,11 +222,7 @@ TEST(Trust, EvaluateWithNothingScoredIsAnError) {
   const fs::path manifest = SampleManifest(dir, 1);
   const fs::path store = dir / "hints.h5";
   std::string output;
-  ASSERT_EQ(testing::RunDepthHints(
-                "generate --manifest " + manifest.string() + " --out " + store.string() + kSmallJob,
-                &output),
-            0)
-      << output;
+  ASSERT_EQ(GenerateFromManifest(manifest, store, &output), 0) << output;
   EXPECT_EQ(testing::RunDepthHints("evaluate --quiet " + store.string(), &output), 1) << output;
   EXPECT_NE(output.find("evaluate: no image was scored: of 2, "), std::string::npos) << output;
 }
@@ -260,11 +250,7 @@ TEST(Trust, APictureWrittenToAFolderSaysItIsAFolder) {
   const fs::path manifest = SampleManifest(dir, 1);
   const fs::path store = dir / "hints.h5";
   std::string output;
-  ASSERT_EQ(testing::RunDepthHints(
-                "generate --manifest " + manifest.string() + " --out " + store.string() + kSmallJob,
-                &output),
-            0)
-      << output;
+  ASSERT_EQ(GenerateFromManifest(manifest, store, &output), 0) << output;
   fs::create_directories(dir / "pictures");
   EXPECT_EQ(testing::RunDepthHints(
                 "picture " + store.string() + " --out " + (dir / "pictures").string(), &output),
