@@ -5,11 +5,12 @@
 
 #include "commands.h"
 #include "dataset/split_list.h"
-#include "util/progress.h"
+#include "pipeline/inspection_curves.h"
 #include "report/inspection_pictures.h"
 #include "report/inspection_report.h"
 #include "report/store_inspection.h"
 #include "store/hint_store_reader.h"
+#include "util/progress.h"
 
 namespace depth_hints::cli {
 namespace {
@@ -75,6 +76,10 @@ int Run(const InspectArgs& args) {
     picture_options.dir = args.pictures_dir;
     picture_options.kitti_root = args.kitti_root;
     picture_options.rows = PictureRows(inspection);
+    if (store.HasConfidence()) {
+      picture_options.confidence_curves = GroundTruthConfidenceCurves(
+          store, args.kitti_root.empty() ? store.attributes().source_root : args.kitti_root);
+    }
     const WrittenPictures written = WriteInspectionPictures(store, inspection, picture_options);
     for (const std::string& warning : written.warnings) {
       fmt::print(stderr, "inspect: warning: {}\n", warning);
@@ -106,8 +111,9 @@ void AddInspectCommand(CLI::App& app, int* status) {
                       "an image to score and draw instead of the worst: '<sequence> <frame> "
                       "<l|r>' (repeat for more)");
   command->add_option("--images", args->images)->group("");  // its name before 0.3
-  command->add_option("--kitti-root", args->kitti_root,
-                      "where the input images are (default: the store's source root)");
+  command->add_option("--kitti-root,--root", args->kitti_root,
+                      "where the input images and, for the confidence curves, the ground truth "
+                      "are (default: the store's source root)");
   command->add_flag("--quiet", args->quiet, "no progress output");
   command->callback([args, status] { *status = Run(*args); });
 }

@@ -23,14 +23,15 @@ struct Collected {
   size_t images = 0;
 };
 
-// LiDAR: abs rel and delta >= 1.25 of each pixel with ground truth and a hint.
-void CollectLidar(const HintStoreReader& store, size_t row, const std::string& root,
+// LiDAR: abs rel and delta >= 1.25 of each pixel with ground truth and a hint. False when the
+// image has no scan.
+bool CollectLidar(const HintStoreReader& store, size_t row, const std::string& root,
                   const DepthProtocol& protocol, KittiCalibrationCache& calibrations,
                   Collected* out) {
   const ImageRecord& record = store.record(row);
   const std::optional<LidarGroundTruth> truth =
       LoadLidarGroundTruth(root, record.id, calibrations.OfSequence(record.id.sequence));
-  if (!truth) return;
+  if (!truth) return false;
   const cv::Size size = truth->depth.size();
   const cv::Mat depth =
       ConvertDepthDisparity(store.ReadDisparity(row, size), truth->focal_baseline);
@@ -47,15 +48,16 @@ void CollectLidar(const HintStoreReader& store, size_t row, const std::string& r
     out->samples[0].push_back({c, std::fabs(gt - predicted) / gt});
     out->samples[1].push_back({c, std::max(gt / predicted, predicted / gt) >= 1.25f ? 1.f : 0.f});
   });
+  return true;
 }
 
-// Disparity: EPE and the layout's bad-pixel indicator.
-void CollectDisparity(const HintStoreReader& store, size_t row, StereoLayout layout,
+// Disparity: EPE and the layout's bad-pixel indicator. False when the image has no ground truth.
+bool CollectDisparity(const HintStoreReader& store, size_t row, StereoLayout layout,
                       const std::string& root, Collected* out) {
   const ImageRecord& record = store.record(row);
   const std::optional<std::string> path = DisparityTruthPath(layout, root, record.id);
   std::error_code error;
-  if (!path || !fs::exists(*path, error)) return;
+  if (!path || !fs::exists(*path, error)) return false;
   const cv::Mat truth = ReadDisparityTruth(layout, *path);
   const cv::Mat disparity = store.ReadDisparity(row, truth.size());
   const cv::Mat confidence = store.ReadConfidence(row, truth.size());
@@ -70,6 +72,29 @@ void CollectDisparity(const HintStoreReader& store, size_t row, StereoLayout lay
     out->samples[0].push_back({c, e});
     out->samples[1].push_back({c, e > rule.pixels && e > rule.relative * gt ? 1.f : 0.f});
   });
+  return true;
+}
+
+// The errors scored under `layout`, one sample list each.
+std::vector<std::string> ErrorNames(StereoLayout layout) {
+  if (layout == StereoLayout::kKittiRaw) return {"abs rel", "delta >= 1.25"};
+  return {"EPE", BadPixelRuleOf(layout).Name()};
+}
+
+bool Collect(const HintStoreReader& store, size_t row, StereoLayout layout, const std::string& root,
+             const DepthProtocol& protocol, KittiCalibrationCache& calibrations, Collected* out) {
+  if (layout == StereoLayout::kKittiRaw) {
+    return CollectLidar(store, row, root, protocol, calibrations, out);
+  }
+  return CollectDisparity(store, row, layout, root, out);
+}
+
+void RequireConfidence(const HintStoreReader& store) {
+  if (!store.HasConfidence()) {
+    throw StoreError(fmt::format(
+        "{}: the store has no /hints/confidence: make it with generate --keep-confidence",
+        store.path()));
+  }
 }
 
 std::string Figure(double value) {
@@ -81,21 +106,11 @@ std::string Figure(double value) {
 ConfidenceEvaluation EvaluateStoreConfidence(const HintStoreReader& store, StereoLayout layout,
                                              const std::string& root, const DepthProtocol& protocol,
                                              ProgressReporter* progress) {
-  if (!store.HasConfidence()) {
-    throw StoreError(
-        fmt::format("the store has no /hints/confidence: make it with generate --keep-confidence"));
-  }
+  RequireConfidence(store);
   ConfidenceEvaluation evaluation;
   evaluation.confidence_scale = store.attributes().confidence_scale;
-  std::vector<std::string> errors;
-  if (layout == StereoLayout::kKittiRaw) {
-    evaluation.protocol = LidarProtocolDescription(protocol);
-    errors = {"abs rel", "delta >= 1.25"};
-  } else {
-    evaluation.protocol = fmt::format("ground-truth disparity of the {} layout under {}",
-                                      StereoLayoutName(layout), root);
-    errors = {"EPE", BadPixelRuleOf(layout).Name()};
-  }
+  evaluation.protocol = ConfidenceProtocolDescription(layout, root, protocol);
+  const std::vector<std::string> errors = ErrorNames(layout);
   Collected collected;
   collected.samples.resize(errors.size());
   KittiCalibrationCache calibrations(root);
@@ -103,11 +118,7 @@ ConfidenceEvaluation EvaluateStoreConfidence(const HintStoreReader& store, Stere
     const ImageRecord& record = store.record(row);
     if (record.status == ImageStatus::kDone) {
       try {
-        if (layout == StereoLayout::kKittiRaw) {
-          CollectLidar(store, row, root, protocol, calibrations, &collected);
-        } else {
-          CollectDisparity(store, row, layout, root, &collected);
-        }
+        Collect(store, row, layout, root, protocol, calibrations, &collected);
       } catch (const std::exception& failure) {
         evaluation.failures.push_back(ToString(record.id) + ": " + failure.what());
       }
@@ -140,6 +151,28 @@ ConfidenceEvaluation EvaluateStoreConfidence(const HintStoreReader& store, Stere
     evaluation.kept.push_back(kept);
   }
   return evaluation;
+}
+
+std::string ConfidenceProtocolDescription(StereoLayout layout, const std::string& root,
+                                          const DepthProtocol& protocol) {
+  if (layout == StereoLayout::kKittiRaw) return LidarProtocolDescription(protocol);
+  return fmt::format("ground-truth disparity of the {} layout under {}", StereoLayoutName(layout),
+                     root);
+}
+
+std::optional<std::vector<ConfidenceErrorCurve>> EvaluateImageConfidence(
+    const HintStoreReader& store, size_t row, StereoLayout layout, const std::string& root,
+    const DepthProtocol& protocol, KittiCalibrationCache& calibrations) {
+  RequireConfidence(store);
+  const std::vector<std::string> errors = ErrorNames(layout);
+  Collected collected;
+  collected.samples.resize(errors.size());
+  if (!Collect(store, row, layout, root, protocol, calibrations, &collected)) return std::nullopt;
+  std::vector<ConfidenceErrorCurve> curves;
+  for (size_t e = 0; e < errors.size(); ++e) {
+    curves.push_back({errors[e], Sparsify(std::move(collected.samples[e]))});
+  }
+  return curves;
 }
 
 std::string FormatConfidenceText(const ConfidenceEvaluation& evaluation) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dataset/calibration.h"
 #include "dataset/stereo_manifest.h"
 #include "eval/depth_metrics.h"
 #include "eval/sparsification.h"
@@ -47,6 +48,17 @@ struct ConfidenceEvaluation {
 ConfidenceEvaluation EvaluateStoreConfidence(const HintStoreReader& store, StereoLayout layout,
                                              const std::string& root, const DepthProtocol& protocol,
                                              ProgressReporter* progress);
+
+// The curves of one done row alone, made as EvaluateStoreConfidence makes its pooled ones;
+// nullopt when the row has no ground truth under `root` (no scan, no disparity file). Throws
+// StoreError when the store has no confidence, and as the reads of the hint and truth do.
+std::optional<std::vector<ConfidenceErrorCurve>> EvaluateImageConfidence(
+    const HintStoreReader& store, size_t row, StereoLayout layout, const std::string& root,
+    const DepthProtocol& protocol, KittiCalibrationCache& calibrations);
+
+// What the curves of `layout` are scored against, in one line (ConfidenceEvaluation::protocol).
+std::string ConfidenceProtocolDescription(StereoLayout layout, const std::string& root,
+                                          const DepthProtocol& protocol);
 
 std::string FormatConfidenceText(const ConfidenceEvaluation& evaluation);
 // {"protocol", "confidence_scale", "images", "curves": [{"error", "ause", "aurc", "removed",

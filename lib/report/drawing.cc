@@ -25,8 +25,8 @@ void DrawCentredText(cv::Mat& image, const std::string& text, int centre, int ba
            colour, thickness);
 }
 
-void DrawWrappedText(cv::Mat& image, const std::string& text, int left, int first_baseline,
-                     int width, double scale, const cv::Scalar& colour) {
+int DrawWrappedText(cv::Mat& image, const std::string& text, int left, int first_baseline,
+                    int width, double scale, const cv::Scalar& colour) {
   const int line_height = TextSize("Ay", scale).height * 2;
   int baseline = first_baseline;
   size_t start = 0;
@@ -44,6 +44,7 @@ void DrawWrappedText(cv::Mat& image, const std::string& text, int left, int firs
     start = end;
     while (start < text.size() && text[start] == ' ') ++start;
   }
+  return baseline;
 }
 
 void DrawVerticalText(cv::Mat& image, const std::string& text, int centre_x, int centre_y,

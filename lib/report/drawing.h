@@ -20,9 +20,10 @@ void DrawText(cv::Mat& image, const std::string& text, int left, int baseline, d
 void DrawCentredText(cv::Mat& image, const std::string& text, int centre, int baseline,
                      double scale, const cv::Scalar& colour = kInk, int thickness = 1);
 // Draws `text` in lines no wider than `width`, broken at spaces and slashes (mid-word when a
-// word alone is too wide), the first baseline at `first_baseline`.
-void DrawWrappedText(cv::Mat& image, const std::string& text, int left, int first_baseline,
-                     int width, double scale, const cv::Scalar& colour = kInk);
+// word alone is too wide), the first baseline at `first_baseline`; returns the baseline a next
+// line would have.
+int DrawWrappedText(cv::Mat& image, const std::string& text, int left, int first_baseline,
+                    int width, double scale, const cv::Scalar& colour = kInk);
 // Draws `text` turned 90 degrees counter-clockwise (read bottom to top), centred on
 // (centre_x, centre_y).
 void DrawVerticalText(cv::Mat& image, const std::string& text, int centre_x, int centre_y,

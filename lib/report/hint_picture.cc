@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <vector>
@@ -35,27 +36,58 @@ cv::Mat Caption(int width, const std::string& text, int height = kCaptionHeight,
   return strip;
 }
 
-// The disparity colour scale from 0 to `top` `units`, with ticks, as a strip of `width`.
-cv::Mat DisparityScale(int width, float top, const std::string& units) {
+// A colour scale from 0 to `top` `units`, with ticks (rounded to whole numbers when `whole`), as a
+// strip of `width`: `colour` turns a CV_32F ramp of values into BGR.
+template <typename ColourMap>
+cv::Mat ColourScale(int width, float top, const std::string& units, const ColourMap& colour,
+                    bool whole = false) {
   constexpr int kHeight = 44, kBar = 14, kMargin = 8;
   cv::Mat strip(kHeight, width, CV_8UC3, kSheetBackground);
   const int bar_width = width - 2 * kMargin;
   cv::Mat ramp(1, bar_width, CV_32F);
   for (int x = 0; x < bar_width; ++x) ramp.at<float>(0, x) = top * (x + 0.5f) / bar_width;
-  cv::Mat coloured = ColourMapDisparity(ramp, top);
+  cv::Mat coloured = colour(ramp);
   cv::resize(coloured, coloured, {bar_width, kBar}, 0, 0, cv::INTER_NEAREST);
   coloured.copyTo(strip(cv::Rect(kMargin, 4, bar_width, kBar)));
   constexpr int kTicks = 4;
   for (int i = 0; i <= kTicks; ++i) {
     const int x = kMargin + (bar_width - 1) * i / kTicks;
     cv::line(strip, {x, 4 + kBar}, {x, 4 + kBar + 4}, drawing::kInk, 1);
-    const std::string label =
-        fmt::format("{:.3g}{}", top * i / kTicks, i == kTicks ? " " + units : "");
+    const float value = whole ? std::round(top * i / kTicks) : top * i / kTicks;
+    const std::string label = fmt::format("{:.3g}{}", value, i == kTicks ? " " + units : "");
     const int label_width = drawing::TextSize(label, 0.45).width;
     const int left = std::clamp(x - label_width / 2, 0, width - label_width);
     drawing::DrawText(strip, label, left, kHeight - 6, 0.45);
   }
   return strip;
+}
+
+// The disparity colour scale from 0 to `top` `units`.
+cv::Mat DisparityScale(int width, float top, const std::string& units) {
+  return ColourScale(width, top, units,
+                     [top](const cv::Mat& ramp) { return ColourMapDisparity(ramp, top); });
+}
+
+// The confidence colour scale, 1..255.
+cv::Mat ConfidenceScaleStrip(int width) {
+  return ColourScale(
+      width, 255.f, "",
+      [](const cv::Mat& ramp) {
+        cv::Mat levels;
+        cv::max(ramp, 1.f, levels);
+        levels.convertTo(levels, CV_8U);
+        return ColourMapConfidence(levels);
+      },
+      true);
+}
+
+// `text` wrapped into a strip of `width`, as tall as its lines need.
+cv::Mat TextStrip(int width, const std::string& text) {
+  const int line_height = drawing::TextSize("Ay", kTextScale).height * 2;
+  cv::Mat canvas(20 + line_height * static_cast<int>(text.size() + 1), width, CV_8UC3,
+                 kSheetBackground);
+  const int next = drawing::DrawWrappedText(canvas, text, 8, 18, width - 16, kTextScale);
+  return canvas.rowRange(0, std::min(canvas.rows, next - line_height + 10)).clone();
 }
 
 // Swatches with the setting names, wrapped into as many rows of `width` as needed.
@@ -186,14 +218,23 @@ cv::Mat ColourMapSettings(const cv::Mat& setting, size_t settings) {
   return coloured;
 }
 
+cv::Mat ColourMapConfidence(const cv::Mat& confidence) {
+  cv::Mat coloured;
+  cv::applyColorMap(confidence, coloured, cv::COLORMAP_VIRIDIS);
+  coloured.setTo(cv::Scalar::all(0), confidence == 0);
+  return coloured;
+}
+
 cv::Mat HintSheet(const std::string& title, const std::string& subtitle, const cv::Mat& input_rgb,
                   const std::string& missing_input, const FusedHint& hint,
-                  const std::vector<std::string>& setting_names) {
+                  const std::vector<std::string>& setting_names, const SheetExtras& extras) {
   if (hint.disparity.type() != CV_16SC1 || hint.setting.type() != CV_8UC1 ||
-      hint.disparity.size() != hint.setting.size()) {
+      hint.disparity.size() != hint.setting.size() ||
+      (!hint.confidence.empty() &&
+       (hint.confidence.type() != CV_8UC1 || hint.confidence.size() != hint.disparity.size()))) {
     throw std::invalid_argument(
-        "HintSheet needs a CV_16SC1 disparity and a CV_8UC1 setting map "
-        "of one size");
+        "HintSheet needs a CV_16SC1 disparity, a CV_8UC1 setting map and no or a CV_8UC1 "
+        "confidence, of one size");
   }
   const cv::Size size = hint.disparity.size();
   const int factor = std::max(1, (kMinSheetWidth + size.width - 1) / size.width);
@@ -223,6 +264,19 @@ cv::Mat HintSheet(const std::string& title, const std::string& subtitle, const c
       Caption(width, "winning sweep setting (block size x disparities), black where no hint"),
       Enlarged(ColourMapSettings(hint.setting, setting_names.size()), factor),
       SettingLegend(width, setting_names)};
+  if (!hint.confidence.empty()) {
+    parts.push_back(Caption(
+        width, "confidence: higher is brighter (more likely right), black where there is no hint"));
+    parts.push_back(Enlarged(ColourMapConfidence(hint.confidence), factor));
+    parts.push_back(ConfidenceScaleStrip(width));
+    if (!extras.confidence_scale.empty()) {
+      parts.push_back(TextStrip(width, "confidence scale: " + extras.confidence_scale));
+    }
+  }
+  if (!extras.charts_note.empty()) parts.push_back(TextStrip(width, extras.charts_note));
+  for (const LineChart& chart : extras.charts) {
+    parts.push_back(DrawLineChart(chart, {width, std::max(360, width * 7 / 16)}));
+  }
   cv::Mat sheet;
   cv::vconcat(parts, sheet);
   return sheet;

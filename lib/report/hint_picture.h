@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fusion/fusion.h"
+#include "report/bar_chart.h"
 
 namespace depth_hints {
 
@@ -33,12 +34,25 @@ cv::Scalar SettingColour(size_t setting, size_t settings);
 // CV_8UC1 setting indices as a BGR image in SettingColour, holes (kHoleSetting) black.
 cv::Mat ColourMapSettings(const cv::Mat& setting, size_t settings);
 
+// A confidence map (CV_8UC1, 0 = no hint, 1..255 higher = more likely right) as a BGR image:
+// viridis from 1 (dark) to 255 (bright), holes black.
+cv::Mat ColourMapConfidence(const cv::Mat& confidence);
+
+// What a sheet shows below the setting map, besides the hint's confidence.
+struct SheetExtras {
+  std::string confidence_scale;   // what a confidence value means, written under the map's scale
+  std::string charts_note;        // a line above the charts: what they are, or why there are none
+  std::vector<LineChart> charts;  // drawn one below the other at the sheet's width
+};
+
 // One stored hint for the inspect report, as a BGR picture at least 768 px wide: `title` and
 // `subtitle` lines, then the input image (`input_rgb`; when empty, `missing_input` is written in
-// its place), the colour-mapped disparity with its scale in px, and the winning setting map with
-// a legend of `setting_names`. Throws std::invalid_argument on a hint of the wrong types.
+// its place), the colour-mapped disparity with its scale in px, the winning setting map with
+// a legend of `setting_names`, when the hint has a confidence its map with a scale and
+// `extras.confidence_scale`, then `extras.charts_note` and `extras.charts`. Throws
+// std::invalid_argument on a hint of the wrong types.
 cv::Mat HintSheet(const std::string& title, const std::string& subtitle, const cv::Mat& input_rgb,
                   const std::string& missing_input, const FusedHint& hint,
-                  const std::vector<std::string>& setting_names);
+                  const std::vector<std::string>& setting_names, const SheetExtras& extras = {});
 
 }  // namespace depth_hints

@@ -153,7 +153,26 @@ const ImageScore* FindScore(const StoreInspection& inspection, size_t row) {
 struct Sheet {
   std::string file;  // relative to the report folder
   std::string caption;
+  std::string name;
+  std::string confidence;  // the curves' summary; empty without a confidence
 };
+
+// Each drawn image's confidence curves in a table; none without a confidence.
+std::vector<ReportTable> ConfidenceTables(const StoreInspection& inspection,
+                                          const std::vector<Sheet>& sheets) {
+  if (inspection.attributes.confidence_scale.empty()) return {};
+  ReportTable table;
+  table.title = "Confidence";
+  table.note = "Each sheet shows the image's per-pixel confidence (" +
+               inspection.attributes.confidence_scale +
+               ") and, where the image has ground truth, its sparsification curves: the mean error "
+               "of the pixels kept as the least confident are removed, against the oracle that "
+               "removes the largest errors first; AUSE is the area between them (0 = the "
+               "confidence orders the pixels as their errors do).";
+  table.columns = {"image", "sparsification"};
+  for (const Sheet& sheet : sheets) table.rows.push_back({sheet.name, sheet.confidence});
+  return {table};
+}
 
 std::string IndexHtml(const StoreInspection& inspection, const std::vector<std::string>& charts,
                       const std::vector<Sheet>& sheets) {
@@ -170,7 +189,10 @@ std::string IndexHtml(const StoreInspection& inspection, const std::vector<std::
       "<p class=\"note\">The pictures are the PNG files in this folder, beside index.html: "
       "keep or share the folder as a whole.</p>\n";
   const std::vector<ReportTable> group_tables = InspectionGroupTables(inspection);
-  const std::vector<ReportTable> image_tables = InspectionImageTables(inspection);
+  std::vector<ReportTable> image_tables = InspectionImageTables(inspection);
+  for (ReportTable& table : ConfidenceTables(inspection, sheets)) {
+    image_tables.push_back(std::move(table));
+  }
   const std::string images_title = fmt::format("Images ({})", sheets.size());
   html += "<nav><h2 id=\"contents\">Contents</h2>\n<ul>\n";
   const auto entry = [&html](const std::string& title) {
@@ -260,9 +282,24 @@ WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
                                      ? ImageSubtitle(*score)
                                      : fmt::format("row {}: coverage {:.4f}", row, record.coverage);
     const std::string file = std::string(kImagesFolder) + "/" + SheetFileName(row, record.id);
-    WritePng(dir / file, HintSheet(name, subtitle, input, missing, store.ReadHint(row), names),
+    SheetExtras extras;
+    std::string confidence;
+    if (store.HasConfidence()) {
+      extras.confidence_scale = store.attributes().confidence_scale;
+      ConfidenceCurves curves;
+      if (options.confidence_curves) {
+        curves = options.confidence_curves(row);
+      } else {
+        curves.summary = "no sparsification curves: no ground truth was given";
+      }
+      confidence = curves.summary;
+      extras.charts_note = curves.summary;
+      extras.charts = std::move(curves.charts);
+    }
+    WritePng(dir / file,
+             HintSheet(name, subtitle, input, missing, store.ReadHint(row), names, extras),
              &written);
-    sheets.push_back({file, name + " - " + subtitle});
+    sheets.push_back({file, name + " - " + subtitle, name, confidence});
   }
 
   written.index_html = (dir / "index.html").string();

@@ -1,20 +1,34 @@
 // The inspect report as pictures and one page: charts of coverage, setting usage and disparity,
-// a sheet per picked image (see HintSheet), and index.html showing them all with the tables and
-// a contents list (the PNGs referenced relatively beside it, no script or style from elsewhere).
+// a sheet per picked image (see HintSheet; with the store's confidence, its map and the curves
+// the caller gives), and index.html showing them all with the tables and a contents list (the
+// PNGs referenced relatively beside it, no script or style from elsewhere).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "report/bar_chart.h"
 #include "report/store_inspection.h"
 #include "store/hint_store_reader.h"
 
 namespace depth_hints {
 
+// The sparsification curves of one image's confidence, made by the caller from ground truth:
+// charts with a one-line summary of their figures, or no charts and a summary saying why.
+struct ConfidenceCurves {
+  std::vector<LineChart> charts;
+  std::string summary;
+};
+using ConfidenceCurvesOf = std::function<ConfidenceCurves(size_t row)>;
+
 struct PictureOptions {
   std::string dir;           // created if missing
   std::string kitti_root;    // where the input images are; empty: the store's source_root
   std::vector<size_t> rows;  // the images to draw (see PictureRows)
+  // For a store with /hints/confidence, the curves of a row; empty: none are drawn (the sheets
+  // and the page say that no ground truth was given).
+  ConfidenceCurvesOf confidence_curves;
 };
 
 struct WrittenPictures {
@@ -28,7 +42,8 @@ struct WrittenPictures {
 std::vector<size_t> PictureRows(const StoreInspection& inspection);
 
 // Writes DIR/coverage_histogram.png, DIR/setting_usage.png, DIR/disparity_histogram.png, one
-// DIR/images/<row>-<image>.png per row, then DIR/index.html. An input image that cannot be found
+// DIR/images/<row>-<image>.png per row, then DIR/index.html (with a store's confidence, a
+// "Confidence" table of each image's curve summary). An input image that cannot be found
 // or read is a warning (its sheet says so); throws std::runtime_error naming a file it cannot
 // write, StoreError when a hint cannot be read.
 WrittenPictures WriteInspectionPictures(const HintStoreReader& store,

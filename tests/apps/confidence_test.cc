@@ -1,9 +1,11 @@
 // The per-pixel confidence end to end: generate --keep-confidence stores it, the reader returns
-// it, merge and verify keep and check it; evaluate --confidence scores it, and the confidence
-// hole rule against the reference rule on the shared LiDAR truth.
+// it, merge and verify keep and check it; evaluate --confidence scores it, inspect --pictures
+// draws it, and the confidence hole rule against the reference rule on the shared LiDAR truth.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cli_support.h"
 #include "store/hint_store_reader.h"
@@ -64,6 +66,54 @@ TEST(Confidence, KeptThroughGenerateReadMergeAndVerify) {
       << output;
   EXPECT_FALSE(HintStoreReader(plain).HasConfidence());
   EXPECT_LT(fs::file_size(plain), fs::file_size(single));
+}
+
+// inspect --pictures on a store with a confidence: every sheet has the map; the sheet of an image
+// with a LiDAR scan has its two sparsification curves, the one of an image without (drive 0023)
+// says so, and the page's confidence table agrees.
+TEST(Confidence, InspectDrawsTheCurvesWhereAnImageHasGroundTruth) {
+  DEPTH_HINTS_REQUIRE_SHARED();
+  const fs::path dir = testing::MakeScratchDir("confidence_inspect");
+  const std::string with_scan = "2011_09_26/2011_09_26_drive_0001_sync 0 l";
+  const std::string without_scan = "2011_09_26/2011_09_26_drive_0023_sync 0 l";
+  std::ofstream(dir / "split.txt") << with_scan << "\n" << without_scan << "\n";
+  const std::string store = (dir / "hints.h5").string();
+  std::string output;
+  ASSERT_EQ(
+      testing::RunDepthHints("generate --quiet --keep-confidence --kitti-root " +
+                                 (testing::SharedDir() / "data/kitti_raw").string() + " --split " +
+                                 (dir / "split.txt").string() + " --out " + store,
+                             &output),
+      0)
+      << output;
+  const fs::path pictures = dir / "pictures";
+  ASSERT_EQ(
+      testing::RunDepthHints("inspect --quiet " + store + " --pictures " + pictures.string() +
+                                 " --image '" + with_scan + "' --image '" + without_scan + "'",
+                             &output),
+      0)
+      << output;
+  std::ifstream page_file(pictures / "index.html");
+  const std::string page((std::istreambuf_iterator<char>(page_file)), {});
+  const size_t table = page.find("<h2 id=\"confidence\">Confidence</h2>");
+  ASSERT_NE(table, std::string::npos);
+  const size_t scored = page.find("<td>abs rel AUSE 0.", table);
+  const size_t absent =
+      page.find("<td>no sparsification curves: this image has no ground truth", table);
+  EXPECT_NE(scored, std::string::npos);
+  EXPECT_NE(absent, std::string::npos);
+  EXPECT_NE(page.find("delta &gt;= 1.25 AUSE 0.", table), std::string::npos);
+  EXPECT_LT(scored, absent);  // in the order of the --image options
+  std::vector<cv::Mat> sheets;
+  for (const auto& entry : fs::directory_iterator(pictures / "images")) {
+    sheets.push_back(cv::imread(entry.path().string()));
+  }
+  ASSERT_EQ(sheets.size(), 2u);
+  // Both are 1024 px wide; the one with curves is two 448 px charts taller (and its note, a few
+  // lines of text, differs in length).
+  const int taller = std::abs(sheets[0].rows - sheets[1].rows);
+  EXPECT_GE(taller, 2 * 448);
+  EXPECT_LT(taller, 2 * 448 + 120);
 }
 
 // The confidence rule on the 22 shared images with LiDAR against the reference rule, with the

@@ -79,6 +79,48 @@ TEST(BarChart, RefusesLabelsThatDoNotMatchTheValues) {
   EXPECT_THROW(DrawBarChart(chart), std::invalid_argument);
 }
 
+// The rows of column x whose colour is within `tolerance` (per channel) of `colour`.
+std::vector<int> RowsNear(const cv::Mat& image, int x, const cv::Scalar& colour, int tolerance) {
+  std::vector<int> rows;
+  for (int y = 0; y < image.rows; ++y) {
+    const cv::Vec3b pixel = image.at<cv::Vec3b>(y, x);
+    bool near = true;
+    for (int c = 0; c < 3; ++c) near = near && std::abs(pixel[c] - colour[c]) <= tolerance;
+    if (near) rows.push_back(y);
+  }
+  return rows;
+}
+
+TEST(LineChart, DrawsEachSeriesAtItsValuesOnTheBarChartsAxes) {
+  LineChart chart;
+  chart.title = "t";
+  chart.series = {{"low", {0.0, 0.5, 1.0}, {1.0, 1.0, 1.0}, {200, 30, 10}},
+                  {"high", {0.0, 0.5, 1.0}, {3.0, 3.0, std::nan("")}, {10, 30, 200}}};
+  const cv::Mat image = DrawLineChart(chart, {600, 400});
+  ASSERT_EQ(image.size(), cv::Size(600, 400));
+  const std::vector<int> low = RowsNear(image, 300, chart.series[0].colour, 30);
+  const std::vector<int> high = RowsNear(image, 300, chart.series[1].colour, 30);
+  ASSERT_FALSE(low.empty());
+  ASSERT_FALSE(high.empty());
+  // Above the plot's bottom (y = 336), 3 is three times as high as 1.
+  const double low_height = 336 - (low.front() + low.back()) / 2.0;
+  const double high_height = 336 - (high.front() + high.back()) / 2.0;
+  EXPECT_GT(low_height, 20);
+  EXPECT_NEAR(high_height, 3 * low_height, 4);
+  // The NaN leaves a gap: no "high" line between x = 0.5 and 1 (column 450), but "low" is there.
+  EXPECT_TRUE(RowsNear(image, 450, chart.series[1].colour, 30).empty()) << "a line through a NaN";
+  EXPECT_FALSE(RowsNear(image, 450, chart.series[0].colour, 30).empty());
+}
+
+TEST(LineChart, RefusesSeriesWithoutPointsOrOfUnequalLength) {
+  LineChart chart;
+  EXPECT_THROW(DrawLineChart(chart), std::invalid_argument);
+  chart.series = {{"a", {0.0, 1.0}, {1.0}, {0, 0, 0}}};
+  EXPECT_THROW(DrawLineChart(chart), std::invalid_argument);
+  chart.series = {{"a", {0.0}, {std::nan("")}, {0, 0, 0}}};
+  EXPECT_THROW(DrawLineChart(chart), std::invalid_argument);
+}
+
 TEST(HintPicture, SettingColoursAreDistinctAndNeverBlack) {
   for (const size_t settings : {12, 19, 40}) {
     for (size_t a = 0; a < settings; ++a) {
@@ -124,6 +166,127 @@ TEST(HintPicture, SheetIsWideEnoughAndSaysWhenTheInputIsMissing) {
   FusedHint wrong = hint;
   wrong.setting.convertTo(wrong.setting, CV_16U);
   EXPECT_THROW(HintSheet("t", "s", {}, "", wrong, names), std::invalid_argument);
+}
+
+TEST(HintPicture, SheetDrawsTheConfidenceMapFromTheStoredValues) {
+  const std::vector<std::string> names = {"1x16", "3x32"};
+  const FusedHint plain = testing::TestHint(0);
+  const FusedHint with = testing::TestHintWithConfidence(0);
+  const cv::Mat without_map = HintSheet("t", "s", {}, "none", plain, names);
+  const cv::Mat with_map = HintSheet("t", "s", {}, "none", with, names, {"scale words", "", {}});
+  ASSERT_GT(with_map.rows, without_map.rows + 8 * 12);
+  // Everything above the map is the same; below the caption, the map is the confidence colour-
+  // mapped, enlarged 12 times.
+  EXPECT_EQ(cv::norm(with_map.rowRange(0, without_map.rows), without_map, cv::NORM_INF), 0);
+  const int map_top = without_map.rows + 26;  // one caption
+  const cv::Mat expected = ColourMapConfidence(with.confidence);
+  for (const cv::Point hint_pixel : {cv::Point(40, 3), cv::Point(63, 7), cv::Point(5, 2)}) {
+    const cv::Point at(hint_pixel.x * 12 + 6, map_top + hint_pixel.y * 12 + 6);
+    EXPECT_EQ(with_map.at<cv::Vec3b>(at), expected.at<cv::Vec3b>(hint_pixel)) << hint_pixel;
+  }
+  EXPECT_EQ(expected.at<cv::Vec3b>(3, 5), cv::Vec3b(0, 0, 0));  // no hint there: black
+  // Another confidence draws another map; brighter for higher values.
+  FusedHint other = with;
+  other.confidence.setTo(255, other.confidence > 0);
+  const cv::Mat other_map = HintSheet("t", "s", {}, "none", other, names, {"scale words", "", {}});
+  ASSERT_EQ(other_map.size(), with_map.size());
+  const cv::Vec3b low = with_map.at<cv::Vec3b>(map_top + 18, 40 * 12 + 6);  // confidence 161
+  const cv::Vec3b high = other_map.at<cv::Vec3b>(map_top + 18, 40 * 12 + 6);
+  EXPECT_GT(high[0] + high[1] + high[2], low[0] + low[1] + low[2]);
+  // A confidence of the wrong size is refused.
+  FusedHint wrong = with;
+  wrong.confidence = wrong.confidence(cv::Rect(0, 0, 8, 8)).clone();
+  EXPECT_THROW(HintSheet("t", "s", {}, "", wrong, names), std::invalid_argument);
+}
+
+TEST(HintPicture, SheetDrawsTheChartsItIsGivenBelowTheMap) {
+  const std::vector<std::string> names = {"1x16", "3x32"};
+  const FusedHint hint = testing::TestHintWithConfidence(0);
+  SheetExtras extras{"scale", "the note", {}};
+  const cv::Mat no_charts = HintSheet("t", "s", {}, "none", hint, names, extras);
+  LineChart chart;
+  chart.title = "curve";
+  chart.series = {{"curve", {0.0, 0.5}, {0.2, 0.1}, {10, 30, 200}}};
+  extras.charts = {chart, chart};
+  const cv::Mat two_charts = HintSheet("t", "s", {}, "none", hint, names, extras);
+  const cv::Mat one_chart = DrawLineChart(chart, {768, 360});
+  ASSERT_EQ(two_charts.rows, no_charts.rows + 2 * one_chart.rows);
+  EXPECT_EQ(cv::norm(two_charts.rowRange(no_charts.rows, no_charts.rows + one_chart.rows),
+                     one_chart, cv::NORM_INF),
+            0);
+}
+
+TEST(InspectionPictures, ConfidenceMapsCurvesAndTheirTableWhenTheStoreHasAConfidence) {
+  const fs::path dir = testing::MakeScratchDir("inspection_confidence");
+  const fs::path store_path = dir / "hints.h5";
+  testing::WriteTestStore(store_path, (dir / "kitti").string(), /*confidence=*/true);
+  const HintStoreReader store(store_path.string());
+  const StoreInspection inspection = InspectStore(store, store_path.string(), {});
+  PictureOptions options;
+  options.rows = PictureRows(inspection);
+  ASSERT_EQ(options.rows, (std::vector<size_t>{0, 1, 3}));
+  std::vector<size_t> asked;
+  options.confidence_curves = [&asked](size_t row) {
+    asked.push_back(row);
+    ConfidenceCurves curves;
+    if (row != 0) {
+      curves.summary = "no ground truth here";
+      return curves;
+    }
+    LineChart chart;
+    chart.title = "curve of row 0";
+    chart.series = {{"curve", {0.0, 0.5}, {0.2, 0.1}, {10, 30, 200}}};
+    curves.charts = {chart};
+    curves.summary = "EPE AUSE 0.1234";
+    return curves;
+  };
+  options.dir = (dir / "with").string();
+  const WrittenPictures with = WriteInspectionPictures(store, inspection, options);
+  EXPECT_EQ(asked, options.rows);
+  options.confidence_curves = {};
+  options.dir = (dir / "without").string();
+  const WrittenPictures without = WriteInspectionPictures(store, inspection, options);
+  ASSERT_EQ(with.pictures.size(), 6u);
+  ASSERT_EQ(without.pictures.size(), 6u);
+  // Row 0's sheet has the chart (768 px wide sheets: charts 360 px high), row 1's only the note.
+  const cv::Mat row0 = cv::imread(with.pictures[3]), row1 = cv::imread(with.pictures[4]);
+  const cv::Mat row0_plain = cv::imread(without.pictures[3]);
+  EXPECT_EQ(row0.rows - row0_plain.rows, 360);
+  EXPECT_EQ(row1.rows, row0_plain.rows);
+  const auto read = [](const std::string& path) {
+    std::ifstream file(path);
+    return std::string((std::istreambuf_iterator<char>(file)), {});
+  };
+  const std::string page = read(with.index_html);
+  EXPECT_NE(page.find("<h2 id=\"confidence\">Confidence</h2>"), std::string::npos);
+  EXPECT_NE(page.find(testing::kTestConfidenceScale), std::string::npos);
+  EXPECT_NE(page.find("<td>EPE AUSE 0.1234</td>"), std::string::npos);
+  EXPECT_NE(page.find("<td>no ground truth here</td>"), std::string::npos);
+  EXPECT_NE(read(without.index_html).find("no ground truth was given"), std::string::npos);
+}
+
+TEST(InspectionPictures, AStoreWithoutConfidenceHasNoMapNoCurvesAndNoConfidenceTable) {
+  const fs::path dir = testing::MakeScratchDir("inspection_no_confidence");
+  const fs::path store_path = dir / "hints.h5";
+  testing::WriteTestStore(store_path, (dir / "kitti").string());
+  const HintStoreReader store(store_path.string());
+  const StoreInspection inspection = InspectStore(store, store_path.string(), {});
+  PictureOptions options;
+  options.dir = (dir / "report").string();
+  options.rows = PictureRows(inspection);
+  bool asked = false;
+  options.confidence_curves = [&asked](size_t) {
+    asked = true;
+    return ConfidenceCurves{};
+  };
+  const WrittenPictures written = WriteInspectionPictures(store, inspection, options);
+  EXPECT_FALSE(asked);
+  const cv::Mat sheet = cv::imread(written.pictures[3]);
+  const cv::Mat expected = HintSheet("a", "b", {}, "c", store.ReadHint(0), {"1x16", "3x32"});
+  EXPECT_EQ(sheet.rows, expected.rows);
+  std::ifstream file(written.index_html);
+  const std::string page((std::istreambuf_iterator<char>(file)), {});
+  EXPECT_EQ(page.find("Confidence"), std::string::npos);
 }
 
 TEST(InspectionPictures, WritesChartsSheetsAndAPageShowingThemAll) {

@@ -66,13 +66,30 @@ inline StoreAttributes TestStoreAttributes(const std::string& source_root) {
   return attributes;
 }
 
-// Writes the store described above to `path`.
-inline void WriteTestStore(const std::filesystem::path& path, const std::string& source_root) {
+// TestHint(row) with a confidence: 0 where there is no hint, else 1 + 4 x (column).
+inline FusedHint TestHintWithConfidence(size_t row) {
+  FusedHint hint = TestHint(row);
+  hint.confidence = cv::Mat(kTestHeight, kTestWidth, CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < kTestHeight; ++y) {
+    for (int x = 0; x < kTestWidth; ++x) {
+      if (hint.disparity.at<int16_t>(y, x) > 0) hint.confidence.at<uint8_t>(y, x) = 1 + 4 * x;
+    }
+  }
+  return hint;
+}
+constexpr char kTestConfidenceScale[] = "test: 1 + 4 x column";
+
+// Writes the store described above to `path`; with `confidence`, the hints of
+// TestHintWithConfidence and the confidence scale kTestConfidenceScale.
+inline void WriteTestStore(const std::filesystem::path& path, const std::string& source_root,
+                           bool confidence = false) {
   std::vector<ImageRecord> rows;
   for (size_t row = 0; row < 5; ++row) rows.push_back(TestStoreRecord(row));
-  HintStoreWriter writer(path.string(), TestStoreAttributes(source_root), rows);
+  StoreAttributes attributes = TestStoreAttributes(source_root);
+  if (confidence) attributes.confidence_scale = kTestConfidenceScale;
+  HintStoreWriter writer(path.string(), attributes, rows);
   for (const size_t row : {0, 1, 3}) {
-    const FusedHint hint = TestHint(row);
+    const FusedHint hint = confidence ? TestHintWithConfidence(row) : TestHint(row);
     ImageRecord record = rows[row];
     record.coverage = static_cast<float>(hint.coverage);
     writer.WriteHint(row, EncodeHint(hint), record);
