@@ -11,10 +11,10 @@
 #include "dataset/input_text.h"
 #include "dataset/stereo_manifest.h"
 #include "pipeline/generate_pipeline.h"
-#include "util/progress.h"
 #include "pipeline/stop_signals.h"
 #include "stereo/sgbm_sweep.h"
 #include "store/hint_store_reader.h"
+#include "util/progress.h"
 
 namespace depth_hints::cli {
 namespace {
@@ -31,8 +31,9 @@ struct GenerateArgs {
   std::string confidence_signal = ConfidenceSignalName(ConfidenceSignal::kCombined);
   int min_confidence = kDefaultMinConfidence;
   std::string matcher = MatcherName(kDefaultMatcher);
-  std::string shard;      // "K/N", "off", or empty: from the environment
-  int shard_count = 0;    // for JOB_COMPLETION_INDEX
+  std::string codec = StoreCodecName(StoreCodec::kDeflate);
+  std::string shard;    // "K/N", "off", or empty: from the environment
+  int shard_count = 0;  // for JOB_COMPLETION_INDEX
   double log_interval = 30.0;
   bool quiet = false;
   bool check = false;
@@ -187,9 +188,10 @@ void PrintSummary(const GenerateSummary& s) {
       "in {}); {} wall\n",
       s.images_per_second, s.images_done - s.images_resumed + s.images_failed,
       FormatDuration(s.run_seconds), FormatDuration(s.wall_seconds));
-  fmt::print("  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
-             "write {:.1f}s (summed over threads)\n",
-             t.read, t.match, t.fuse, t.encode, t.write);
+  fmt::print(
+      "  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
+      "write {:.1f}s (summed over threads)\n",
+      t.read, t.match, t.fuse, t.encode, t.write);
   fmt::print("  peak memory  {:.0f} MiB\n", s.peak_memory_mib);
   constexpr size_t kListed = 20;
   for (size_t i = 0; i < std::min(kListed, s.failures.size()); ++i) {
@@ -268,6 +270,7 @@ int Run(GenerateArgs& args) {
   options.fusion.confidence_signal = *ParseConfidenceSignal(args.confidence_signal);
   options.fusion.min_confidence = static_cast<uint8_t>(args.min_confidence);
   options.matcher = ParseMatcherKind(args.matcher);
+  options.codec = *ParseStoreCodec(args.codec);  // checked by CLI11
   options.tool_version = DEPTH_HINTS_VERSION;
   if (args.check) return RunCheck(options);
   options.shard = ChooseShard(args);
@@ -376,6 +379,13 @@ void AddGenerateCommand(CLI::App& app, int* status) {
       ->check(CountOrZero("2 per thread"))
       ->capture_default_str();
   command->add_option("--deflate-level", o.deflate_level, "store compression 0..9")
+      ->capture_default_str();
+  command
+      ->add_option("--codec", args->codec,
+                   "compression of the disparity: deflate (shuffle + deflate, read by every "
+                   "h5py) or szip (smaller and faster to read, needs an HDF5 with SZIP; "
+                   "docs/store-format.md)")
+      ->check(CLI::IsMember({"deflate", "szip"}))
       ->capture_default_str();
   command
       ->add_option("--log-interval", args->log_interval,

@@ -86,6 +86,9 @@ void ValidateOptions(const GenerateOptions& options) {
   if (options.deflate_level < 0 || options.deflate_level > 9) {
     throw std::invalid_argument("deflate level must be 0..9");
   }
+  if (const std::string unavailable = StoreCodecUnavailable(options.codec); !unavailable.empty()) {
+    throw std::invalid_argument(unavailable);
+  }
   std::error_code error;
   if (!options.kitti_root.empty() && !fs::is_directory(options.kitti_root, error)) {
     throw std::runtime_error(
@@ -208,7 +211,7 @@ void ComputeImage(const GenerateOptions& options, const SweepMatcher& matcher,
     task.seconds.match = timings.match;
     task.seconds.fuse = timings.fuse;
     const auto encode_start = Clock::now();
-    task.hint = EncodeHint(hint, options.deflate_level);
+    task.hint = EncodeHint(hint, options.deflate_level, options.codec);
     task.seconds.encode = SecondsSince(encode_start);
     task.record.source_width = pair.source_size.width;
     task.record.source_height = pair.source_size.height;
@@ -313,6 +316,7 @@ Job PlanJob(const GenerateOptions& options) {
   }
   attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
   attributes.matcher = MatcherName(options.matcher);
+  attributes.codec = options.codec;
   if (options.layout) {
     attributes.source_root = fs::absolute(options.layout_root).string();
     attributes.split_path = LayoutListing(*options.layout, attributes.source_root);
@@ -495,7 +499,7 @@ void JournalDoneRows(const Job& job, const GenerateOptions& options) {
     const ImageRecord& record = store.record(row);
     if (record.status != ImageStatus::kDone) continue;
     journal.Append(row, SplitText(record.id), record,
-                   EncodeHint(store.ReadHint(row), options.deflate_level));
+                   EncodeHint(store.ReadHint(row), options.deflate_level, options.codec));
   }
   journal.Sync();
 }

@@ -39,9 +39,9 @@ struct GenerateOptions {
   std::string layout_root;
   SideChoice sides = SideChoice::kBoth;  // of each pair of a manifest or scanned layout
   ImageExtension image_extension = ImageExtension::kAuto;  // kitti-raw: which files to read
-  std::string out_path;            // the store (for a shard: see ShardStorePath)
-  std::optional<Shard> shard;      // set: make only this shard of the split list
-  bool restart = false;            // make everything again: no resuming, no keeping the store
+  std::string out_path;        // the store (for a shard: see ShardStorePath)
+  std::optional<Shard> shard;  // set: make only this shard of the split list
+  bool restart = false;        // make everything again: no resuming, no keeping the store
   // Make the failed rows of a complete store of this job again, keeping its done rows (a
   // journal of the job is resumed as always: its failed rows are made again anyway).
   bool retry_failed = false;
@@ -58,6 +58,7 @@ struct GenerateOptions {
   int threads = 0;           // 0: all cores
   int images_in_flight = 0;  // 0: 2 per thread
   int deflate_level = kDefaultDeflateLevel;
+  StoreCodec codec = StoreCodec::kDeflate;  // how the store's chunks are compressed
   std::string tool_version;
 };
 
@@ -76,12 +77,12 @@ struct GenerateSummary {
   std::string journal_path;
   std::optional<Shard> shard;
   size_t images_total = 0, images_done = 0, images_failed = 0;
-  size_t images_resumed = 0;       // of images_done, those taken from the journal of a run before
-  int interrupted_by = 0;          // the stop signal that ended the run early; 0: it completed
-  bool was_complete = false;       // the store was already complete for this job: kept as it is
-  double mean_coverage = 0;      // over done images
-  double wall_seconds = 0;       // of the whole command: planning, images, assembling the store
-  double run_seconds = 0;        // from the first image this run started to the last it wrote
+  size_t images_resumed = 0;  // of images_done, those taken from the journal of a run before
+  int interrupted_by = 0;     // the stop signal that ended the run early; 0: it completed
+  bool was_complete = false;  // the store was already complete for this job: kept as it is
+  double mean_coverage = 0;   // over done images
+  double wall_seconds = 0;    // of the whole command: planning, images, assembling the store
+  double run_seconds = 0;     // from the first image this run started to the last it wrote
   // Images this run finished (made or failed; not those resumed) / run_seconds: the speed the
   // progress reporter shows too.
   double images_per_second = 0;

@@ -1,3 +1,7 @@
+# libaec's szlib interface encodes the SZIP chunks (--codec szip); HDF5 decodes them.
+find_library(SZIP_LIBRARY NAMES sz REQUIRED)
+find_path(SZIP_INCLUDE_DIR szlib.h REQUIRED)
+
 add_library(dh_store STATIC
   file_commit.cc
   hdf5_util.cc
@@ -12,5 +16,6 @@ add_library(dh_store STATIC
   store_verify.cc
 )
 target_include_directories(dh_store PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+target_include_directories(dh_store PRIVATE ${SZIP_INCLUDE_DIR})
 target_link_libraries(dh_store PUBLIC dh_fusion dh_stereo dh_image dh_dataset ${OpenCV_LIBS}
-  PRIVATE hdf5::hdf5 ZLIB::ZLIB)
+  PRIVATE hdf5::hdf5 ZLIB::ZLIB ${SZIP_LIBRARY})

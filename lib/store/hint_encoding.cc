@@ -2,6 +2,11 @@
 
 #include <zlib.h>
 
+extern "C" {  // libaec's szlib.h declares C functions without saying so
+#include <szlib.h>
+}
+
+#include <algorithm>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -40,9 +45,52 @@ std::vector<uint8_t> Deflate(const std::vector<uint8_t>& bytes, int level) {
   return compressed;
 }
 
+// HDF5's SZIP filter: the uncompressed size as a little-endian uint32, then libaec's szlib
+// stream of the image's samples.
+std::vector<uint8_t> Szip(const cv::Mat& image) {
+  const cv::Mat continuous = image.isContinuous() ? image : image.clone();
+  const std::array<unsigned, 4> parameters = SzipParameters(
+      continuous.cols, continuous.rows, static_cast<int>(continuous.elemSize1() * 8));
+  SZ_com_t szip{};
+  szip.options_mask = static_cast<int>(parameters[0]);
+  szip.pixels_per_block = static_cast<int>(parameters[1]);
+  szip.bits_per_pixel = static_cast<int>(parameters[2]);
+  szip.pixels_per_scanline = static_cast<int>(parameters[3]);
+  const size_t bytes = continuous.total() * continuous.elemSize();
+  if (bytes > UINT32_MAX) throw std::invalid_argument("an SZIP chunk holds at most 4 GB");
+  // Room for data that does not compress (SZIP's worst case adds a few bits per block).
+  std::vector<uint8_t> compressed(4 + bytes + bytes / 8 + 1024);
+  for (int k = 0; k < 4; ++k) compressed[k] = static_cast<uint8_t>(bytes >> (8 * k));
+  size_t size = compressed.size() - 4;
+  const int status =
+      SZ_BufftoBuffCompress(compressed.data() + 4, &size, continuous.ptr<uint8_t>(), bytes, &szip);
+  if (status == SZ_MEM_ERROR) throw std::bad_alloc();
+  if (status != SZ_OK) {
+    throw std::runtime_error("SZIP compression failed with status " + std::to_string(status));
+  }
+  compressed.resize(4 + size);
+  return compressed;
+}
+
 }  // namespace
 
-EncodedHint EncodeHint(const FusedHint& hint, int deflate_level) {
+std::array<unsigned, 4> SzipParameters(int width, int height, int bits) {
+  // As HDF5 1.10's H5Pset_szip and set_local do: K13 and raw always, the byte order of the type;
+  // the scanline is the chunk's fastest dimension, at most 128 blocks.
+  const unsigned mask =
+      SZ_ALLOW_K13_OPTION_MASK | SZ_RAW_OPTION_MASK | SZ_NN_OPTION_MASK | SZ_LSB_OPTION_MASK;
+  const unsigned most = kSzipPixelsPerBlock * SZ_MAX_BLOCKS_PER_SCANLINE;
+  const auto fastest = static_cast<unsigned>(width);
+  unsigned scanline = 0;
+  if (fastest < kSzipPixelsPerBlock) {
+    scanline = std::min(most, fastest * static_cast<unsigned>(height));
+  } else {
+    scanline = fastest <= SZ_MAX_PIXELS_PER_SCANLINE ? std::min(most, fastest) : most;
+  }
+  return {mask, kSzipPixelsPerBlock, static_cast<unsigned>(bits), scanline};
+}
+
+EncodedHint EncodeHint(const FusedHint& hint, int deflate_level, StoreCodec codec) {
   if (hint.disparity.type() != CV_16SC1 || hint.setting.type() != CV_8UC1) {
     throw std::invalid_argument("EncodeHint needs a CV_16SC1 disparity and a CV_8UC1 setting map");
   }
@@ -59,7 +107,9 @@ EncodedHint EncodeHint(const FusedHint& hint, int deflate_level) {
   }
   EncodedHint encoded;
   encoded.size = hint.disparity.size();
-  encoded.disparity_chunk = Deflate(Shuffle(hint.disparity), deflate_level);
+  encoded.disparity_chunk = codec == StoreCodec::kSzip
+                                ? Szip(hint.disparity)
+                                : Deflate(Shuffle(hint.disparity), deflate_level);
   encoded.setting_chunk = Deflate(Shuffle(hint.setting), deflate_level);
   if (!hint.confidence.empty()) {
     encoded.confidence_chunk = Deflate(Shuffle(hint.confidence), deflate_level);

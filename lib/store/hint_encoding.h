@@ -1,10 +1,11 @@
-// Compresses a hint into the exact bytes of HDF5's shuffle + deflate filter pipeline, so that
-// the costly part runs on any thread and the writer only stores finished chunks.
+// Compresses a hint into the exact bytes of HDF5's filter pipeline of the store's codec (shuffle +
+// deflate, or SZIP for the disparity), so that the costly part runs on any thread and the writer
+// only stores finished chunks.
 #pragma once
 
-#include <opencv2/core.hpp>
-
+#include <array>
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "store/hint_store.h"
@@ -13,17 +14,25 @@ namespace depth_hints {
 
 struct EncodedHint {
   cv::Size size;                         // of the hint images, checked by the writer
-  std::vector<uint8_t> disparity_chunk;  // shuffle(2-byte) + deflate of the int16 image
+  std::vector<uint8_t> disparity_chunk;  // shuffle(2-byte) + deflate, or SZIP, of the int16 image
   std::vector<uint8_t> setting_chunk;    // shuffle(1-byte) + deflate of the uint8 image
   std::vector<uint8_t> confidence_chunk{};  // the same of the confidence; empty without one
 };
 
 constexpr int kDefaultDeflateLevel = 4;
+constexpr unsigned kSzipPixelsPerBlock = 8;
 
-// The chunks HDF5 would store for `hint` (little-endian int16, C order) when deflating at
-// `deflate_level` (0..9; any level decodes, the store's datasets advertise the default).
-// The confidence is encoded when the hint has one. Thread-safe; does not touch HDF5. Throws
-// std::invalid_argument on a bad type, size or level.
-EncodedHint EncodeHint(const FusedHint& hint, int deflate_level = kDefaultDeflateLevel);
+// The SZIP filter parameters HDF5 gives a dataset of (1, height, width) chunks of `bits`-bit
+// little-endian integers made with H5Pset_szip(H5_SZIP_NN_OPTION_MASK, kSzipPixelsPerBlock), in
+// its order: options mask, pixels per block, bits per pixel, pixels per scanline. The writer
+// checks that HDF5 agrees.
+std::array<unsigned, 4> SzipParameters(int width, int height, int bits);
+
+// The chunks HDF5 would store for `hint` (little-endian int16, C order) under `codec`: deflate
+// at `deflate_level` (0..9; any level decodes, the store's datasets advertise the default), and
+// for kSzip the disparity with SzipParameters. The confidence is encoded when the hint has one.
+// Thread-safe; does not touch HDF5. Throws std::invalid_argument on a bad type, size or level.
+EncodedHint EncodeHint(const FusedHint& hint, int deflate_level = kDefaultDeflateLevel,
+                       StoreCodec codec = StoreCodec::kDeflate);
 
 }  // namespace depth_hints

@@ -20,7 +20,7 @@
 // the value is made from the sweep (see ConfidenceScale in fusion.h). Schema 2 is schema 3
 // without them (its holes never won, its inverse was exact); schema 1 is schema 2 without the
 // calibration columns. Schema 3 also has `matcher` ("opencv" | "native"; absent from
-// stores made before it). All are read.
+// stores made before it) and `codec` (see StoreCodec; absent: "deflate"). All are read.
 #pragma once
 
 #include <cstdint>
@@ -38,6 +38,25 @@
 namespace depth_hints {
 
 constexpr int kStoreSchemaVersion = 3;
+
+// How the hint chunks are compressed, root attribute `codec`. Readers need not care: HDF5
+// decodes both with its built-in filters.
+enum class StoreCodec {
+  kDeflate,  // every dataset shuffle + deflate: read by every HDF5 and h5py build
+  // /hints/disparity with HDF5's SZIP filter (libaec; nearest-neighbour coding, 8 pixels per
+  // block); the uint8 maps shuffle + deflate, which compresses them better. Needs an HDF5 built
+  // with SZIP to read.
+  kSzip,
+};
+
+inline const char* StoreCodecName(StoreCodec codec) {
+  return codec == StoreCodec::kSzip ? "szip" : "deflate";
+}
+inline std::optional<StoreCodec> ParseStoreCodec(const std::string& name) {
+  if (name == "deflate") return StoreCodec::kDeflate;
+  if (name == "szip") return StoreCodec::kSzip;
+  return std::nullopt;
+}
 constexpr int kOldestReadableSchemaVersion = 1;
 
 enum class ImageStatus : int8_t { kPending = 0, kDone = 1, kFailed = 2 };
@@ -75,6 +94,7 @@ struct StoreAttributes {
   // The matcher that made the disparities, "opencv" or "native" (same bits; schema 3; stores of
   // schema 1 and 2 were all made by OpenCV and read as "opencv").
   std::string matcher = "opencv";
+  StoreCodec codec = StoreCodec::kDeflate;
 };
 
 // An I/O or format problem with a store; the message names the file.

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <initializer_list>
 #include <utility>
 
@@ -11,11 +13,31 @@
 namespace depth_hints {
 namespace {
 
-// A [rows, H, W] dataset in chunks of one image, shuffled then deflated, allocated chunk by
-// chunk as images are written; unwritten images read as `fill`.
+// Checks that HDF5 gave the SZIP filter of `dataset` the parameters EncodeHint uses.
+void CheckSzipParameters(hid_t dataset, const HintCamera& camera, int bits, const std::string& path,
+                         const std::string& what) {
+  const hdf5::Handle properties(H5Dget_create_plist(dataset), H5Pclose, path, what);
+  unsigned flags = 0;
+  size_t count = 4;
+  std::array<unsigned, 4> given{};
+  hdf5::Check(H5Pget_filter_by_id2(properties.get(), H5Z_FILTER_SZIP, &flags, &count, given.data(),
+                                   0, nullptr, nullptr),
+              path, what);
+  const std::array<unsigned, 4> expected = SzipParameters(camera.width, camera.height, bits);
+  if (count != 4 || given != expected) {
+    throw StoreError(fmt::format(
+        "{}: {}: this HDF5 library gives SZIP the parameters {}, the encoder uses {}", path, what,
+        fmt::join(given.begin(), given.begin() + std::min<size_t>(count, 4), " "),
+        fmt::join(expected, " ")));
+  }
+}
+
+// A [rows, H, W] dataset in chunks of one image, shuffled then deflated (with `szip`, SZIP
+// instead), allocated chunk by chunk as images are written; unwritten images read as `fill`.
 template <typename T>
 hdf5::Handle CreateHintDataset(hid_t group, const char* name, T fill, size_t rows,
-                               const HintCamera& camera, const std::string& path) {
+                               const HintCamera& camera, const std::string& path,
+                               bool szip = false) {
   const hsize_t dims[3] = {rows, static_cast<hsize_t>(camera.height),
                            static_cast<hsize_t>(camera.width)};
   const hsize_t chunk[3] = {1, dims[1], dims[2]};
@@ -24,23 +46,49 @@ hdf5::Handle CreateHintDataset(hid_t group, const char* name, T fill, size_t row
   const hdf5::Handle space(H5Screate_simple(3, dims, nullptr), H5Sclose, path, what);
   const hdf5::Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, path, what);
   hdf5::Check(H5Pset_chunk(properties.get(), 3, chunk), path, what);
-  hdf5::Check(H5Pset_shuffle(properties.get()), path, what);
-  hdf5::Check(H5Pset_deflate(properties.get(), kDefaultDeflateLevel), path, what);
+  if (szip) {
+    hdf5::Check(H5Pset_szip(properties.get(), H5_SZIP_NN_OPTION_MASK, kSzipPixelsPerBlock), path,
+                what);
+  } else {
+    hdf5::Check(H5Pset_shuffle(properties.get()), path, what);
+    hdf5::Check(H5Pset_deflate(properties.get(), kDefaultDeflateLevel), path, what);
+  }
   hdf5::Check(H5Pset_fill_value(properties.get(), hdf5::TypeOf<T>::Memory(), &fill), path, what);
   hdf5::Check(H5Pset_alloc_time(properties.get(), H5D_ALLOC_TIME_INCR), path, what);
-  return hdf5::Handle(H5Dcreate2(group, name, hdf5::TypeOf<T>::File(), space.get(), H5P_DEFAULT,
-                                 properties.get(), H5P_DEFAULT),
-                      H5Dclose, path, what);
+  hdf5::Handle dataset(H5Dcreate2(group, name, hdf5::TypeOf<T>::File(), space.get(), H5P_DEFAULT,
+                                  properties.get(), H5P_DEFAULT),
+                       H5Dclose, path, what);
+  if (szip) CheckSzipParameters(dataset.get(), camera, 8 * sizeof(T), path, what);
+  return dataset;
 }
 
 }  // namespace
 
+std::string StoreCodecUnavailable(StoreCodec codec) {
+  if (codec != StoreCodec::kSzip) return "";
+  unsigned config = 0;
+  if (H5Zfilter_avail(H5Z_FILTER_SZIP) <= 0 || H5Zget_filter_info(H5Z_FILTER_SZIP, &config) < 0 ||
+      !(config & H5Z_FILTER_CONFIG_ENCODE_ENABLED) ||
+      !(config & H5Z_FILTER_CONFIG_DECODE_ENABLED)) {
+    H5Eclear2(H5E_DEFAULT);
+    unsigned major = 0, minor = 0, release = 0;
+    H5get_libversion(&major, &minor, &release);
+    return fmt::format(
+        "--codec szip: the HDF5 library in use ({}.{}.{}) cannot encode and decode SZIP (it was "
+        "built without libaec or szip); use --codec deflate",
+        major, minor, release);
+  }
+  return "";
+}
+
+namespace {}  // namespace
+
 struct HintStoreWriter::Impl {
   std::string path;
   HintCamera camera;
-  std::vector<ImageId> ids;     // of the rows, fixed when the store is created
-  std::vector<bool> has_error;  // whether the stored error of a row is not empty
-  hdf5::Handle file;            // declared before the datasets: closed after them
+  std::vector<ImageId> ids;                     // of the rows, fixed when the store is created
+  std::vector<bool> has_error;                  // whether the stored error of a row is not empty
+  hdf5::Handle file;                            // declared before the datasets: closed after them
   hdf5::Handle disparity, setting, confidence;  // confidence: only with a confidence_scale
   store_schema::IndexDatasets index;
 
@@ -75,6 +123,10 @@ HintStoreWriter::HintStoreWriter(const std::string& path, const StoreAttributes&
                                  const std::optional<ShardPlacement>& shard)
     : impl_(std::make_unique<Impl>()) {
   hdf5::DisableErrorPrinting();
+  if (const std::string unavailable = StoreCodecUnavailable(attributes.codec);
+      !unavailable.empty()) {
+    throw StoreError(fmt::format("{}: {}", path, unavailable));
+  }
   if (rows.empty() || attributes.camera.width <= 0 || attributes.camera.height <= 0) {
     throw StoreError(fmt::format(
         "{}: cannot create a hint store of {} rows of {}x{} hints: it needs rows and a size", path,
@@ -101,8 +153,9 @@ HintStoreWriter::HintStoreWriter(const std::string& path, const StoreAttributes&
   const hdf5::Handle hints(
       H5Gcreate2(impl.file.get(), store_schema::kHintsGroup, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
       H5Gclose, path, "cannot create group /hints");
-  impl.disparity = CreateHintDataset(hints.get(), store_schema::kDisparityDataset,
-                                     store_schema::kHoleDisparity, rows.size(), impl.camera, path);
+  impl.disparity =
+      CreateHintDataset(hints.get(), store_schema::kDisparityDataset, store_schema::kHoleDisparity,
+                        rows.size(), impl.camera, path, attributes.codec == StoreCodec::kSzip);
   impl.setting = CreateHintDataset(hints.get(), store_schema::kSettingDataset, kHoleSetting,
                                    rows.size(), impl.camera, path);
   if (!attributes.confidence_scale.empty()) {
@@ -140,11 +193,10 @@ void HintStoreWriter::WriteHint(size_t row, const EncodedHint& hint, const Image
   }
   const bool store_has_confidence = impl.confidence.get() != H5I_INVALID_HID;
   if (store_has_confidence == hint.confidence_chunk.empty()) {
-    throw StoreError(fmt::format("{}: the hint of row {} ({}) {}, but the store {}", impl.path,
-                                 row, ToString(record.id),
-                                 hint.confidence_chunk.empty() ? "has no confidence"
-                                                               : "has a confidence",
-                                 store_has_confidence ? "keeps one" : "keeps none"));
+    throw StoreError(fmt::format(
+        "{}: the hint of row {} ({}) {}, but the store {}", impl.path, row, ToString(record.id),
+        hint.confidence_chunk.empty() ? "has no confidence" : "has a confidence",
+        store_has_confidence ? "keeps one" : "keeps none"));
   }
   impl.WriteChunk(impl.disparity, row, hint.disparity_chunk);
   impl.WriteChunk(impl.setting, row, hint.setting_chunk);

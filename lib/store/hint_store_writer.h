@@ -13,12 +13,17 @@
 
 namespace depth_hints {
 
+// Empty when the HDF5 library in use can write and read stores of `codec`; else one sentence
+// saying why not.
+std::string StoreCodecUnavailable(StoreCodec codec);
+
 class HintStoreWriter {
  public:
   // Creates (truncating) the file at `path` with one pending row per entry of `rows` (their
   // ids and calibration are stored, their status and error not); a shard store also records its
-  // `shard` placement. Throws StoreError naming the path and the HDF5/system reason when it cannot
-  // be created, and for no rows or an empty camera size.
+  // `shard` placement; the datasets are filtered as attributes.codec says. Throws StoreError
+  // naming the path and the HDF5/system reason when it cannot be created, for no rows or an
+  // empty camera size, and for a codec this HDF5 cannot write (StoreCodecUnavailable).
   HintStoreWriter(const std::string& path, const StoreAttributes& attributes,
                   const std::vector<ImageRecord>& rows,
                   const std::optional<ShardPlacement>& shard = std::nullopt);

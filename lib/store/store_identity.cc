@@ -16,8 +16,8 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
                                "pre_filter_cap={} uniqueness_ratio={} speckle_window_size={} "
                                "speckle_range={}",
                                sgbm.min_disparity, sgbm.p1, sgbm.p2, sgbm.disp12_max_diff,
-                               sgbm.pre_filter_cap, sgbm.uniqueness_ratio,
-                               sgbm.speckle_window_size, sgbm.speckle_range)},
+                               sgbm.pre_filter_cap, sgbm.uniqueness_ratio, sgbm.speckle_window_size,
+                               sgbm.speckle_range)},
           {"tool_version", a.tool_version},
           {"source_root", a.source_root},
           {"split_path", a.split_path},
@@ -25,7 +25,8 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
           {"hole_rule", HoleRuleName(a.hole_rule)},
           {"inverse_intrinsics", a.inverse_intrinsics},
           {"confidence_threshold", std::to_string(a.confidence_threshold)},
-          {"confidence_scale", a.confidence_scale}};
+          {"confidence_scale", a.confidence_scale},
+          {"codec", StoreCodecName(a.codec)}};
 }
 
 std::string AttributeDifference(const StoreAttributes& a, const StoreAttributes& b) {

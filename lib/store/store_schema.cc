@@ -125,6 +125,7 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
     hdf5::WriteAttribute(file, field.name, attributes.*field.member, path);
   }
   hdf5::WriteAttribute(file, "matcher", attributes.matcher, path);
+  hdf5::WriteAttribute(file, "codec", std::string(StoreCodecName(attributes.codec)), path);
   hdf5::WriteAttribute(file, "align_corners", std::string("true"), path);
   hdf5::WriteAttribute(file, kHoleRule, std::string(HoleRuleName(attributes.hole_rule)), path);
   hdf5::WriteAttribute(file, kInverseIntrinsics, attributes.inverse_intrinsics, path);
@@ -197,6 +198,12 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
   }
   if (hdf5::HasAttribute(file, "matcher", path)) {
     attributes.matcher = hdf5::ReadStringAttribute(file, "matcher", path);
+  }
+  if (hdf5::HasAttribute(file, "codec", path)) {
+    const std::string name = hdf5::ReadStringAttribute(file, "codec", path);
+    const std::optional<StoreCodec> codec = ParseStoreCodec(name);
+    if (!codec) throw StoreError(fmt::format("{}: bad hint store: unknown codec '{}'", path, name));
+    attributes.codec = *codec;
   }
   return attributes;
 }

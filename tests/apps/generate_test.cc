@@ -180,5 +180,84 @@ TEST(Generate, BothMatchersMakeTheSameHintsAndTheStoreSaysWhich) {
   EXPECT_NE(output.find("--matcher"), std::string::npos) << output;
 }
 
+// --codec szip: the store says so, holds the hints of the default codec bit for bit (and is
+// smaller); verify finds it whole, merge keeps the codec of its shards and refuses to mix codecs,
+// and export writes the same .npy files as from the default store.
+TEST(Generate, SzipCodecStoresTheSameHintsThroughVerifyMergeAndExport) {
+  const fs::path dir = testing::MakeScratchDir("generate_szip");
+  ASSERT_TRUE(testing::MakeSampleTree(dir / "kitti", 3));
+  const std::string inputs = "generate" + testing::SampleInputs(dir / "kitti") + testing::kSmallJob;
+  std::string output;
+  const std::string deflate = (dir / "deflate.h5").string(), szip = (dir / "szip.h5").string();
+  ASSERT_EQ(testing::RunDepthHints(inputs + " --out " + deflate, &output), 0) << output;
+  ASSERT_EQ(testing::RunDepthHints(inputs + " --codec szip --out " + szip, &output), 0) << output;
+  {
+    const HintStoreReader a(deflate), b(szip);
+    EXPECT_EQ(a.attributes().codec, StoreCodec::kDeflate);
+    EXPECT_EQ(b.attributes().codec, StoreCodec::kSzip);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t row = 0; row < a.size(); ++row) {
+      const FusedHint x = a.ReadHint(row), y = b.ReadHint(row);
+      EXPECT_EQ(cv::norm(x.disparity, y.disparity, cv::NORM_INF), 0) << row;
+      EXPECT_EQ(cv::norm(x.setting, y.setting, cv::NORM_INF), 0) << row;
+    }
+  }
+  EXPECT_LT(fs::file_size(szip), fs::file_size(deflate));
+  ASSERT_EQ(testing::RunDepthHints("verify " + szip, &output), 0) << output;
+
+  // Shards of each codec; merge keeps the shards' codec, and will not join different ones.
+  for (const std::string codec : {"szip", "deflate"}) {
+    for (int shard = 0; shard < 2; ++shard) {
+      ASSERT_EQ(testing::RunDepthHints(inputs + " --codec " + codec + " --out " +
+                                           (dir / (codec + ".h5")).string() + " --shard " +
+                                           std::to_string(shard) + "/2",
+                                       &output),
+                0)
+          << output;
+    }
+  }
+  const std::string merged = (dir / "merged.h5").string();
+  ASSERT_EQ(testing::RunDepthHints("merge --out " + merged + " " +
+                                       (dir / "szip.shard-0-of-2.h5").string() + " " +
+                                       (dir / "szip.shard-1-of-2.h5").string(),
+                                   &output),
+            0)
+      << output;
+  ASSERT_EQ(testing::RunDepthHints("verify " + merged, &output), 0) << output;
+  {
+    const HintStoreReader whole(szip), joined(merged);
+    EXPECT_EQ(joined.attributes().codec, StoreCodec::kSzip);
+    for (size_t row = 0; row < whole.size(); ++row) {
+      EXPECT_EQ(
+          cv::norm(whole.ReadHint(row).disparity, joined.ReadHint(row).disparity, cv::NORM_INF), 0)
+          << row;
+    }
+  }
+  EXPECT_EQ(testing::RunDepthHints("merge --out " + (dir / "mixed.h5").string() + " " +
+                                       (dir / "szip.shard-0-of-2.h5").string() + " " +
+                                       (dir / "deflate.shard-1-of-2.h5").string(),
+                                   &output),
+            1)
+      << output;
+  EXPECT_NE(output.find("codec is"), std::string::npos) << output;
+
+  for (const std::string& store : {deflate, szip}) {
+    ASSERT_EQ(
+        testing::RunDepthHints("export --format npy " + store + " " + store + ".npy", &output), 0)
+        << output;
+  }
+  size_t compared = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(deflate + ".npy")) {
+    if (!entry.is_regular_file()) continue;
+    const fs::path other = fs::path(szip + ".npy") / fs::relative(entry.path(), deflate + ".npy");
+    std::ifstream a(entry.path(), std::ios::binary), b(other, std::ios::binary);
+    const std::string x((std::istreambuf_iterator<char>(a)), {});
+    const std::string y((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_EQ(x, y) << other;
+    ++compared;
+  }
+  EXPECT_EQ(compared, HintStoreReader(deflate).size());
+}
+
 }  // namespace
 }  // namespace depth_hints

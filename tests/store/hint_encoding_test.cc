@@ -1,5 +1,6 @@
 #include "store/hint_encoding.h"
 
+#include <fmt/format.h>
 #include <zlib.h>
 
 #include <cstring>
@@ -8,6 +9,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "store/hint_store_reader.h"
+#include "store/hint_store_writer.h"
 #include "store_test_data.h"
 
 namespace depth_hints::testing {
@@ -124,6 +127,90 @@ with h5py.File('hints.h5', 'r') as ours, h5py.File('theirs.h5', 'w') as theirs:
             theirs_mask, theirs_bytes = t.id.read_direct_chunk((i, 0, 0))
             assert ours_mask == theirs_mask == 0, (name, i, ours_mask, theirs_mask)
             assert ours_bytes == theirs_bytes, (name, i, len(ours_bytes), len(theirs_bytes))
+            compared += 1
+print('identical chunks:', compared)
+)",
+                      &output),
+            0)
+      << output;
+  EXPECT_NE(output.find("identical chunks: 6"), std::string::npos) << output;
+}
+
+// Hints with a confidence (random, 0 where there is no hint) for the SZIP tests.
+FusedHint WithConfidence(FusedHint hint, std::mt19937& rng) {
+  hint.confidence = cv::Mat(hint.disparity.size(), CV_8UC1);
+  std::uniform_int_distribution<int> value(1, 255);
+  for (int y = 0; y < hint.disparity.rows; ++y) {
+    for (int x = 0; x < hint.disparity.cols; ++x) {
+      hint.confidence.at<uint8_t>(y, x) =
+          hint.disparity.at<int16_t>(y, x) > 0 ? static_cast<uint8_t>(value(rng)) : 0;
+    }
+  }
+  return hint;
+}
+
+StoreAttributes SzipAttributes(cv::Size size) {
+  StoreAttributes attributes = TestAttributes(size.width, size.height);
+  attributes.codec = StoreCodec::kSzip;
+  attributes.confidence_scale = "test";
+  return attributes;
+}
+
+// A --codec szip store: the C++ reader returns every hint bit for bit, and its SZIP chunks are
+// the bytes HDF5 itself writes through H5Pset_szip (h5py decodes ours and encodes theirs:
+// Debian's h5py reads and writes SZIP). Where SZIP does not shrink the data (the random hints)
+// HDF5 stores the chunk unfiltered; ours stays SZIP-coded, a little larger, and decodes the same.
+TEST(HintEncodingTest, SzipStoresRoundTripVerifyMergeAndAreHdf5sOwnBytes) {
+  ASSERT_EQ(StoreCodecUnavailable(StoreCodec::kSzip), "") << "Debian's HDF5 has SZIP";
+  const auto dir = MakeScratchDir("szip_store");
+  std::mt19937 rng(7);
+  for (const cv::Size size : {cv::Size(1024, 320), cv::Size(37, 19), cv::Size(5000, 16)}) {
+    const std::vector<ImageRecord> records = {TestRecord(0), TestRecord(1), TestRecord(2)};
+    std::vector<FusedHint> hints = {WithConfidence(RealisticHint(rng, size), rng),
+                                    WithConfidence(RandomHint(rng, size, 0.3), rng),
+                                    WithConfidence(RealisticHint(rng, size), rng)};
+    const std::string path = (dir / fmt::format("{}x{}.h5", size.width, size.height)).string();
+    {
+      HintStoreWriter writer(path, SzipAttributes(size), records);
+      for (size_t row = 0; row < 3; ++row) {
+        ImageRecord record = records[row];
+        record.coverage = static_cast<float>(Coverage(hints[row]));
+        writer.WriteHint(row, EncodeHint(hints[row], kDefaultDeflateLevel, StoreCodec::kSzip),
+                         record);
+      }
+      writer.Close();
+    }
+    const HintStoreReader store(path);
+    EXPECT_EQ(store.attributes().codec, StoreCodec::kSzip);
+    for (size_t row = 0; row < 3; ++row) {
+      const FusedHint read = store.ReadHint(row);
+      EXPECT_EQ(cv::norm(read.disparity, hints[row].disparity, cv::NORM_INF), 0) << row;
+      EXPECT_EQ(cv::norm(read.setting, hints[row].setting, cv::NORM_INF), 0) << row;
+      EXPECT_EQ(cv::norm(read.confidence, hints[row].confidence, cv::NORM_INF), 0) << row;
+    }
+  }
+  std::string output;
+  ASSERT_EQ(RunPython(dir, R"(
+import h5py
+compared = 0
+for size in ('1024x320', '37x19', '5000x16'):
+    with h5py.File(size + '.h5', 'r') as ours, h5py.File(size + '-theirs.h5', 'w') as theirs:
+        assert ours.attrs['codec'] == 'szip'
+        d = ours['hints']['disparity']
+        assert d.compression == 'szip' and d.compression_opts == ('nn', 8), d.compression_opts
+        t = theirs.create_dataset('disparity', shape=d.shape, dtype=d.dtype, chunks=d.chunks,
+                                  compression='szip', compression_opts=('nn', 8),
+                                  fillvalue=d.fillvalue)
+        assert d.id.get_create_plist().get_filter(0)[:3] == t.id.get_create_plist().get_filter(0)[:3]
+        for i in range(d.shape[0]):
+            t[i] = d[i]
+            ours_mask, ours_bytes = d.id.read_direct_chunk((i, 0, 0))
+            theirs_mask, theirs_bytes = t.id.read_direct_chunk((i, 0, 0))
+            assert ours_mask == 0, (size, i, ours_mask)
+            if theirs_mask != 0:  # HDF5 skipped SZIP: the data did not shrink
+                assert i == 1 and len(ours_bytes) > d[i].nbytes, (size, i, len(ours_bytes))
+                continue
+            assert ours_bytes == theirs_bytes, (size, i, len(ours_bytes), len(theirs_bytes))
             compared += 1
 print('identical chunks:', compared)
 )",
