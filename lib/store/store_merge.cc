@@ -77,6 +77,10 @@ Shard OpenShard(const std::string& path) {
       hdf5::DatasetShape(shard.setting.get(), path) != shape) {
     throw StoreError(fmt::format("{}: not a hint store: bad /hints dataset shapes", path));
   }
+  if (shape[0] == 0) {
+    throw StoreError(fmt::format(
+        "{}: bad hint store: it holds no images (generate never writes an empty store)", path));
+  }
   const hdf5::Handle index(H5Gopen2(file, store_schema::kIndexGroup, H5P_DEFAULT), H5Gclose, path,
                            "not a hint store: cannot open group /index");
   shard.records =
@@ -204,8 +208,10 @@ MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
       for (size_t local = 0; local < shard.records.size(); ++local, ++row) {
         const ImageRecord& record = shard.records[local];
         if (record.status == ImageStatus::kDone) {
-          EncodedHint hint{size, ReadRawChunk(shard.disparity, local, shard.path),
-                           ReadRawChunk(shard.setting, local, shard.path), {}};
+          EncodedHint hint{size,
+                           ReadRawChunk(shard.disparity, local, shard.path),
+                           ReadRawChunk(shard.setting, local, shard.path),
+                           {}};
           if (shard.confidence.get() != H5I_INVALID_HID) {
             hint.confidence_chunk = ReadRawChunk(shard.confidence, local, shard.path);
           }

@@ -147,6 +147,45 @@ TEST(Merge, RefusesMissingIncompleteAndForeignShards) {
 }
 
 // A file whose name holds a shard count no run makes is named, not a bare "stoi".
+// A shard store whose placement attributes say a negative first row or split size (or an index
+// outside its count) is refused, named with the numbers, and nothing is written.
+TEST(Merge, NegativeShardRowRangesAreRefused) {
+  const fs::path dir = testing::MakeScratchDir("merge_negative");
+  ASSERT_TRUE(testing::MakeSampleTree(dir / "kitti", 2));
+  const std::string inputs = testing::SampleInputs(dir / "kitti") + kSmallJob;
+  std::string output;
+  for (int index : {0, 1}) {
+    ASSERT_EQ(testing::RunDepthHints("generate" + inputs + " --out " + (dir / "h.h5").string() +
+                                         " --shard " + std::to_string(index) + "/2",
+                                     &output),
+              0)
+        << output;
+  }
+  const fs::path shard0 = dir / "h.shard-0-of-2.h5", shard1 = dir / "h.shard-1-of-2.h5";
+  for (const auto& [attribute, value] : std::vector<std::pair<std::string, int>>{
+           {"shard_first_row", -1}, {"split_rows", -4}, {"shard_index", -1}, {"shard_count", -2}}) {
+    const fs::path edited = dir / "edited" / "h.shard-1-of-2.h5";
+    fs::create_directories(edited.parent_path());
+    fs::copy_file(shard1, edited, fs::copy_options::overwrite_existing);
+    const fs::path script = dir / "edit.py";
+    std::ofstream(script) << "import h5py, numpy as np\nwith h5py.File('" << edited.string()
+                          << "', 'r+') as f:\n    f.attrs['" << attribute << "'] = np.int32("
+                          << value << ")\n";
+    ASSERT_EQ(testing::RunShell(testing::SystemPython() + " " + script.string(), &output), 0)
+        << output;
+    const fs::path merged = dir / "merged.h5";
+    EXPECT_EQ(testing::RunDepthHints(
+                  "merge --out " + merged.string() + " " + shard0.string() + " " + edited.string(),
+                  &output),
+              1)
+        << attribute;
+    EXPECT_NE(output.find(edited.string() + ": bad shard store"), std::string::npos)
+        << attribute << ": " << output;
+    EXPECT_NE(output.find(std::to_string(value)), std::string::npos) << attribute << ": " << output;
+    EXPECT_FALSE(fs::exists(merged)) << attribute;
+  }
+}
+
 TEST(Merge, AShardCountBeyondAnyRunIsNamed) {
   const fs::path dir = testing::MakeScratchDir("merge_count");
   const fs::path odd = dir / "x.shard-0-of-99999999999.h5";

@@ -250,6 +250,41 @@ TEST_F(VerifyTest, SizesTheFileCannotHoldAreRefusedBeforeAllocating) {
   EXPECT_NE(output_.find("declares 50000000 entries"), std::string::npos) << output_;
 }
 
+// A store with no rows (generate never writes one; h5py can; here also marked as the only shard
+// of a split of no rows, for merge): verify says it is damaged and every command that reads a
+// store refuses it with the same one sentence naming the file.
+TEST_F(VerifyTest, AStoreOfNoRowsIsNamedByEveryCommandThatReadsOne) {
+  EditCopy(
+      "for name in list(f['index']):\n"
+      "    dtype = f['index'][name].dtype\n"
+      "    del f['index'][name]\n"
+      "    f['index'].create_dataset(name, shape=(0,), dtype=dtype)\n"
+      "for name in ('disparity', 'setting'):\n"
+      "    old = f['hints'][name]; dtype, chunks = old.dtype, old.chunks\n"
+      "    del f['hints'][name]\n"
+      "    f['hints'].create_dataset(name, shape=(0,) + chunks[1:], dtype=dtype, chunks=chunks,\n"
+      "                              maxshape=(None,) + chunks[1:])\n"
+      "f.attrs['shard_index'] = np.int32(0); f.attrs['shard_count'] = np.int32(1)\n"
+      "f.attrs['shard_first_row'] = np.int32(0); f.attrs['split_rows'] = np.int32(0)");
+  const std::string message = copy_.string() + ": bad hint store: it holds no images";
+  EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
+  EXPECT_NE(output_.find("the store holds no images"), std::string::npos) << output_;
+  const std::string store = " " + copy_.string();
+  for (const std::string& command :
+       {"inspect --quiet" + store, "inspect --quiet --json" + store,
+        "inspect --quiet" + store + " --pictures " + (dir_ / "pictures").string(),
+        "export --format npy" + store + " " + (dir_ / "npy").string(), "evaluate --quiet" + store,
+        "evaluate --quiet --confidence" + store,
+        "picture" + store + " --image '" + std::string(kSequence) + " 0 l' --out " +
+            (dir_ / "x.png").string(),
+        "merge --out " + (dir_ / "merged.h5").string() + store}) {
+    EXPECT_EQ(testing::RunDepthHints(command, &output_), 1) << command << "\n" << output_;
+    EXPECT_NE(output_.find(message), std::string::npos) << command << "\n" << output_;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "npy")) << "export made its folder for nothing";
+  EXPECT_FALSE(fs::exists(dir_ / "merged.h5"));
+}
+
 TEST_F(VerifyTest, AFileThatIsNotAStoreIsDamaged) {
   EditCopy("del f.attrs['schema_version']");
   EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;

@@ -90,8 +90,8 @@ TEST(Shard, RefusesSlurmArraysThatAreNotOneRange) {
                                                  {"SLURM_ARRAY_TASK_MAX", "9"},
                                                  {"SLURM_ARRAY_TASK_COUNT", "3"}})),
                std::invalid_argument);
-  EXPECT_THROW(ShardFromEnvironment(Environment({{"SLURM_ARRAY_TASK_ID", "x"},
-                                                 {"SLURM_ARRAY_TASK_COUNT", "3"}})),
+  EXPECT_THROW(ShardFromEnvironment(
+                   Environment({{"SLURM_ARRAY_TASK_ID", "x"}, {"SLURM_ARRAY_TASK_COUNT", "3"}})),
                std::invalid_argument);
 }
 
@@ -107,6 +107,39 @@ TEST(Shard, FromAKubernetesCompletionIndex) {
     EXPECT_NE(std::string(error.what()).find("--shard-count"), std::string::npos);
   }
   EXPECT_THROW(ShardFromEnvironment(Environment({{"JOB_COMPLETION_INDEX", "3"}}), 3),
+               std::invalid_argument);
+}
+
+TEST(Shard, NegativeIndicesCountsAndRangesAreRefused) {
+  for (const char* bad : {"1/-4", "-1/-4", "0/-0", "0/-1", "-5/-4"}) {
+    EXPECT_THROW(ParseShard(bad), std::invalid_argument) << bad;
+  }
+  using Variables = std::map<std::string, std::string>;
+  for (const Variables& variables :
+       {Variables{{"SLURM_ARRAY_TASK_ID", "-1"},
+                  {"SLURM_ARRAY_TASK_MIN", "0"},
+                  {"SLURM_ARRAY_TASK_MAX", "3"},
+                  {"SLURM_ARRAY_TASK_COUNT", "4"}},
+        Variables{{"SLURM_ARRAY_TASK_ID", "1"},
+                  {"SLURM_ARRAY_TASK_MIN", "0"},
+                  {"SLURM_ARRAY_TASK_MAX", "3"},
+                  {"SLURM_ARRAY_TASK_COUNT", "-4"}},
+        Variables{{"SLURM_ARRAY_TASK_ID", "-2"},
+                  {"SLURM_ARRAY_TASK_MIN", "-3"},
+                  {"SLURM_ARRAY_TASK_MAX", "0"},
+                  {"SLURM_ARRAY_TASK_COUNT", "4"}},
+        Variables{{"SLURM_ARRAY_TASK_ID", "2"},
+                  {"SLURM_ARRAY_TASK_MIN", "0"},
+                  {"SLURM_ARRAY_TASK_MAX", "6"},
+                  {"SLURM_ARRAY_TASK_STEP", "-2"},
+                  {"SLURM_ARRAY_TASK_COUNT", "4"}},
+        Variables{{"JOB_COMPLETION_INDEX", "-1"}, {"DEPTH_HINTS_SHARD_COUNT", "3"}},
+        Variables{{"JOB_COMPLETION_INDEX", "1"}, {"DEPTH_HINTS_SHARD_COUNT", "-3"}}}) {
+    std::string text;
+    for (const auto& [name, value] : variables) text += name + "=" + value + " ";
+    EXPECT_THROW(ShardFromEnvironment(Environment(variables)), std::invalid_argument) << text;
+  }
+  EXPECT_THROW(ShardFromEnvironment(Environment({{"JOB_COMPLETION_INDEX", "1"}}), -3),
                std::invalid_argument);
 }
 

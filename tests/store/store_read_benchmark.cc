@@ -1,0 +1,62 @@
+// Speed of the C++ reader on real stores, e.g. to compare the codecs (docs/store-format.md): for
+// each store named in DEPTH_HINTS_BENCH_STORES (paths separated by ':'), ReadHint (disparity,
+// setting and any confidence) and ReadDepth (what a trainer reads) of each done row in turn.
+// Without the variable there is nothing to run.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "store/hint_store_reader.h"
+
+namespace depth_hints {
+namespace {
+
+template <typename Read>
+void ReadRows(benchmark::State& state, const std::string& path, const Read& read) {
+  const HintStoreReader store(path);
+  std::vector<size_t> rows;
+  for (size_t row = 0; row < store.size(); ++row) {
+    if (store.record(row).status == ImageStatus::kDone) rows.push_back(row);
+  }
+  if (rows.empty()) {
+    state.SkipWithError(("no done row in " + path).c_str());
+    return;
+  }
+  size_t next = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(read(store, rows[next]));
+    next = (next + 1) % rows.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(StoreCodecName(store.attributes().codec));
+}
+
+int RegisterStores() {
+  const char* stores = std::getenv("DEPTH_HINTS_BENCH_STORES");
+  if (stores == nullptr) return 0;
+  std::istringstream list(stores);
+  std::string path;
+  int count = 0;
+  while (std::getline(list, path, ':')) {
+    if (path.empty()) continue;
+    benchmark::RegisterBenchmark(("ReadHint/" + path).c_str(), [path](benchmark::State& state) {
+      ReadRows(state, path, [](const HintStoreReader& store, size_t row) {
+        return store.ReadHint(row).disparity.data;
+      });
+    })->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("ReadDepth/" + path).c_str(), [path](benchmark::State& state) {
+      ReadRows(state, path,
+               [](const HintStoreReader& store, size_t row) { return store.ReadDepth(row).data; });
+    })->Unit(benchmark::kMillisecond);
+    ++count;
+  }
+  return count;
+}
+
+const int registered = RegisterStores();
+
+}  // namespace
+}  // namespace depth_hints
