@@ -12,7 +12,7 @@ cd "$(dirname "$0")"
 # build is the BLAS LibTorch runs fastest with here).
 packages=(
   build-essential cmake pkg-config
-  libopencv-dev libtbb-dev libhdf5-dev libcli11-dev libfmt-dev libssl-dev zlib1g-dev
+  libopencv-dev libtbb-dev libhdf5-dev libaec-dev libcli11-dev libfmt-dev libssl-dev zlib1g-dev
   nlohmann-json3-dev libxtensor-dev
   libtorch-dev libopenblas0-pthread
 )
