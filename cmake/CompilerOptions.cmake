@@ -6,15 +6,46 @@ if(DEPTH_HINTS_WERROR)
   add_compile_options(-Werror)
 endif()
 
-# The binary targets the x86-64 baseline, so that it runs on every node of a cluster. Code with
-# an AVX2 copy (the native SGBM kernels) is compiled a second time with DEPTH_HINTS_AVX2_FLAGS
-# and chosen at run time; both copies give the same bits.
+# The binary targets the x86-64 baseline, so that it runs on every node of a cluster. The hot
+# kernels (the native SGBM's, the fusion's) are compiled a second time with
+# DEPTH_HINTS_AVX2_FLAGS and chosen at run time (lib/util/cpu_features.h); both copies give the
+# same bits (-ffp-contract=off holds in both: FMA only where the code asks for it, and the
+# instruction rounds as libm's fma does).
 include(CheckCXXCompilerFlag)
-check_cxx_compiler_flag("-mavx2" DEPTH_HINTS_HAS_AVX2)
-set(DEPTH_HINTS_AVX2_FLAGS -mavx2)
+set(DEPTH_HINTS_AVX2_FLAGS -mavx2 -mfma)
+check_cxx_compiler_flag("-mavx2 -mfma" DEPTH_HINTS_HAS_AVX2)
+if(DEPTH_HINTS_HAS_AVX2)
+  add_compile_definitions(DEPTH_HINTS_HAS_AVX2_KERNELS=1)
+else()
+  add_compile_definitions(DEPTH_HINTS_HAS_AVX2_KERNELS=0)
+endif()
+
+# depth_hints_isa_objects(<name> <source> <define> <out-var>): <source> as OBJECT libraries
+# <name>_baseline and, where the compiler has AVX2, <name>_avx2 (with DEPTH_HINTS_AVX2_FLAGS);
+# <define> is set to the copy's name (baseline, avx2), which the source uses as its namespace.
+# The object files are appended to <out-var>. Such a source must not instantiate a template or
+# an inline function that other files also use (the linker could hand its AVX2 copy to baseline
+# callers): plain loops, internal helpers and compiler builtins only.
+function(depth_hints_isa_objects name source define out_var)
+  set(isas baseline)
+  if(DEPTH_HINTS_HAS_AVX2)
+    list(APPEND isas avx2)
+  endif()
+  set(objects ${${out_var}})
+  foreach(isa IN LISTS isas)
+    add_library(${name}_${isa} OBJECT ${source})
+    target_compile_definitions(${name}_${isa} PRIVATE ${define}=${isa})
+    target_include_directories(${name}_${isa} PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+    if(isa STREQUAL "avx2")
+      target_compile_options(${name}_${isa} PRIVATE ${DEPTH_HINTS_AVX2_FLAGS})
+    endif()
+    list(APPEND objects $<TARGET_OBJECTS:${name}_${isa}>)
+  endforeach()
+  set(${out_var} ${objects} PARENT_SCOPE)
+endfunction()
 
 # For a build that only ever runs on the machine that made it: everything with this machine's
-# instruction sets (the fusion's std::fma as one instruction: measured 1.7x faster fusion).
+# instruction sets.
 option(DEPTH_HINTS_NATIVE_ARCH "Compile all code for this machine's CPU (-march=native)" OFF)
 if(DEPTH_HINTS_NATIVE_ARCH)
   add_compile_options(-march=native)

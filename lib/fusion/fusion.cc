@@ -5,15 +5,26 @@
 #include <limits>
 #include <stdexcept>
 
-// Every operation below is one float32 operation of the reference, in its order; the build
-// uses -ffp-contract=off, and std::fma stands where the reference's grid_sample fuses.
+#include "fusion/fusion_kernels.h"
+
+// The per-row arithmetic is in fusion_kernels.cc (one copy per instruction set); what is left
+// here follows the same float32 recipe (-ffp-contract=off).
 
 namespace depth_hints {
-namespace {
 
-const float kSsimC1 = static_cast<float>(0.01 * 0.01);
-const float kSsimC2 = static_cast<float>(0.03 * 0.03);
-const float kProjectionEps = 1e-7f;
+namespace fusion_kernels {
+
+const Kernels& KernelsFor(KernelIsa isa) {
+#if DEPTH_HINTS_HAS_AVX2_KERNELS
+  if (UsesAvx2Kernels(isa)) return avx2::kKernels;
+#endif
+  (void)isa;
+  return baseline::kKernels;
+}
+
+}  // namespace fusion_kernels
+
+namespace {
 
 // Three float planes of an image with a one-pixel reflect-101 border; Row(c, y) points at
 // column 0 of row y, for y in [-1, height].
@@ -31,6 +42,9 @@ class PaddedPlanes {
   }
   const float* Row(int channel, int y) const {
     return planes_[channel].data() + static_cast<size_t>(y + 1) * stride_ + 1;
+  }
+  fusion_kernels::Planes View() const {
+    return {{Row(0, 0), Row(1, 0), Row(2, 0)}, stride_};
   }
   // Fills the border from the interior, mirroring about the edge pixel (ReflectionPad2d(1)).
   void ReflectBorder() {
@@ -65,55 +79,26 @@ void ToUnitPlanes(const cv::Mat& rgb, PaddedPlanes* planes) {
   planes->ReflectBorder();
 }
 
-// Mean of the 3x3 window at (x, y), summed in row-major order as AvgPool2d does.
-inline float BoxMean(const float* above, const float* centre, const float* below, int x) {
-  float sum = 0.f;
-  sum += above[x - 1]; sum += above[x]; sum += above[x + 1];
-  sum += centre[x - 1]; sum += centre[x]; sum += centre[x + 1];
-  sum += below[x - 1]; sum += below[x]; sum += below[x + 1];
-  return sum / 9.f;
-}
-
-inline float BoxMeanOfProducts(const float* a_above, const float* a_centre, const float* a_below,
-                               const float* b_above, const float* b_centre, const float* b_below,
-                               int x) {
-  float sum = 0.f;
-  sum += a_above[x - 1] * b_above[x - 1];
-  sum += a_above[x] * b_above[x];
-  sum += a_above[x + 1] * b_above[x + 1];
-  sum += a_centre[x - 1] * b_centre[x - 1];
-  sum += a_centre[x] * b_centre[x];
-  sum += a_centre[x + 1] * b_centre[x + 1];
-  sum += a_below[x - 1] * b_below[x - 1];
-  sum += a_below[x] * b_below[x];
-  sum += a_below[x + 1] * b_below[x + 1];
-  return sum / 9.f;
-}
-
 // Per-pixel statistics of the base image that every candidate's SSIM reuses.
 struct BaseStatistics {
   std::array<cv::Mat, 3> mean;      // mu_y
   std::array<cv::Mat, 3> variance;  // sigma_y = box(y*y) - mu_y^2
 };
 
-void ComputeBaseStatistics(const PaddedPlanes& base, int width, int height,
-                           BaseStatistics* out) {
+void ComputeBaseStatistics(const fusion_kernels::Kernels& kernels, const PaddedPlanes& base,
+                           int width, int height, BaseStatistics* out) {
   BaseStatistics& stats = *out;
   for (int c = 0; c < 3; ++c) {
     stats.mean[c].create(height, width, CV_32F);
     stats.variance[c].create(height, width, CV_32F);
-    for (int y = 0; y < height; ++y) {
-      const float* above = base.Row(c, y - 1);
-      const float* centre = base.Row(c, y);
-      const float* below = base.Row(c, y + 1);
-      float* mean = stats.mean[c].ptr<float>(y);
-      float* variance = stats.variance[c].ptr<float>(y);
-      for (int x = 0; x < width; ++x) {
-        mean[x] = BoxMean(above, centre, below, x);
-        variance[x] =
-            BoxMeanOfProducts(above, centre, below, above, centre, below, x) - mean[x] * mean[x];
-      }
-    }
+  }
+  const fusion_kernels::Planes planes = base.View();
+  for (int y = 0; y < height; ++y) {
+    float* const mean[3] = {stats.mean[0].ptr<float>(y), stats.mean[1].ptr<float>(y),
+                            stats.mean[2].ptr<float>(y)};
+    float* const variance[3] = {stats.variance[0].ptr<float>(y), stats.variance[1].ptr<float>(y),
+                                stats.variance[2].ptr<float>(y)};
+    kernels.base_statistics_row(planes, y, width, mean, variance);
   }
 }
 
@@ -142,146 +127,51 @@ void UpdatePixelRays(const std::array<float, 9>& inv_k, int width, int height, P
   }
 }
 
-// Row-major 3x4 P = (K T)[:3] for the stereo transform T = translation (t, 0, 0).
-std::array<float, 12> ProjectionMatrix(const HintCamera& camera, Side side) {
+// The warp's geometry: P = (K T)[:3] (row-major 3x4) for the stereo transform T = translation
+// (t, 0, 0), and the depth of a disparity, fx * baseline / d.
+fusion_kernels::WarpGeometry WarpGeometryOf(const HintCamera& camera, Side side) {
   const float t = (side == Side::kLeft ? -1.f : 1.f) * camera.baseline;
-  return {camera.fx, 0.f, camera.cx, camera.fx * t,  //
-          0.f, camera.fy, camera.cy, 0.f,            //
-          0.f, 0.f, 1.f, 0.f};
+  return {camera.width,
+          camera.height,
+          camera.fx * camera.baseline,
+          {camera.fx, 0.f, camera.cx, camera.fx * t,  //
+           0.f, camera.fy, camera.cy, 0.f,            //
+           0.f, 0.f, 1.f, 0.f}};
 }
 
 // Warps the lookup image into the base view with one candidate's disparity: the reference's
 // backproject -> project -> normalise -> grid_sample(bilinear, border, align_corners=True).
-class Warper {
- public:
-  Warper(const FusionInputs& inputs, const PixelRays& rays, const PaddedPlanes& lookup)
-      : camera_(inputs.camera),
-        rays_(rays),
-        projection_(ProjectionMatrix(inputs.camera, inputs.side)),
-        lookup_(lookup) {}
-
-  // `sample_x` and `sample_y` are scratch rows of width floats. With `previous_disparity`,
-  // `warped` must hold the warp of that disparity: only pixels whose disparity differs are
-  // warped again (the warp depends only on the pixel and its disparity).
-  void Warp(const cv::Mat& disparity, const cv::Mat* previous_disparity,
-            std::vector<float>& sample_x, std::vector<float>& sample_y,
-            PaddedPlanes* warped) const {
-    const int width = camera_.width, height = camera_.height;
-    for (int y = 0; y < height; ++y) {
-      const int16_t* raw = disparity.ptr<int16_t>(y);
-      const int16_t* previous_raw =
-          previous_disparity != nullptr ? previous_disparity->ptr<int16_t>(y) : nullptr;
-      SampleCoordinatesRow(raw, rays_.x.ptr<float>(y), rays_.y.ptr<float>(y),
-                           rays_.z.ptr<float>(y), sample_x.data(), sample_y.data());
-      float* out[3] = {warped->Row(0, y), warped->Row(1, y), warped->Row(2, y)};
-      for (int x = 0; x < width; ++x) {
-        if (previous_raw != nullptr && previous_raw[x] == raw[x]) continue;
-        const float sx = sample_x[x], sy = sample_y[x];
-        const float x0 = std::floor(sx), y0 = std::floor(sy);
-        const float east = sx - x0, west = 1.f - east;
-        const float south = sy - y0, north = 1.f - south;
-        const float w_nw = north * west, w_ne = north * east;
-        const float w_sw = south * west, w_se = south * east;
-        const int ix = static_cast<int>(x0), iy = static_cast<int>(y0);
-        const bool has_east = ix + 1 < width, has_south = iy + 1 < height;
-        for (int c = 0; c < 3; ++c) {
-          const float* top = lookup_.Row(c, iy);
-          const float* bottom = lookup_.Row(c, iy + 1);
-          const float v_nw = top[ix];
-          const float v_ne = has_east ? top[ix + 1] : 0.f;
-          const float v_sw = has_south ? bottom[ix] : 0.f;
-          const float v_se = has_east && has_south ? bottom[ix + 1] : 0.f;
-          out[c][x] = std::fma(v_se, w_se, std::fma(v_sw, w_sw, std::fma(v_ne, w_ne, v_nw * w_nw)));
-        }
-      }
-    }
-    warped->ReflectBorder();
+// `sample_x` and `sample_y` are scratch rows of width floats. With `previous_disparity`,
+// `warped` must hold the warp of that disparity: only pixels whose disparity differs are warped
+// again (the warp depends only on the pixel and its disparity).
+void Warp(const fusion_kernels::Kernels& kernels, const fusion_kernels::WarpGeometry& geometry,
+          const PixelRays& rays, const PaddedPlanes& lookup, const cv::Mat& disparity,
+          const cv::Mat* previous_disparity, std::vector<float>& sample_x,
+          std::vector<float>& sample_y, PaddedPlanes* warped) {
+  const fusion_kernels::Planes lookup_planes = lookup.View();
+  for (int y = 0; y < geometry.height; ++y) {
+    const int16_t* previous_raw =
+        previous_disparity != nullptr ? previous_disparity->ptr<int16_t>(y) : nullptr;
+    float* const out[3] = {warped->Row(0, y), warped->Row(1, y), warped->Row(2, y)};
+    kernels.warp_row(geometry, lookup_planes, disparity.ptr<int16_t>(y), previous_raw,
+                     rays.x.ptr<float>(y), rays.y.ptr<float>(y), rays.z.ptr<float>(y),
+                     sample_x.data(), sample_y.data(), out);
   }
-
- private:
-  // Where each pixel of a row samples the lookup image, clamped to it (border padding).
-  __attribute__((noinline)) void SampleCoordinatesRow(
-      const int16_t* __restrict raw, const float* __restrict ray_x,
-      const float* __restrict ray_y, const float* __restrict ray_z,
-      float* __restrict sample_x, float* __restrict sample_y) const {
-    const float width_m1 = static_cast<float>(camera_.width - 1);
-    const float height_m1 = static_cast<float>(camera_.height - 1);
-    const float x_scale = width_m1 / 2.f, y_scale = height_m1 / 2.f;
-    const float depth_numerator = camera_.fx * camera_.baseline;
-    const std::array<float, 12> p = projection_;
-    const int width = camera_.width;
-    for (int x = 0; x < width; ++x) {
-      const float d = static_cast<float>(raw[x]) / static_cast<float>(kDisparityScale);
-      const float depth = depth_numerator / (d + 1e-7f) * static_cast<float>(raw[x] > 0);
-      const float cam_x = ray_x[x] * depth, cam_y = ray_y[x] * depth, cam_z = ray_z[x] * depth;
-      const float px = ((p[0] * cam_x + p[1] * cam_y) + p[2] * cam_z) + p[3] * 1.f;
-      const float py = ((p[4] * cam_x + p[5] * cam_y) + p[6] * cam_z) + p[7] * 1.f;
-      const float pz = ((p[8] * cam_x + p[9] * cam_y) + p[10] * cam_z) + p[11] * 1.f;
-      const float u = px / (pz + kProjectionEps);
-      const float v = py / (pz + kProjectionEps);
-      const float grid_x = ((u / width_m1) - 0.5f) * 2.f;
-      const float grid_y = ((v / height_m1) - 0.5f) * 2.f;
-      const float sx = (grid_x + 1.f) * x_scale, sy = (grid_y + 1.f) * y_scale;
-      const float sx_low = sx > 0.f ? sx : 0.f, sy_low = sy > 0.f ? sy : 0.f;
-      sample_x[x] = sx_low < width_m1 ? sx_low : width_m1;
-      sample_y[x] = sy_low < height_m1 ? sy_low : height_m1;
-    }
-  }
-
-  const HintCamera& camera_;
-  const PixelRays& rays_;
-  std::array<float, 12> projection_;
-  const PaddedPlanes& lookup_;
-};
-
-// loss = 0.85 * mean_c clamp((1 - SSIM_c)/2, 0, 1) + 0.15 * mean_c |base_c - warped_c| for row y.
-// One channel of a row: the SSIM term clamp((1 - SSIM)/2, 0, 1) and |y - x|, where x is the
-// warped image (rows above, at and below y) and y the base image.
-// Kept out of line so that the compiler vectorises it with the restrict guarantees intact.
-__attribute__((noinline)) void SsimAndL1Row(const float* __restrict xa, const float* __restrict xc,
-                  const float* __restrict xb, const float* __restrict ya,
-                  const float* __restrict yc, const float* __restrict yb,
-                  const float* __restrict mu_y, const float* __restrict sigma_y, int width,
-                  float* __restrict ssim_out, float* __restrict l1_out) {
-  for (int x = 0; x < width; ++x) {
-    const float mu_x = BoxMean(xa, xc, xb, x);
-    const float sigma_x = BoxMeanOfProducts(xa, xc, xb, xa, xc, xb, x) - mu_x * mu_x;
-    const float sigma_xy = BoxMeanOfProducts(xa, xc, xb, ya, yc, yb, x) - mu_x * mu_y[x];
-    const float numerator = ((2.f * mu_x) * mu_y[x] + kSsimC1) * (2.f * sigma_xy + kSsimC2);
-    const float denominator =
-        ((mu_x * mu_x + mu_y[x] * mu_y[x]) + kSsimC1) * ((sigma_x + sigma_y[x]) + kSsimC2);
-    const float ssim = (1.f - numerator / denominator) / 2.f;
-    ssim_out[x] = ssim < 0.f ? 0.f : (ssim > 1.f ? 1.f : ssim);
-    l1_out[x] = std::fabs(yc[x] - xc[x]);
-  }
+  warped->ReflectBorder();
 }
 
-// loss[x] for x in [begin, end) of row y; `ssim_term` and `l1_term` are scratch rows of
-// 3 * width floats.
-void PhotometricLossRow(const PaddedPlanes& warped, const PaddedPlanes& base,
-                        const BaseStatistics& stats, int y, int begin, int end, int width,
-                        std::vector<float>& ssim_term, std::vector<float>& l1_term,
-                        float* __restrict loss) {
-  const int count = end - begin;
-  for (int c = 0; c < 3; ++c) {
-    SsimAndL1Row(warped.Row(c, y - 1) + begin, warped.Row(c, y) + begin,
-                 warped.Row(c, y + 1) + begin, base.Row(c, y - 1) + begin,
-                 base.Row(c, y) + begin, base.Row(c, y + 1) + begin,
-                 stats.mean[c].ptr<float>(y) + begin, stats.variance[c].ptr<float>(y) + begin,
-                 count, ssim_term.data() + static_cast<size_t>(c) * width,
-                 l1_term.data() + static_cast<size_t>(c) * width);
-  }
-  const float* __restrict s0 = ssim_term.data();
-  const float* __restrict s1 = s0 + width;
-  const float* __restrict s2 = s1 + width;
-  const float* __restrict l0 = l1_term.data();
-  const float* __restrict l1 = l0 + width;
-  const float* __restrict l2 = l1 + width;
-  for (int i = 0; i < count; ++i) {
-    const float ssim = ((s0[i] + s1[i]) + s2[i]) / 3.f;
-    const float l1_mean = ((l0[i] + l1[i]) + l2[i]) / 3.f;
-    loss[begin + i] = 0.85f * ssim + 0.15f * l1_mean;
-  }
+// loss[x] for x in [begin, end) of row y (fusion_kernels::Kernels::loss_row); `scratch` holds
+// 6 * width floats.
+void PhotometricLossRow(const fusion_kernels::Kernels& kernels, const PaddedPlanes& warped,
+                        const PaddedPlanes& base, const BaseStatistics& stats, int y, int begin,
+                        int end, int width, std::vector<float>& scratch, float* loss) {
+  const float* const mean[3] = {stats.mean[0].ptr<float>(y), stats.mean[1].ptr<float>(y),
+                                stats.mean[2].ptr<float>(y)};
+  const float* const variance[3] = {stats.variance[0].ptr<float>(y),
+                                    stats.variance[1].ptr<float>(y),
+                                    stats.variance[2].ptr<float>(y)};
+  kernels.loss_row(warped.View(), base.View(), mean, variance, y, begin, end, width,
+                   scratch.data(), loss);
 }
 
 using Span = std::pair<int, int>;  // [begin, end) of a row
@@ -323,24 +213,6 @@ void SpansThatDiffer(const cv::Mat& disparity, const cv::Mat& previous, int y,
 
 // The winner's disparity before any candidate was scored.
 constexpr int16_t kNoWinner = std::numeric_limits<int16_t>::min();
-
-// For the confidence: keeps `other` = the lowest loss of a candidate whose disparity differs
-// from the current winner's (`winner`, holes counted as one disparity, 0), run before `best`
-// takes the new losses. Skipped pixels (SpansThatDiffer) repeat an earlier (disparity, loss)
-// pair, which leaves this minimum unchanged, so the skip stays exact here too.
-void TrackRunnerUp(const int16_t* raw, const float* loss, const float* best, int begin, int end,
-                   bool holes_compete, int16_t* winner, float* other) {
-  for (int x = begin; x < end; ++x) {
-    if (!holes_compete && raw[x] <= 0) continue;  // holes are no candidates under never-win
-    const int16_t d = raw[x] > 0 ? raw[x] : 0;
-    if (loss[x] < best[x]) {
-      if (d != winner[x]) other[x] = best[x];  // +inf before the first winner
-      winner[x] = d;
-    } else if (d != winner[x] && loss[x] < other[x]) {
-      other[x] = loss[x];
-    }
-  }
-}
 
 }  // namespace
 
@@ -501,9 +373,9 @@ struct FusionWorkspace::Buffers {
   BaseStatistics stats;
   PixelRays rays;
   cv::Mat best_loss, best_index;
-  cv::Mat other_loss, winner_raw;  // for the confidence: see TrackRunnerUp
+  cv::Mat other_loss, winner_raw;  // for the confidence: see Kernels::score_row
   cv::Mat identity_loss;
-  std::vector<float> loss, ssim_term, l1_term, sample_x, sample_y;
+  std::vector<float> loss, loss_scratch, sample_x, sample_y;
   std::vector<uint8_t> column_differs;
   std::vector<Span> spans;
 };
@@ -535,14 +407,15 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
     }
   }
 
+  const fusion_kernels::Kernels& kernels = fusion_kernels::KernelsFor(inputs.options.kernels);
   FusionWorkspace::Buffers& b = *workspace->buffers_;
   const PaddedPlanes& base = b.base;
   ToUnitPlanes(inputs.base_rgb, &b.base);
   ToUnitPlanes(inputs.lookup_rgb, &b.lookup);
-  ComputeBaseStatistics(base, width, height, &b.stats);
+  ComputeBaseStatistics(kernels, base, width, height, &b.stats);
   const BaseStatistics& stats = b.stats;
   UpdatePixelRays(inputs.inverse_intrinsics, width, height, &b.rays);
-  const Warper warper(inputs, b.rays, b.lookup);
+  const fusion_kernels::WarpGeometry geometry = WarpGeometryOf(inputs.camera, inputs.side);
 
   cv::Mat& best_loss = b.best_loss;
   cv::Mat& best_index = b.best_index;
@@ -552,11 +425,10 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
   best_index.setTo(kHoleSetting);
   PaddedPlanes& warped = b.warped;
   warped.Resize(width, height);
-  std::vector<float>&loss = b.loss, &ssim_term = b.ssim_term, &l1_term = b.l1_term,
-                     &sample_x = b.sample_x, &sample_y = b.sample_y;
+  std::vector<float>&loss = b.loss, &scratch = b.loss_scratch, &sample_x = b.sample_x,
+                     &sample_y = b.sample_y;
   loss.resize(width);
-  ssim_term.resize(3 * static_cast<size_t>(width));
-  l1_term.resize(ssim_term.size());
+  scratch.resize(6 * static_cast<size_t>(width));
   sample_x.resize(width);
   sample_y.resize(width);
   b.column_differs.resize(width);
@@ -571,7 +443,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
     // The identity loss: the other image unwarped, against the base image.
     b.identity_loss.create(height, width, CV_32F);
     for (int y = 0; y < height; ++y) {
-      PhotometricLossRow(b.lookup, base, stats, y, 0, width, width, ssim_term, l1_term,
+      PhotometricLossRow(kernels, b.lookup, base, stats, y, 0, width, width, scratch,
                          b.identity_loss.ptr<float>(y));
     }
   }
@@ -581,7 +453,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
   for (size_t k = 0; k < candidates.size(); ++k) {
     const cv::Mat& disparity = candidates[k].disparity;
     const cv::Mat* previous = k > 0 ? &candidates[k - 1].disparity : nullptr;
-    warper.Warp(disparity, previous, sample_x, sample_y, &warped);
+    Warp(kernels, geometry, b.rays, b.lookup, disparity, previous, sample_x, sample_y, &warped);
     for (int y = 0; y < height; ++y) {
       if (previous != nullptr) {
         SpansThatDiffer(disparity, *previous, y, b.column_differs, &spans);
@@ -594,16 +466,10 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
       float* other = with_confidence ? b.other_loss.ptr<float>(y) : nullptr;
       int16_t* winner = with_confidence ? b.winner_raw.ptr<int16_t>(y) : nullptr;
       for (const auto& [begin, end] : spans) {
-        PhotometricLossRow(warped, base, stats, y, begin, end, width, ssim_term, l1_term,
+        PhotometricLossRow(kernels, warped, base, stats, y, begin, end, width, scratch,
                            loss.data());
-        if (other != nullptr) {
-          TrackRunnerUp(raw, loss.data(), best, begin, end, holes_compete, winner, other);
-        }
-        for (int x = begin; x < end; ++x) {
-          const bool wins = (holes_compete || raw[x] > 0) && loss[x] < best[x];
-          best[x] = wins ? loss[x] : best[x];
-          index[x] = wins ? static_cast<uint8_t>(k) : index[x];
-        }
+        kernels.score_row(raw, loss.data(), begin, end, holes_compete, static_cast<uint8_t>(k),
+                          best, index, winner, other);
       }
     }
   }

@@ -16,6 +16,7 @@
 
 #include "dataset/hint_camera.h"
 #include "dataset/image_id.h"
+#include "util/cpu_features.h"
 
 namespace depth_hints {
 
@@ -52,6 +53,7 @@ struct FusionOptions {
   uint8_t min_confidence = 0;    // kConfidence: no hint where the confidence is below this
   bool keep_confidence = false;  // fill FusedHint::confidence
   bool keep_signals = false;     // fill FusedHint::signals (needs keep_confidence)
+  KernelIsa kernels = KernelIsa::kBest;  // which copy of the arithmetic runs (the same bits)
 };
 
 struct FusionCandidate {

@@ -30,18 +30,7 @@ sgbm_kernels::KernelParams Normalise(const SgbmCommonParams& c) {
 
 int HalfWindowOf(const SweepSetting& s) { return (s.block_size > 0 ? s.block_size : 5) / 2; }
 
-bool UseAvx2(KernelIsa isa) {
-#if DEPTH_HINTS_HAS_AVX2_KERNELS
-  return isa == KernelIsa::kBest && __builtin_cpu_supports("avx2");
-#else
-  (void)isa;
-  return false;
-#endif
-}
-
 }  // namespace
-
-const char* BestKernelIsaName() { return UseAvx2(KernelIsa::kBest) ? "avx2" : "baseline"; }
 
 NativeSweep::NativeSweep(const SweepConfig& config, std::vector<int> run_settings, KernelIsa isa)
     : config_(config), run_settings_(std::move(run_settings)), isa_(isa) {}
@@ -110,7 +99,7 @@ void NativeSweep::MatchInto(const cv::Mat& left_rgb, const cv::Mat& right_rgb, S
     match(input, workspace.data());
   };
 #if DEPTH_HINTS_HAS_AVX2_KERNELS
-  if (UseAvx2(isa_)) {
+  if (UsesAvx2Kernels(isa_)) {
     run_kernels(sgbm_kernels::avx2::WorkspaceElements, sgbm_kernels::avx2::MatchSettings);
   } else
 #endif

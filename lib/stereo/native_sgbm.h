@@ -9,17 +9,14 @@
 
 #include "dataset/image_id.h"
 #include "stereo/sweep_config.h"
+#include "util/cpu_features.h"
 
 namespace depth_hints {
 
-// kBest: the AVX2 kernels when the CPU has AVX2, else the baseline ones (same bits).
-enum class KernelIsa { kBest, kBaseline };
-// The kernels kBest runs on this machine: "avx2" or "baseline".
-const char* BestKernelIsaName();
-
 class NativeSweep {
  public:
-  // run_settings: for each distinct run, the setting whose parameters it uses.
+  // run_settings: for each distinct run, the setting whose parameters it uses; `isa` picks the
+  // kernels' copy (the same bits on every copy).
   NativeSweep(const SweepConfig& config, std::vector<int> run_settings,
               KernelIsa isa = KernelIsa::kBest);
 

@@ -1,5 +1,6 @@
-# What every stage may use: progress reporting, timing, memory.
+# What every stage may use: progress reporting, timing, memory, the CPU's instruction sets.
 add_library(dh_util STATIC
+  cpu_features.cc
   memory.cc
   progress.cc
 )

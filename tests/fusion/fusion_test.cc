@@ -397,6 +397,51 @@ TEST(Fusion, EveryConfidenceSignalRisesWithItsEvidence) {
             ConfidenceFromSignals(ConfidenceSignal::kCombined, 0.05f, 0, 0, 2, 8));
 }
 
+bool SameBits(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && a.isContinuous() && b.isContinuous() &&
+         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+}
+
+// The whole fusion on the AVX2 + FMA kernels and on the baseline ones: the same hint,
+// confidence and signals, bit for bit, for every hole rule and signal.
+TEST(Fusion, BestKernelsGiveTheBaselineBits) {
+  if (!UsesAvx2Kernels(KernelIsa::kBest)) {
+    GTEST_SKIP() << "this CPU (or DEPTH_HINTS_KERNEL_ISA=baseline, or the build) gives no AVX2 + "
+                    "FMA kernels, so there is no second copy to compare";
+  }
+  std::mt19937 rng(29);
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    for (const cv::Size size : {cv::Size(3, 2), cv::Size(61, 23), cv::Size(250, 31)}) {
+      const cv::Mat base = RandomImage(size.width, size.height, rng);
+      const cv::Mat lookup = RandomImage(size.width, size.height, rng);
+      auto candidates = RandomCandidates(size.width, size.height, 6, rng);
+      candidates[3].disparity = candidates[2].disparity.clone();  // spans to skip
+      for (HoleRule rule : {HoleRule::kReference, HoleRule::kNeverWin, HoleRule::kConfidence}) {
+        for (ConfidenceSignal signal : {ConfidenceSignal::kCombined, ConfidenceSignal::kMargin,
+                                        ConfidenceSignal::kIdentityMargin}) {
+          FusionInputs inputs = MakeInputs(base, lookup, side, rule);
+          inputs.options.keep_confidence = true;
+          inputs.options.keep_signals = true;
+          inputs.options.confidence_signal = signal;
+          inputs.options.min_confidence = 60;
+          const FusedHint a = FuseCandidates(inputs, candidates);
+          inputs.options.kernels = KernelIsa::kBaseline;
+          const FusedHint b = FuseCandidates(inputs, candidates);
+          SCOPED_TRACE(std::string(HoleRuleName(rule)) + " " + ConfidenceSignalName(signal));
+          EXPECT_TRUE(SameBits(a.disparity, b.disparity));
+          EXPECT_TRUE(SameBits(a.setting, b.setting));
+          EXPECT_TRUE(SameBits(a.confidence, b.confidence));
+          EXPECT_TRUE(SameBits(a.signals.loss, b.signals.loss));
+          EXPECT_TRUE(SameBits(a.signals.margin, b.signals.margin));
+          EXPECT_TRUE(SameBits(a.signals.identity_margin, b.signals.identity_margin));
+          EXPECT_TRUE(SameBits(a.signals.agreement, b.signals.agreement));
+          EXPECT_GT(a.coverage, 0.0);
+        }
+      }
+    }
+  }
+}
+
 TEST(Fusion, RejectsMismatchedInputs) {
   std::mt19937 rng(1);
   const cv::Mat base = RandomImage(20, 10, rng);

@@ -41,16 +41,12 @@ size_t PairLimit(size_t default_limit) {
   return FullEquality() ? SIZE_MAX : default_limit;
 }
 
-KernelIsa IsaUnderTest() {
-  const char* isa = std::getenv("DEPTH_HINTS_KERNEL_ISA");
-  return isa != nullptr && std::string(isa) == "baseline" ? KernelIsa::kBaseline : KernelIsa::kBest;
-}
-
-// Matches with both matchers and counts the pixels that differ, per run.
+// Matches with both matchers and counts the pixels that differ, per run (the native one with
+// the best kernels, or with DEPTH_HINTS_KERNEL_ISA=baseline the baseline ones).
 void ExpectEqualToOpenCv(const SweepConfig& config, const cv::Mat& left, const cv::Mat& right,
-                         const std::string& what, KernelIsa isa = IsaUnderTest()) {
+                         const std::string& what) {
   const SweepMatcher opencv(config, MatcherKind::kOpenCv);
-  const SweepMatcher native(config, MatcherKind::kNative, isa);
+  const SweepMatcher native(config, MatcherKind::kNative);
   for (Side side : {Side::kLeft, Side::kRight}) {
     const std::vector<cv::Mat> expected = opencv.MatchAll(left, right, side);
     const std::vector<cv::Mat> actual = native.MatchAll(left, right, side);

@@ -1,0 +1,245 @@
+// The fusion's per-row arithmetic, compiled once per instruction set: DEPTH_HINTS_FUSION_ISA
+// names the namespace (baseline or avx2) and the build adds -mavx2 -mfma for the second copy.
+//
+// Every operation is one float32 operation of the reference, in its order, on every copy: the
+// build uses -ffp-contract=off, so the compiler fuses nothing by itself, and __builtin_fmaf
+// stands where the reference's grid_sample fuses. The baseline copy calls libm's fmaf, the AVX2
+// copy has the FMA instruction; both round the exact a*b+c once, so the bits are the same (the
+// AVX2 copy only runs more lanes at a time). This file must not instantiate a template or an
+// inline function that other files also use: the linker could then pick its AVX2 copy for
+// baseline code. It therefore uses only plain loops, its own internal helpers and compiler
+// builtins; only kKernels leaves it.
+#include "fusion/fusion_kernels.h"
+
+namespace depth_hints::fusion_kernels::DEPTH_HINTS_FUSION_ISA {
+namespace {
+
+constexpr float kSsimC1 = static_cast<float>(0.01 * 0.01);
+constexpr float kSsimC2 = static_cast<float>(0.03 * 0.03);
+constexpr float kProjectionEps = 1e-7f;
+constexpr int kDisparityScale = 16;  // raw disparities are 1/16 px
+
+inline const float* Row(const Planes& planes, int channel, int y) {
+  return planes.origin[channel] + y * planes.stride;
+}
+
+// Mean of the 3x3 window at (x, y), summed in row-major order as AvgPool2d does.
+inline float BoxMean(const float* above, const float* centre, const float* below, int x) {
+  float sum = 0.f;
+  sum += above[x - 1];
+  sum += above[x];
+  sum += above[x + 1];
+  sum += centre[x - 1];
+  sum += centre[x];
+  sum += centre[x + 1];
+  sum += below[x - 1];
+  sum += below[x];
+  sum += below[x + 1];
+  return sum / 9.f;
+}
+
+inline float BoxMeanOfProducts(const float* a_above, const float* a_centre, const float* a_below,
+                               const float* b_above, const float* b_centre, const float* b_below,
+                               int x) {
+  float sum = 0.f;
+  sum += a_above[x - 1] * b_above[x - 1];
+  sum += a_above[x] * b_above[x];
+  sum += a_above[x + 1] * b_above[x + 1];
+  sum += a_centre[x - 1] * b_centre[x - 1];
+  sum += a_centre[x] * b_centre[x];
+  sum += a_centre[x + 1] * b_centre[x + 1];
+  sum += a_below[x - 1] * b_below[x - 1];
+  sum += a_below[x] * b_below[x];
+  sum += a_below[x + 1] * b_below[x + 1];
+  return sum / 9.f;
+}
+
+// Kept out of line so that the compiler vectorises it with the restrict guarantees intact.
+__attribute__((noinline)) void BaseStatisticsChannel(const float* __restrict above,
+                                                     const float* __restrict centre,
+                                                     const float* __restrict below, int width,
+                                                     float* __restrict mean,
+                                                     float* __restrict variance) {
+  for (int x = 0; x < width; ++x) {
+    const float mu = BoxMean(above, centre, below, x);
+    mean[x] = mu;
+    variance[x] = BoxMeanOfProducts(above, centre, below, above, centre, below, x) - mu * mu;
+  }
+}
+
+void BaseStatisticsRow(const Planes& base, int y, int width, float* const mean[3],
+                       float* const variance[3]) {
+  for (int c = 0; c < 3; ++c) {
+    BaseStatisticsChannel(Row(base, c, y - 1), Row(base, c, y), Row(base, c, y + 1), width,
+                          mean[c], variance[c]);
+  }
+}
+
+// Where each pixel of a row samples the lookup image, clamped to it (border padding).
+__attribute__((noinline)) void SampleCoordinatesRow(
+    const WarpGeometry& geometry, const int16_t* __restrict raw, const float* __restrict ray_x,
+    const float* __restrict ray_y, const float* __restrict ray_z, float* __restrict sample_x,
+    float* __restrict sample_y) {
+  const float width_m1 = static_cast<float>(geometry.width - 1);
+  const float height_m1 = static_cast<float>(geometry.height - 1);
+  const float x_scale = width_m1 / 2.f, y_scale = height_m1 / 2.f;
+  const float depth_numerator = geometry.depth_numerator;
+  float p[12];
+  for (int i = 0; i < 12; ++i) p[i] = geometry.projection[i];
+  const int width = geometry.width;
+  for (int x = 0; x < width; ++x) {
+    const float d = static_cast<float>(raw[x]) / static_cast<float>(kDisparityScale);
+    const float depth = depth_numerator / (d + 1e-7f) * static_cast<float>(raw[x] > 0);
+    const float cam_x = ray_x[x] * depth, cam_y = ray_y[x] * depth, cam_z = ray_z[x] * depth;
+    const float px = ((p[0] * cam_x + p[1] * cam_y) + p[2] * cam_z) + p[3] * 1.f;
+    const float py = ((p[4] * cam_x + p[5] * cam_y) + p[6] * cam_z) + p[7] * 1.f;
+    const float pz = ((p[8] * cam_x + p[9] * cam_y) + p[10] * cam_z) + p[11] * 1.f;
+    const float u = px / (pz + kProjectionEps);
+    const float v = py / (pz + kProjectionEps);
+    const float grid_x = ((u / width_m1) - 0.5f) * 2.f;
+    const float grid_y = ((v / height_m1) - 0.5f) * 2.f;
+    const float sx = (grid_x + 1.f) * x_scale, sy = (grid_y + 1.f) * y_scale;
+    const float sx_low = sx > 0.f ? sx : 0.f, sy_low = sy > 0.f ? sy : 0.f;
+    sample_x[x] = sx_low < width_m1 ? sx_low : width_m1;
+    sample_y[x] = sy_low < height_m1 ? sy_low : height_m1;
+  }
+}
+
+// Bilinear samples at (sample_x, sample_y), which lie inside the image. The east and south
+// neighbours are read even where they fall on the border column or row (memory the planes
+// have) and then replaced by 0, as grid_sample's zero weight outside the image does.
+__attribute__((noinline)) void BilinearRow(const Planes& lookup, int width, int height,
+                                           const int16_t* __restrict raw,
+                                           const int16_t* __restrict previous_raw,
+                                           const float* __restrict sample_x,
+                                           const float* __restrict sample_y,
+                                           float* __restrict out0, float* __restrict out1,
+                                           float* __restrict out2) {
+  float* const out[3] = {out0, out1, out2};
+  const float* const origin[3] = {lookup.origin[0], lookup.origin[1], lookup.origin[2]};
+  const ptrdiff_t stride = lookup.stride;
+  for (int x = 0; x < width; ++x) {
+    if (previous_raw != nullptr && previous_raw[x] == raw[x]) continue;
+    const float sx = sample_x[x], sy = sample_y[x];
+    const float x0 = __builtin_floorf(sx), y0 = __builtin_floorf(sy);
+    const float east = sx - x0, west = 1.f - east;
+    const float south = sy - y0, north = 1.f - south;
+    const float w_nw = north * west, w_ne = north * east;
+    const float w_sw = south * west, w_se = south * east;
+    const int ix = static_cast<int>(x0), iy = static_cast<int>(y0);
+    const bool has_east = ix + 1 < width, has_south = iy + 1 < height;
+    const ptrdiff_t at = iy * stride + ix;
+    for (int c = 0; c < 3; ++c) {
+      const float* top = origin[c] + at;
+      const float* bottom = top + stride;
+      const float v_nw = top[0];
+      const float v_ne = has_east ? top[1] : 0.f;
+      const float v_sw = has_south ? bottom[0] : 0.f;
+      const float v_se = has_east && has_south ? bottom[1] : 0.f;
+      out[c][x] = __builtin_fmaf(
+          v_se, w_se, __builtin_fmaf(v_sw, w_sw, __builtin_fmaf(v_ne, w_ne, v_nw * w_nw)));
+    }
+  }
+}
+
+void WarpRow(const WarpGeometry& geometry, const Planes& lookup, const int16_t* raw,
+             const int16_t* previous_raw, const float* ray_x, const float* ray_y,
+             const float* ray_z, float* sample_x, float* sample_y, float* const out[3]) {
+  SampleCoordinatesRow(geometry, raw, ray_x, ray_y, ray_z, sample_x, sample_y);
+  BilinearRow(lookup, geometry.width, geometry.height, raw, previous_raw, sample_x, sample_y,
+              out[0], out[1], out[2]);
+}
+
+// One channel of a row: the SSIM term clamp((1 - SSIM)/2, 0, 1) and |y - x|, where x is the
+// warped image (rows above, at and below y) and y the base image.
+__attribute__((noinline)) void SsimAndL1Row(
+    const float* __restrict xa, const float* __restrict xc, const float* __restrict xb,
+    const float* __restrict ya, const float* __restrict yc, const float* __restrict yb,
+    const float* __restrict mu_y, const float* __restrict sigma_y, int width,
+    float* __restrict ssim_out, float* __restrict l1_out) {
+  for (int x = 0; x < width; ++x) {
+    const float mu_x = BoxMean(xa, xc, xb, x);
+    const float sigma_x = BoxMeanOfProducts(xa, xc, xb, xa, xc, xb, x) - mu_x * mu_x;
+    const float sigma_xy = BoxMeanOfProducts(xa, xc, xb, ya, yc, yb, x) - mu_x * mu_y[x];
+    const float numerator = ((2.f * mu_x) * mu_y[x] + kSsimC1) * (2.f * sigma_xy + kSsimC2);
+    const float denominator =
+        ((mu_x * mu_x + mu_y[x] * mu_y[x]) + kSsimC1) * ((sigma_x + sigma_y[x]) + kSsimC2);
+    const float ssim = (1.f - numerator / denominator) / 2.f;
+    ssim_out[x] = ssim < 0.f ? 0.f : (ssim > 1.f ? 1.f : ssim);
+    l1_out[x] = __builtin_fabsf(yc[x] - xc[x]);
+  }
+}
+
+__attribute__((noinline)) void CombineChannels(const float* __restrict s0,
+                                               const float* __restrict s1,
+                                               const float* __restrict s2,
+                                               const float* __restrict l0,
+                                               const float* __restrict l1,
+                                               const float* __restrict l2, int count,
+                                               float* __restrict loss) {
+  for (int i = 0; i < count; ++i) {
+    const float ssim = ((s0[i] + s1[i]) + s2[i]) / 3.f;
+    const float l1_mean = ((l0[i] + l1[i]) + l2[i]) / 3.f;
+    loss[i] = 0.85f * ssim + 0.15f * l1_mean;
+  }
+}
+
+void LossRow(const Planes& warped, const Planes& base, const float* const mean[3],
+             const float* const variance[3], int y, int begin, int end, int width,
+             float* scratch, float* loss) {
+  const int count = end - begin;
+  float* const ssim_term = scratch;
+  float* const l1_term = scratch + 3 * static_cast<ptrdiff_t>(width);
+  for (int c = 0; c < 3; ++c) {
+    SsimAndL1Row(Row(warped, c, y - 1) + begin, Row(warped, c, y) + begin,
+                 Row(warped, c, y + 1) + begin, Row(base, c, y - 1) + begin,
+                 Row(base, c, y) + begin, Row(base, c, y + 1) + begin, mean[c] + begin,
+                 variance[c] + begin, count, ssim_term + c * static_cast<ptrdiff_t>(width),
+                 l1_term + c * static_cast<ptrdiff_t>(width));
+  }
+  CombineChannels(ssim_term, ssim_term + width, ssim_term + 2 * static_cast<ptrdiff_t>(width),
+                  l1_term, l1_term + width, l1_term + 2 * static_cast<ptrdiff_t>(width), count,
+                  loss + begin);
+}
+
+// Skipped pixels (fusion.cc's spans) repeat an earlier (disparity, loss) pair, which leaves
+// the runner-up's minimum unchanged, so the skip stays exact here too.
+__attribute__((noinline)) void TrackRunnerUp(const int16_t* __restrict raw,
+                                             const float* __restrict loss,
+                                             const float* __restrict best, int begin, int end,
+                                             bool holes_compete, int16_t* __restrict winner,
+                                             float* __restrict other) {
+  for (int x = begin; x < end; ++x) {
+    if (!holes_compete && raw[x] <= 0) continue;  // holes are no candidates under never-win
+    const int16_t d = raw[x] > 0 ? raw[x] : 0;
+    if (loss[x] < best[x]) {
+      if (d != winner[x]) other[x] = best[x];  // +inf before the first winner
+      winner[x] = d;
+    } else if (d != winner[x] && loss[x] < other[x]) {
+      other[x] = loss[x];
+    }
+  }
+}
+
+__attribute__((noinline)) void ArgminStep(const int16_t* __restrict raw,
+                                          const float* __restrict loss, int begin, int end,
+                                          bool holes_compete, uint8_t candidate,
+                                          float* __restrict best, uint8_t* __restrict index) {
+  for (int x = begin; x < end; ++x) {
+    const bool wins = (holes_compete || raw[x] > 0) && loss[x] < best[x];
+    best[x] = wins ? loss[x] : best[x];
+    index[x] = wins ? candidate : index[x];
+  }
+}
+
+void ScoreRow(const int16_t* raw, const float* loss, int begin, int end, bool holes_compete,
+              uint8_t candidate, float* best, uint8_t* index, int16_t* winner, float* other) {
+  if (winner != nullptr) TrackRunnerUp(raw, loss, best, begin, end, holes_compete, winner, other);
+  ArgminStep(raw, loss, begin, end, holes_compete, candidate, best, index);
+}
+
+}  // namespace
+
+const Kernels kKernels = {&BaseStatisticsRow, &WarpRow, &LossRow, &ScoreRow};
+
+}  // namespace depth_hints::fusion_kernels::DEPTH_HINTS_FUSION_ISA
