@@ -1,14 +1,25 @@
-// Speed of the fusion kernel (warp, DSSIM + L1, argmin) per image side at the reference's hint
-// size, with as many candidates as the reference's sweep has distinct runs (8) and fewer.
+// Speed of the fusion (warp, DSSIM + L1, argmin) per image side at the reference's hint size,
+// on one thread (not a test; built in Release):
+//  - BM_FuseCandidates: random images and noisy candidates (no span is skipped), with as many
+//    candidates as the reference's sweep has distinct runs (8) and fewer;
+//  - BM_FuseSweep: the native sweep's 8 runs of the first shared KITTI pair (the synthetic
+//    per kernel copy and per confidence choice (skipped without ../shared).
+// Run: build/tests/fusion_benchmarks [--benchmark_filter=...].
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
 
 #include "fusion/fusion.h"
+#include "image/image_io.h"
+#include "image/pillow_resize.h"
+#include "stereo/sgbm_sweep.h"
 
 namespace depth_hints {
 namespace {
@@ -63,6 +74,75 @@ BENCHMARK(BM_FuseCandidates)
     ->Arg(8)
     ->Arg(4)
     ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
+
+// The fusion inputs and candidates of a real sweep: left view of the first shared KITTI pair.
+struct SweepCase {
+  SweepCase() {
+    const std::filesystem::path dir = std::filesystem::path(DEPTH_HINTS_SHARED_DIR) /
+                                      "data/kitti_raw/2011_09_26/2011_09_26_drive_0001_sync";
+    const std::filesystem::path left = dir / "image_02/data/0000000025.png";
+    const std::filesystem::path right = dir / "image_03/data/0000000025.png";
+    const cv::Size size(1024, 320);
+    if (!std::filesystem::exists(left) || !std::filesystem::exists(right)) return;
+    const std::pair<cv::Mat, cv::Mat> pair = {
+        PillowLanczosResize(ReadRgbImage(left.string()), size),
+        PillowLanczosResize(ReadRgbImage(right.string()), size)};
+    inputs.base_rgb = pair.first;
+    inputs.lookup_rgb = pair.second;
+    inputs.side = Side::kLeft;
+    inputs.camera = HintCamera::Reference(size.width, size.height);
+    inputs.inverse_intrinsics = inputs.camera.WarpInverseIntrinsics();
+    const SweepMatcher matcher(SweepConfig::Reference(), MatcherKind::kNative);
+    const std::vector<cv::Mat> runs = matcher.MatchAll(pair.first, pair.second, Side::kLeft);
+    for (size_t run = 0; run < runs.size(); ++run) {
+      candidates.push_back({runs[run], static_cast<uint8_t>(matcher.plan().setting_of_run[run])});
+    }
+  }
+  FusionInputs inputs;
+  std::vector<FusionCandidate> candidates;
+};
+
+enum class Extra { kNone, kConfidence, kSignals };
+
+void BM_FuseSweep(benchmark::State& state, KernelIsa kernels, HoleRule rule, Extra extra) {
+  tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  cv::setNumThreads(1);
+  static const SweepCase sweep;
+  if (sweep.candidates.empty()) {
+    state.SkipWithError("needs the first shared KITTI pair under ../shared/data/kitti_raw");
+    return;
+  }
+  FusionInputs inputs = sweep.inputs;
+  inputs.options.kernels = kernels;
+  inputs.options.hole_rule = rule;
+  inputs.options.min_confidence = kDefaultMinConfidence;
+  inputs.options.keep_confidence = extra != Extra::kNone;
+  inputs.options.keep_signals = extra == Extra::kSignals;
+  FusionWorkspace workspace;
+  for (auto _ : state) {
+    FusedHint hint = FuseCandidates(inputs, sweep.candidates, &workspace);
+    benchmark::DoNotOptimize(hint.disparity.data);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(BM_FuseSweep, best_reference, KernelIsa::kBest, HoleRule::kReference,
+                  Extra::kNone)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FuseSweep, best_reference_keep_confidence, KernelIsa::kBest,
+                  HoleRule::kReference, Extra::kConfidence)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FuseSweep, best_confidence_rule, KernelIsa::kBest, HoleRule::kConfidence,
+                  Extra::kNone)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FuseSweep, best_reference_all_signals, KernelIsa::kBest,
+                  HoleRule::kReference, Extra::kSignals)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FuseSweep, baseline_reference, KernelIsa::kBaseline, HoleRule::kReference,
+                  Extra::kNone)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FuseSweep, baseline_reference_keep_confidence, KernelIsa::kBaseline,
+                  HoleRule::kReference, Extra::kConfidence)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
