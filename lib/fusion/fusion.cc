@@ -43,9 +43,7 @@ class PaddedPlanes {
   const float* Row(int channel, int y) const {
     return planes_[channel].data() + static_cast<size_t>(y + 1) * stride_ + 1;
   }
-  fusion_kernels::Planes View() const {
-    return {{Row(0, 0), Row(1, 0), Row(2, 0)}, stride_};
-  }
+  fusion_kernels::Planes View() const { return {{Row(0, 0), Row(1, 0), Row(2, 0)}, stride_}; }
   // Fills the border from the interior, mirroring about the edge pixel (ReflectionPad2d(1)).
   void ReflectBorder() {
     for (int c = 0; c < 3; ++c) {
@@ -68,12 +66,17 @@ class PaddedPlanes {
 
 // RGB uint8 -> three planes of value / 255 (ToTensor).
 void ToUnitPlanes(const cv::Mat& rgb, PaddedPlanes* planes) {
+  static const std::array<float, 256> unit = [] {  // value / 255.f, the same bits, looked up
+    std::array<float, 256> table{};
+    for (int v = 0; v < 256; ++v) table[v] = static_cast<float>(v) / 255.f;
+    return table;
+  }();
   planes->Resize(rgb.cols, rgb.rows);
   for (int y = 0; y < rgb.rows; ++y) {
     const uint8_t* pixel = rgb.ptr<uint8_t>(y);
     for (int c = 0; c < 3; ++c) {
       float* row = planes->Row(c, y);
-      for (int x = 0; x < rgb.cols; ++x) row[x] = static_cast<float>(pixel[3 * x + c]) / 255.f;
+      for (int x = 0; x < rgb.cols; ++x) row[x] = unit[pixel[3 * x + c]];
     }
   }
   planes->ReflectBorder();
@@ -104,7 +107,7 @@ void ComputeBaseStatistics(const fusion_kernels::Kernels& kernels, const PaddedP
 
 // The camera ray [x, y, 1] -> invK [x, y, 1] of every pixel (BackprojectDepth before depth).
 struct PixelRays {
-  cv::Mat x, y, z;  // CV_32F each
+  cv::Mat x, y, z;                            // CV_32F each
   std::array<float, 9> inverse_intrinsics{};  // what they were computed for
 };
 
@@ -170,8 +173,8 @@ void PhotometricLossRow(const fusion_kernels::Kernels& kernels, const PaddedPlan
   const float* const variance[3] = {stats.variance[0].ptr<float>(y),
                                     stats.variance[1].ptr<float>(y),
                                     stats.variance[2].ptr<float>(y)};
-  kernels.loss_row(warped.View(), base.View(), mean, variance, y, begin, end, width,
-                   scratch.data(), loss);
+  kernels.loss_row(warped.View(), base.View(), mean, variance, y, begin, end, width, scratch.data(),
+                   loss);
 }
 
 using Span = std::pair<int, int>;  // [begin, end) of a row
@@ -262,9 +265,12 @@ std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name) {
 
 namespace {
 
-// value in [0, 1] -> 1..255.
-uint8_t Quantise(double value) {
-  return static_cast<uint8_t>(1 + std::lround(254 * std::clamp(value, 0.0, 1.0)));
+// value in [0, 1] -> 1 + round(254 value), 1..255 (clamped; rounding half up as std::lround
+// does for non-negative values, without its library call: the fraction is exact in double).
+inline uint8_t Quantise(double value) {
+  const double scaled = 254 * (value > 0.0 ? (value < 1.0 ? value : 1.0) : 0.0);
+  const int whole = static_cast<int>(scaled);
+  return static_cast<uint8_t>(1 + whole + (scaled - whole >= 0.5 ? 1 : 0));
 }
 
 // The monotone maps of each signal to [0, 1] (higher = more likely right); their scales put
@@ -276,10 +282,9 @@ double AgreementScore(int agreement, int candidates) {
   return candidates > 1 ? (agreement - 1.0) / (candidates - 1.0) : 1.0;
 }
 
-}  // namespace
-
-uint8_t ConfidenceFromSignals(ConfidenceSignal signal, float loss, float margin,
-                              float identity_margin, int agreement, int candidates) {
+// ConfidenceFromSignals, inline for the fusion's per-pixel loop.
+inline uint8_t Confidence(ConfidenceSignal signal, float loss, float margin, float identity_margin,
+                          int agreement, int candidates) {
   switch (signal) {
     case ConfidenceSignal::kLoss:
       return Quantise(LossScore(loss));
@@ -295,6 +300,13 @@ uint8_t ConfidenceFromSignals(ConfidenceSignal signal, float loss, float margin,
   return 1;
 }
 
+}  // namespace
+
+uint8_t ConfidenceFromSignals(ConfidenceSignal signal, float loss, float margin,
+                              float identity_margin, int agreement, int candidates) {
+  return Confidence(signal, loss, margin, identity_margin, agreement, candidates);
+}
+
 std::string ConfidenceScale(ConfidenceSignal signal) {
   const std::string common =
       "0 = no hint; 1..255 = 1 + round(254 * s), higher = more likely right, where s = ";
@@ -302,8 +314,7 @@ std::string ConfidenceScale(ConfidenceSignal signal) {
     case ConfidenceSignal::kLoss:
       return common + "exp(-loss / 0.1) of the winner's reprojection loss";
     case ConfidenceSignal::kMargin:
-      return common +
-             "1 - exp(-m / 0.02), m = lowest loss of another disparity minus the winner's";
+      return common + "1 - exp(-m / 0.02), m = lowest loss of another disparity minus the winner's";
     case ConfidenceSignal::kIdentityMargin:
       return common + "1 / (1 + exp(-m / 0.03)), m = unwarped loss minus the winner's";
     case ConfidenceSignal::kAgreement:
@@ -318,52 +329,125 @@ std::string ConfidenceScale(ConfidenceSignal signal) {
 
 namespace {
 
-// The confidence (and, if asked, the signals) of every pixel with a hint; 0 elsewhere.
-void ComputeConfidence(const FusionInputs& inputs, const std::vector<FusionCandidate>& candidates,
-                       const cv::Mat& best_loss, const cv::Mat& other_loss,
-                       const cv::Mat& identity_loss, FusedHint* hint) {
-  const int width = inputs.camera.width, height = inputs.camera.height;
-  const int count = static_cast<int>(candidates.size());
-  const bool keep_signals = inputs.options.keep_signals;
-  hint->confidence.create(height, width, CV_8UC1);
-  ConfidenceSignals& signals = hint->signals;
-  if (keep_signals) {
-    signals.loss = cv::Mat::zeros(height, width, CV_32F);
-    signals.margin = cv::Mat::zeros(height, width, CV_32F);
-    signals.identity_margin = cv::Mat::zeros(height, width, CV_32F);
-    signals.agreement = cv::Mat::zeros(height, width, CV_8U);
+// What the chosen confidence needs from the sweep beyond the winner's loss (all of it for the
+// signals).
+struct ConfidenceNeeds {
+  bool any = false;        // a confidence is made at all
+  bool runner_up = false;  // the lowest loss of another disparity (margin)
+  bool identity = false;   // the unwarped loss (identity margin), one extra loss pass
+  bool agreement = false;  // the runs within 1 px of the winner
+};
+
+ConfidenceNeeds NeedsOf(const FusionOptions& options) {
+  ConfidenceNeeds needs;
+  needs.any =
+      options.keep_confidence || options.keep_signals || options.hole_rule == HoleRule::kConfidence;
+  if (!needs.any) return needs;
+  const ConfidenceSignal signal = options.confidence_signal;
+  needs.runner_up = options.keep_signals || signal == ConfidenceSignal::kMargin;
+  needs.identity = options.keep_signals || signal == ConfidenceSignal::kIdentityMargin;
+  needs.agreement = options.keep_signals || signal == ConfidenceSignal::kAgreement ||
+                    signal == ConfidenceSignal::kCombined;
+  return needs;
+}
+
+// agreement[x] += 1 where the candidate has a disparity within 1 px of the hint's (d > 0); out
+// of line so that it vectorises.
+__attribute__((noinline)) void CountAgreement(const int16_t* __restrict candidate,
+                                              const int16_t* __restrict disparity, int width,
+                                              uint8_t* __restrict agreement) {
+  for (int x = 0; x < width; ++x) {
+    const int16_t value = candidate[x], d = disparity[x];
+    const int difference = value - d;
+    agreement[x] += static_cast<uint8_t>(value > 0 && d > 0 && difference <= kDisparityScale &&
+                                         difference >= -kDisparityScale);
   }
-  std::vector<const int16_t*> rows(candidates.size());
-  for (int y = 0; y < height; ++y) {
-    for (int k = 0; k < count; ++k) rows[k] = candidates[k].disparity.ptr<int16_t>(y);
-    const int16_t* disparity = hint->disparity.ptr<int16_t>(y);
-    const float* best = best_loss.ptr<float>(y);
-    const float* other = other_loss.ptr<float>(y);
-    const float* identity = identity_loss.ptr<float>(y);
-    uint8_t* confidence = hint->confidence.ptr<uint8_t>(y);
-    for (int x = 0; x < width; ++x) {
-      const int16_t d = disparity[x];
-      if (d <= 0) {
-        confidence[x] = 0;
-        continue;
-      }
-      int agreement = 0;
-      for (int k = 0; k < count; ++k) {
-        const int16_t value = rows[k][x];
-        agreement += value > 0 && std::abs(value - d) <= kDisparityScale;
-      }
-      const float margin = other[x] - best[x];
-      const float identity_margin = identity[x] - best[x];
-      confidence[x] = ConfidenceFromSignals(inputs.options.confidence_signal, best[x], margin,
-                                            identity_margin, agreement, count);
-      if (keep_signals) {
-        signals.loss.ptr<float>(y)[x] = best[x];
-        signals.margin.ptr<float>(y)[x] = margin;
-        signals.identity_margin.ptr<float>(y)[x] = identity_margin;
-        signals.agreement.ptr<uint8_t>(y)[x] = static_cast<uint8_t>(agreement);
-      }
+}
+
+// Per-row buffers and outputs of the confidence.
+struct ConfidenceRow {
+  const float* best = nullptr;
+  const float* other = nullptr;     // with needs.runner_up
+  const float* identity = nullptr;  // with needs.identity
+  uint8_t* agreement = nullptr;     // width counts (0 without needs.agreement)
+};
+
+// confidence[x] of one row from its signals, 0 where there is no hint; one instantiation per
+// signal so that the per-pixel loop holds no switch.
+template <ConfidenceSignal kSignal>
+void ConfidenceValues(const ConfidenceRow& row, const int16_t* __restrict disparity, int width,
+                      int count, uint8_t* __restrict confidence) {
+  for (int x = 0; x < width; ++x) {
+    if (disparity[x] <= 0) {
+      confidence[x] = 0;
+      continue;
+    }
+    const float best = row.best[x];
+    confidence[x] =
+        Confidence(kSignal, best, kSignal == ConfidenceSignal::kMargin ? row.other[x] - best : 0.f,
+                   kSignal == ConfidenceSignal::kIdentityMargin ? row.identity[x] - best : 0.f,
+                   row.agreement[x], count);
+  }
+}
+
+// The confidence of row y of `hint` (0 where no hint) and, if asked, its signals; under the
+// confidence rule, the pixels below the minimum lose their hint. Returns the hints dropped.
+size_t ConfidenceOfRow(const FusionInputs& inputs, const std::vector<FusionCandidate>& candidates,
+                       const ConfidenceNeeds& needs, int y, const ConfidenceRow& row,
+                       FusedHint* hint) {
+  const int width = inputs.camera.width;
+  const int count = static_cast<int>(candidates.size());
+  const FusionOptions& options = inputs.options;
+  int16_t* disparity = hint->disparity.ptr<int16_t>(y);
+  uint8_t* setting = hint->setting.ptr<uint8_t>(y);
+  uint8_t* confidence = hint->confidence.ptr<uint8_t>(y);
+  std::fill_n(row.agreement, width, 0);
+  if (needs.agreement) {
+    for (const FusionCandidate& candidate : candidates) {
+      CountAgreement(candidate.disparity.ptr<int16_t>(y), disparity, width, row.agreement);
     }
   }
+  switch (options.confidence_signal) {
+    case ConfidenceSignal::kLoss:
+      ConfidenceValues<ConfidenceSignal::kLoss>(row, disparity, width, count, confidence);
+      break;
+    case ConfidenceSignal::kMargin:
+      ConfidenceValues<ConfidenceSignal::kMargin>(row, disparity, width, count, confidence);
+      break;
+    case ConfidenceSignal::kIdentityMargin:
+      ConfidenceValues<ConfidenceSignal::kIdentityMargin>(row, disparity, width, count, confidence);
+      break;
+    case ConfidenceSignal::kAgreement:
+      ConfidenceValues<ConfidenceSignal::kAgreement>(row, disparity, width, count, confidence);
+      break;
+    case ConfidenceSignal::kCombined:
+      ConfidenceValues<ConfidenceSignal::kCombined>(row, disparity, width, count, confidence);
+      break;
+  }
+  if (options.keep_signals) {
+    float* loss = hint->signals.loss.ptr<float>(y);
+    float* margin = hint->signals.margin.ptr<float>(y);
+    float* identity_margin = hint->signals.identity_margin.ptr<float>(y);
+    uint8_t* agreement = hint->signals.agreement.ptr<uint8_t>(y);
+    for (int x = 0; x < width; ++x) {
+      if (disparity[x] <= 0) continue;
+      loss[x] = row.best[x];
+      margin[x] = row.other[x] - row.best[x];
+      identity_margin[x] = row.identity[x] - row.best[x];
+      agreement[x] = row.agreement[x];
+    }
+  }
+  size_t dropped = 0;
+  if (options.hole_rule == HoleRule::kConfidence) {
+    for (int x = 0; x < width; ++x) {
+      if (disparity[x] <= 0 || confidence[x] >= options.min_confidence) continue;
+      disparity[x] = 0;
+      setting[x] = kHoleSetting;
+      confidence[x] = 0;
+      ++dropped;
+    }
+  }
+  return dropped;
 }
 
 }  // namespace
@@ -376,7 +460,7 @@ struct FusionWorkspace::Buffers {
   cv::Mat other_loss, winner_raw;  // for the confidence: see Kernels::score_row
   cv::Mat identity_loss;
   std::vector<float> loss, loss_scratch, sample_x, sample_y;
-  std::vector<uint8_t> column_differs;
+  std::vector<uint8_t> column_differs, agreement;
   std::vector<Span> spans;
 };
 
@@ -426,21 +510,21 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
   PaddedPlanes& warped = b.warped;
   warped.Resize(width, height);
   std::vector<float>&loss = b.loss, &scratch = b.loss_scratch, &sample_x = b.sample_x,
-                     &sample_y = b.sample_y;
+  &sample_y = b.sample_y;
   loss.resize(width);
   scratch.resize(6 * static_cast<size_t>(width));
   sample_x.resize(width);
   sample_y.resize(width);
   b.column_differs.resize(width);
   std::vector<Span>& spans = b.spans;
-  const bool with_confidence = inputs.options.keep_confidence || inputs.options.keep_signals ||
-                               inputs.options.hole_rule == HoleRule::kConfidence;
-  if (with_confidence) {
+  const ConfidenceNeeds needs = NeedsOf(inputs.options);
+  if (needs.runner_up) {
     b.other_loss.create(height, width, CV_32F);
     b.other_loss.setTo(std::numeric_limits<float>::infinity());
     b.winner_raw.create(height, width, CV_16S);
     b.winner_raw.setTo(kNoWinner);
-    // The identity loss: the other image unwarped, against the base image.
+  }
+  if (needs.identity) {  // the other image unwarped, against the base image
     b.identity_loss.create(height, width, CV_32F);
     for (int y = 0; y < height; ++y) {
       PhotometricLossRow(kernels, b.lookup, base, stats, y, 0, width, width, scratch,
@@ -463,8 +547,8 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
       const int16_t* raw = disparity.ptr<int16_t>(y);
       float* best = best_loss.ptr<float>(y);
       uint8_t* index = best_index.ptr<uint8_t>(y);
-      float* other = with_confidence ? b.other_loss.ptr<float>(y) : nullptr;
-      int16_t* winner = with_confidence ? b.winner_raw.ptr<int16_t>(y) : nullptr;
+      float* other = needs.runner_up ? b.other_loss.ptr<float>(y) : nullptr;
+      int16_t* winner = needs.runner_up ? b.winner_raw.ptr<int16_t>(y) : nullptr;
       for (const auto& [begin, end] : spans) {
         PhotometricLossRow(kernels, warped, base, stats, y, begin, end, width, scratch,
                            loss.data());
@@ -477,6 +561,16 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
   FusedHint hint;
   hint.disparity.create(height, width, CV_16SC1);
   hint.setting.create(height, width, CV_8UC1);
+  if (needs.any) {
+    hint.confidence.create(height, width, CV_8UC1);
+    b.agreement.resize(width);
+  }
+  if (inputs.options.keep_signals) {
+    hint.signals.loss = cv::Mat::zeros(height, width, CV_32F);
+    hint.signals.margin = cv::Mat::zeros(height, width, CV_32F);
+    hint.signals.identity_margin = cv::Mat::zeros(height, width, CV_32F);
+    hint.signals.agreement = cv::Mat::zeros(height, width, CV_8U);
+  }
   size_t filled = 0;
   for (int y = 0; y < height; ++y) {
     const uint8_t* index = best_index.ptr<uint8_t>(y);
@@ -493,25 +587,16 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
         ++filled;
       }
     }
-  }
-  if (with_confidence) {
-    ComputeConfidence(inputs, candidates, best_loss, b.other_loss, b.identity_loss, &hint);
-    if (inputs.options.hole_rule == HoleRule::kConfidence) {
-      for (int y = 0; y < height; ++y) {
-        uint8_t* confidence = hint.confidence.ptr<uint8_t>(y);
-        int16_t* disparity = hint.disparity.ptr<int16_t>(y);
-        uint8_t* setting = hint.setting.ptr<uint8_t>(y);
-        for (int x = 0; x < width; ++x) {
-          if (disparity[x] <= 0 || confidence[x] >= inputs.options.min_confidence) continue;
-          disparity[x] = 0;
-          setting[x] = kHoleSetting;
-          confidence[x] = 0;
-          --filled;
-        }
-      }
+    if (needs.any) {
+      ConfidenceRow row;
+      row.best = best_loss.ptr<float>(y);
+      row.other = needs.runner_up ? b.other_loss.ptr<float>(y) : nullptr;
+      row.identity = needs.identity ? b.identity_loss.ptr<float>(y) : nullptr;
+      row.agreement = b.agreement.data();
+      filled -= ConfidenceOfRow(inputs, candidates, needs, y, row, &hint);
     }
-    if (!inputs.options.keep_confidence) hint.confidence.release();
   }
+  if (!inputs.options.keep_confidence) hint.confidence.release();
   hint.coverage = static_cast<double>(filled) / (static_cast<double>(width) * height);
   return hint;
 }

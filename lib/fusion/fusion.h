@@ -5,11 +5,10 @@
 // (a hole) has the lowest loss is the HoleRule's choice.
 #pragma once
 
-#include <opencv2/core.hpp>
-
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,14 +49,14 @@ constexpr int kDefaultMinConfidence = 33;
 struct FusionOptions {
   HoleRule hole_rule = HoleRule::kReference;
   ConfidenceSignal confidence_signal = ConfidenceSignal::kCombined;
-  uint8_t min_confidence = 0;    // kConfidence: no hint where the confidence is below this
-  bool keep_confidence = false;  // fill FusedHint::confidence
-  bool keep_signals = false;     // fill FusedHint::signals (needs keep_confidence)
+  uint8_t min_confidence = 0;            // kConfidence: no hint where the confidence is below this
+  bool keep_confidence = false;          // fill FusedHint::confidence
+  bool keep_signals = false;             // fill FusedHint::signals (needs keep_confidence)
   KernelIsa kernels = KernelIsa::kBest;  // which copy of the arithmetic runs (the same bits)
 };
 
 struct FusionCandidate {
-  cv::Mat disparity;  // CV_16SC1 raw SGBM output (1/16 px) in the base view; <= 0 = no disparity
+  cv::Mat disparity;    // CV_16SC1 raw SGBM output (1/16 px) in the base view; <= 0 = no disparity
   uint8_t setting = 0;  // sweep setting index reported for pixels this candidate wins
 };
 
@@ -71,8 +70,8 @@ struct ConfidenceSignals {
 };
 
 struct FusedHint {
-  cv::Mat disparity;  // CV_16SC1, the winner's raw disparity; 0 where no hint
-  cv::Mat setting;    // CV_8UC1, the winner's setting; kHoleSetting where no hint
+  cv::Mat disparity;      // CV_16SC1, the winner's raw disparity; 0 where no hint
+  cv::Mat setting;        // CV_8UC1, the winner's setting; kHoleSetting where no hint
   double coverage = 0.0;  // share of pixels with a hint
   // With FusionOptions::keep_confidence, CV_8UC1: 0 where no hint, else 1..255, higher = more
   // likely right (ConfidenceFromSignals of the chosen signal); empty otherwise.
@@ -89,10 +88,10 @@ uint8_t ConfidenceFromSignals(ConfidenceSignal signal, float loss, float margin,
 std::string ConfidenceScale(ConfidenceSignal signal);
 
 struct FusionInputs {
-  cv::Mat base_rgb;    // CV_8UC3 RGB image whose hint is made
-  cv::Mat lookup_rgb;  // CV_8UC3 RGB other image of the pair, same size
+  cv::Mat base_rgb;         // CV_8UC3 RGB image whose hint is made
+  cv::Mat lookup_rgb;       // CV_8UC3 RGB other image of the pair, same size
   Side side = Side::kLeft;  // kLeft: the lookup camera is to the right of the base camera
-  HintCamera camera;   // at the image size
+  HintCamera camera;        // at the image size
   std::array<float, 9> inverse_intrinsics{};  // as HintCamera::InverseIntrinsics()
   FusionOptions options{};
 };

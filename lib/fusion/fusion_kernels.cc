@@ -70,8 +70,8 @@ __attribute__((noinline)) void BaseStatisticsChannel(const float* __restrict abo
 void BaseStatisticsRow(const Planes& base, int y, int width, float* const mean[3],
                        float* const variance[3]) {
   for (int c = 0; c < 3; ++c) {
-    BaseStatisticsChannel(Row(base, c, y - 1), Row(base, c, y), Row(base, c, y + 1), width,
-                          mean[c], variance[c]);
+    BaseStatisticsChannel(Row(base, c, y - 1), Row(base, c, y), Row(base, c, y + 1), width, mean[c],
+                          variance[c]);
   }
 }
 
@@ -112,9 +112,8 @@ __attribute__((noinline)) void BilinearRow(const Planes& lookup, int width, int 
                                            const int16_t* __restrict raw,
                                            const int16_t* __restrict previous_raw,
                                            const float* __restrict sample_x,
-                                           const float* __restrict sample_y,
-                                           float* __restrict out0, float* __restrict out1,
-                                           float* __restrict out2) {
+                                           const float* __restrict sample_y, float* __restrict out0,
+                                           float* __restrict out1, float* __restrict out2) {
   float* const out[3] = {out0, out1, out2};
   const float* const origin[3] = {lookup.origin[0], lookup.origin[1], lookup.origin[2]};
   const ptrdiff_t stride = lookup.stride;
@@ -152,11 +151,12 @@ void WarpRow(const WarpGeometry& geometry, const Planes& lookup, const int16_t* 
 
 // One channel of a row: the SSIM term clamp((1 - SSIM)/2, 0, 1) and |y - x|, where x is the
 // warped image (rows above, at and below y) and y the base image.
-__attribute__((noinline)) void SsimAndL1Row(
-    const float* __restrict xa, const float* __restrict xc, const float* __restrict xb,
-    const float* __restrict ya, const float* __restrict yc, const float* __restrict yb,
-    const float* __restrict mu_y, const float* __restrict sigma_y, int width,
-    float* __restrict ssim_out, float* __restrict l1_out) {
+__attribute__((noinline)) void SsimAndL1Row(const float* __restrict xa, const float* __restrict xc,
+                                            const float* __restrict xb, const float* __restrict ya,
+                                            const float* __restrict yc, const float* __restrict yb,
+                                            const float* __restrict mu_y,
+                                            const float* __restrict sigma_y, int width,
+                                            float* __restrict ssim_out, float* __restrict l1_out) {
   for (int x = 0; x < width; ++x) {
     const float mu_x = BoxMean(xa, xc, xb, x);
     const float sigma_x = BoxMeanOfProducts(xa, xc, xb, xa, xc, xb, x) - mu_x * mu_x;
@@ -170,13 +170,10 @@ __attribute__((noinline)) void SsimAndL1Row(
   }
 }
 
-__attribute__((noinline)) void CombineChannels(const float* __restrict s0,
-                                               const float* __restrict s1,
-                                               const float* __restrict s2,
-                                               const float* __restrict l0,
-                                               const float* __restrict l1,
-                                               const float* __restrict l2, int count,
-                                               float* __restrict loss) {
+__attribute__((noinline)) void CombineChannels(
+    const float* __restrict s0, const float* __restrict s1, const float* __restrict s2,
+    const float* __restrict l0, const float* __restrict l1, const float* __restrict l2, int count,
+    float* __restrict loss) {
   for (int i = 0; i < count; ++i) {
     const float ssim = ((s0[i] + s1[i]) + s2[i]) / 3.f;
     const float l1_mean = ((l0[i] + l1[i]) + l2[i]) / 3.f;
@@ -185,8 +182,8 @@ __attribute__((noinline)) void CombineChannels(const float* __restrict s0,
 }
 
 void LossRow(const Planes& warped, const Planes& base, const float* const mean[3],
-             const float* const variance[3], int y, int begin, int end, int width,
-             float* scratch, float* loss) {
+             const float* const variance[3], int y, int begin, int end, int width, float* scratch,
+             float* loss) {
   const int count = end - begin;
   float* const ssim_term = scratch;
   float* const l1_term = scratch + 3 * static_cast<ptrdiff_t>(width);

@@ -135,8 +135,8 @@ BENCHMARK_CAPTURE(BM_FuseSweep, best_reference_keep_confidence, KernelIsa::kBest
 BENCHMARK_CAPTURE(BM_FuseSweep, best_confidence_rule, KernelIsa::kBest, HoleRule::kConfidence,
                   Extra::kNone)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FuseSweep, best_reference_all_signals, KernelIsa::kBest,
-                  HoleRule::kReference, Extra::kSignals)
+BENCHMARK_CAPTURE(BM_FuseSweep, best_reference_all_signals, KernelIsa::kBest, HoleRule::kReference,
+                  Extra::kSignals)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FuseSweep, baseline_reference, KernelIsa::kBaseline, HoleRule::kReference,
                   Extra::kNone)

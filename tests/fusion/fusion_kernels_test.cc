@@ -45,19 +45,19 @@ bool SameBits(const float* a, const float* b, size_t n) {
 }
 
 // The two copies, or a skip naming why the AVX2 one cannot run here.
-#define DEPTH_HINTS_REQUIRE_AVX2_KERNELS()                                                    \
+#define DEPTH_HINTS_REQUIRE_AVX2_KERNELS()                                                  \
   if (!UsesAvx2Kernels(KernelIsa::kBest)) {                                                 \
-    GTEST_SKIP() << "this CPU (or DEPTH_HINTS_KERNEL_ISA=baseline, or the build) gives no "   \
-                    "AVX2 + FMA kernels, so there is no second copy to compare";             \
-  }                                                                                          \
-  const Kernels& best = fusion_kernels::KernelsFor(KernelIsa::kBest);                        \
-  const Kernels& baseline = fusion_kernels::KernelsFor(KernelIsa::kBaseline);                \
+    GTEST_SKIP() << "this CPU (or DEPTH_HINTS_KERNEL_ISA=baseline, or the build) gives no " \
+                    "AVX2 + FMA kernels, so there is no second copy to compare";            \
+  }                                                                                         \
+  const Kernels& best = fusion_kernels::KernelsFor(KernelIsa::kBest);                       \
+  const Kernels& baseline = fusion_kernels::KernelsFor(KernelIsa::kBaseline);               \
   ASSERT_NE(&best, &baseline)
 
 // DEPTH_HINTS_EXPECT_KERNELS (set by the qemu test) names the copy this CPU must get.
 TEST(FusionKernels, ReportsTheCopyItRuns) {
-  const bool avx2 =
-      &fusion_kernels::KernelsFor(KernelIsa::kBest) != &fusion_kernels::KernelsFor(KernelIsa::kBaseline);
+  const bool avx2 = &fusion_kernels::KernelsFor(KernelIsa::kBest) !=
+                    &fusion_kernels::KernelsFor(KernelIsa::kBaseline);
   const std::string name = avx2 ? "avx2" : "baseline";
   EXPECT_EQ(name, BestKernelIsaName());
   if (const char* expected = std::getenv("DEPTH_HINTS_EXPECT_KERNELS")) {
@@ -77,12 +77,11 @@ TEST(FusionKernels, Avx2CopyGivesTheBaselineBitsOfEveryKernel) {
       const HintCamera camera = HintCamera::Reference(width, height);
       const std::array<float, 9> inv_k = camera.InverseIntrinsics();
       const float t = (side == Side::kLeft ? -1.f : 1.f) * camera.baseline;
-      const fusion_kernels::WarpGeometry geometry{
-          width,
-          height,
-          camera.fx * camera.baseline,
-          {camera.fx, 0.f, camera.cx, camera.fx * t, 0.f, camera.fy, camera.cy, 0.f, 0.f, 0.f,
-           1.f, 0.f}};
+      const fusion_kernels::WarpGeometry geometry{width,
+                                                  height,
+                                                  camera.fx * camera.baseline,
+                                                  {camera.fx, 0.f, camera.cx, camera.fx * t, 0.f,
+                                                   camera.fy, camera.cy, 0.f, 0.f, 0.f, 1.f, 0.f}};
       std::vector<float> ray_x(width), ray_y(width), ray_z(width);
       std::uniform_int_distribution<int> raw_value(-40, 16 * 200);
       std::bernoulli_distribution coin(0.5);
@@ -165,8 +164,8 @@ TEST(FusionKernels, Avx2CopyGivesTheBaselineBitsOfEveryKernel) {
           std::vector<int16_t> w[2] = {winner, winner};
           for (int copy = 0; copy < 2; ++copy) {
             (copy == 0 ? best : baseline)
-                .score_row(raw.data(), loss[1].data(), begin, end, holes_compete, 5,
-                           b[copy].data(), i[copy].data(), w[copy].data(), o[copy].data());
+                .score_row(raw.data(), loss[1].data(), begin, end, holes_compete, 5, b[copy].data(),
+                           i[copy].data(), w[copy].data(), o[copy].data());
           }
           EXPECT_TRUE(SameBits(b[0].data(), b[1].data(), n));
           EXPECT_TRUE(SameBits(o[0].data(), o[1].data(), n));

@@ -1,11 +1,12 @@
 #include "fusion/fusion.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 namespace depth_hints {
@@ -80,8 +81,8 @@ class PlainFusion {
     const auto& ik = in_.inverse_intrinsics;
     const HintCamera& cam = in_.camera;
     const float t = (in_.side == Side::kLeft ? -1.f : 1.f) * cam.baseline;
-    const float P[3][4] = {{cam.fx, 0.f, cam.cx, cam.fx * t}, {0.f, cam.fy, cam.cy, 0.f},
-                           {0.f, 0.f, 1.f, 0.f}};
+    const float P[3][4] = {
+        {cam.fx, 0.f, cam.cx, cam.fx * t}, {0.f, cam.fy, cam.cy, 0.f}, {0.f, 0.f, 1.f, 0.f}};
     std::vector<float> out(3 * w * h);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
@@ -89,14 +90,14 @@ class PlainFusion {
         const float pix[3] = {static_cast<float>(x), static_cast<float>(y), 1.f};
         float point[4];
         for (int r = 0; r < 3; ++r) {
-          point[r] = ((ik[3 * r] * pix[0] + ik[3 * r + 1] * pix[1]) + ik[3 * r + 2] * pix[2]) *
-                     depth;
+          point[r] =
+              ((ik[3 * r] * pix[0] + ik[3 * r + 1] * pix[1]) + ik[3 * r + 2] * pix[2]) * depth;
         }
         point[3] = 1.f;
         float projected[3];
         for (int r = 0; r < 3; ++r) {
-          projected[r] = ((P[r][0] * point[0] + P[r][1] * point[1]) + P[r][2] * point[2]) +
-                         P[r][3] * point[3];
+          projected[r] =
+              ((P[r][0] * point[0] + P[r][1] * point[1]) + P[r][2] * point[2]) + P[r][3] * point[3];
         }
         const float u = projected[0] / (projected[2] + 1e-7f);
         const float v = projected[1] / (projected[2] + 1e-7f);
@@ -173,7 +174,8 @@ std::vector<FusionCandidate> RandomCandidates(int w, int h, int count, std::mt19
     cv::Mat disparity(h, w, CV_16SC1);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
-        const int value = hole(rng) ? (k % 2 ? -16 : 0) : std::max(1, raw(rng) / 8 + 3 * x + noise(rng));
+        const int value =
+            hole(rng) ? (k % 2 ? -16 : 0) : std::max(1, raw(rng) / 8 + 3 * x + noise(rng));
         disparity.at<int16_t>(y, x) = static_cast<int16_t>(value);
       }
     }
@@ -285,8 +287,8 @@ TEST(Fusion, PicksTheTrueDisparityOfAShiftedPair) {
   const cv::Mat right = wide(cv::Rect(shift, 0, w, h)).clone();
   std::vector<FusionCandidate> candidates;
   for (int d : {3, shift, 9}) {
-    candidates.push_back({cv::Mat(h, w, CV_16SC1, cv::Scalar(d * kDisparityScale)),
-                          static_cast<uint8_t>(d)});
+    candidates.push_back(
+        {cv::Mat(h, w, CV_16SC1, cv::Scalar(d * kDisparityScale)), static_cast<uint8_t>(d)});
   }
   const cv::Rect interior(12, 2, w - 24, h - 4);
   const FusedHint left_hint = FuseCandidates(MakeInputs(left, right, Side::kLeft), candidates);
@@ -341,10 +343,10 @@ TEST(Fusion, ConfidenceSignalsEqualABruteForceOverTheCandidates) {
         // The unwarped image: what a warp by 0 px gives (the lookup pixel itself).
         const float unwarped = plain.UnwarpedLoss(x, y);
         ASSERT_EQ(hint.signals.identity_margin.at<float>(y, x), unwarped - best);
-        EXPECT_EQ(hint.confidence.at<uint8_t>(y, x),
-                  ConfidenceFromSignals(ConfidenceSignal::kCombined, best, other - best,
-                                        unwarped - best, agreement,
-                                        static_cast<int>(candidates.size())));
+        EXPECT_EQ(
+            hint.confidence.at<uint8_t>(y, x),
+            ConfidenceFromSignals(ConfidenceSignal::kCombined, best, other - best, unwarped - best,
+                                  agreement, static_cast<int>(candidates.size())));
       }
     }
   }
@@ -395,6 +397,31 @@ TEST(Fusion, EveryConfidenceSignalRisesWithItsEvidence) {
   // The combined signal orders by agreement first.
   EXPECT_GT(ConfidenceFromSignals(ConfidenceSignal::kCombined, 0.5f, 0, 0, 3, 8),
             ConfidenceFromSignals(ConfidenceSignal::kCombined, 0.05f, 0, 0, 2, 8));
+}
+
+// The scale is 1 + std::lround(254 s), s clamped to [0, 1]: halves (agreement 2 of 5 runs gives
+// s = 0.25, 63.5) round up, and a fine sweep of losses matches it everywhere.
+TEST(Fusion, ConfidenceScaleRoundsAsLround) {
+  const auto expected = [](double s) {
+    return static_cast<int>(1 + std::lround(254 * std::clamp(s, 0.0, 1.0)));
+  };
+  for (int n = 1; n <= 12; ++n) {
+    for (int a = 0; a <= n; ++a) {
+      const double s = n > 1 ? (a - 1.0) / (n - 1.0) : 1.0;
+      EXPECT_EQ(ConfidenceFromSignals(ConfidenceSignal::kAgreement, 0, 0, 0, a, n), expected(s))
+          << a << " of " << n;
+    }
+  }
+  EXPECT_EQ(ConfidenceFromSignals(ConfidenceSignal::kAgreement, 0, 0, 0, 2, 5), 65);  // 1 + 64
+  for (int i = -10; i <= 200000; ++i) {
+    const float loss = static_cast<float>(i) * 1e-5f;
+    ASSERT_EQ(ConfidenceFromSignals(ConfidenceSignal::kLoss, loss, 0, 0, 0, 8),
+              expected(std::exp(-loss / 0.1)))
+        << loss;
+    ASSERT_EQ(ConfidenceFromSignals(ConfidenceSignal::kCombined, loss, 0, 0, 1 + i % 8, 8),
+              expected((i % 8 + std::exp(-loss / 0.1)) / 8))
+        << loss;
+  }
 }
 
 bool SameBits(const cv::Mat& a, const cv::Mat& b) {

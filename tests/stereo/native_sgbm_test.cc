@@ -21,8 +21,8 @@
 #include "image/image_io.h"
 #include "image/pillow_resize.h"
 #include "stereo/sgbm_sweep.h"
-#include "test_support.h"
 #include "synthetic_pair.h"
+#include "test_support.h"
 
 namespace depth_hints {
 namespace {
