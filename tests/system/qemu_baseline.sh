@@ -1,7 +1,8 @@
 #!/bin/bash
 # Runs the matcher equality tests, the fusion tests and a two-image generate under qemu-user on
-# a CPU model without AVX2 (the baseline kernels and libm's fma without FMA3), and checks that
-# the exported hints equal those of the same command run natively, bit for bit.
+# a CPU model without AVX2 and FMA (the baseline copies of the matcher's and the fusion's kernels,
+# libm's fma without FMA3), and checks that the exported hints equal those of the same command
+# run natively (on this machine's best kernels), bit for bit.
 # Usage: qemu_baseline.sh <depth-hints> <stereo_tests> <fusion_tests> <shared dir> <scratch>
 # Exits 77 (skipped) without qemu-x86_64 or ../shared.
 set -euo pipefail
@@ -13,11 +14,12 @@ fi
 if [ ! -d "$shared/reference_hints" ]; then echo "$shared/reference_hints not found"; exit 77; fi
 run() { qemu-x86_64 -cpu "$cpu" "$@"; }
 
-# NativeSgbm.ReportsItsKernels fails unless the emulated CPU makes the matcher pick the
-# baseline kernels, so this cannot pass on AVX2 code by accident.
+# NativeSgbm.ReportsItsKernels and FusionKernels.ReportsTheCopyItRuns fail unless the emulated
+# CPU makes the matcher and the fusion pick the baseline kernels, so this cannot pass on AVX2
+# code by accident.
 DEPTH_HINTS_EXPECT_KERNELS=baseline DEPTH_HINTS_EQUALITY_LIMIT=1 run "$stereo_tests" \
   --gtest_filter='NativeSgbm.ReportsItsKernels:NativeSgbm.EqualsOpenCvOnRandomImagesOfOddSizes:NativeSgbm.EqualsOpenCvOnSharedKittiPairsAt1024x320:NativeSgbm.EqualsOpenCvOnTheSyntheticStreet'
-run "$fusion_tests" --gtest_filter='Fusion.*'
+DEPTH_HINTS_EXPECT_KERNELS=baseline run "$fusion_tests" --gtest_filter='Fusion.*:FusionKernels.*'
 
 rm -rf "$scratch" && mkdir -p "$scratch"
 head -n 2 "$shared/reference_hints/files.txt" > "$scratch/split.txt"
