@@ -59,7 +59,7 @@ namespace avx2 {
 extern const Kernels kKernels;
 }
 
-// The copy `isa` runs on this machine.
+// The copy `isa` runs on this machine (defined in fusion.cc).
 const Kernels& KernelsFor(KernelIsa isa);
 
 }  // namespace depth_hints::fusion_kernels
