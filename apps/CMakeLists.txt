@@ -19,7 +19,7 @@ add_executable(depth-hints
   verify_command.cc
 )
 target_include_directories(depth-hints PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(depth-hints PRIVATE dh_pipeline dh_report dh_eval dh_util CLI11::CLI11
+target_link_libraries(depth-hints PRIVATE dh_pipeline dh_report dh_eval dh_synthetic dh_util CLI11::CLI11
   fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(depth-hints PRIVATE DEPTH_HINTS_VERSION="${PROJECT_VERSION}")
 

@@ -5,7 +5,7 @@
 
 #include "commands.h"
 #include "dataset/split_list.h"
-#include "dataset/synthetic_sequence.h"
+#include "synthetic/synthetic_sequence.h"
 
 namespace depth_hints::cli {
 
@@ -32,9 +32,8 @@ void AddSampleCommand(CLI::App& app, int* status) {
   command->callback([args, status] {
     const std::vector<ImageId> images = WriteSyntheticSequence(args->out_dir, args->options);
     const std::string split_path =
-        args->split_path.empty()
-            ? (std::filesystem::path(args->out_dir) / "split.txt").string()
-            : args->split_path;
+        args->split_path.empty() ? (std::filesystem::path(args->out_dir) / "split.txt").string()
+                                 : args->split_path;
     WriteSplitList(split_path, images);
     fmt::print("sample: {} frames of {} under {}, split list {}\n", args->options.num_frames,
                SyntheticSequenceName(args->options), args->out_dir, split_path);

@@ -3,6 +3,7 @@
 # -> report / eval; pipeline composes them; train reads stores; util serves every stage.
 add_subdirectory(util)
 add_subdirectory(dataset)
+add_subdirectory(synthetic)  # the built-in synthetic street, written in the KITTI raw layout
 add_subdirectory(image)
 add_subdirectory(stereo)
 add_subdirectory(fusion)

@@ -59,10 +59,12 @@ endfunction()
 
 # One test binary per folder; the folders mirror lib/ (and apps/ for the command line). Some
 # tests make their inputs with later stages: fusion's with the sweep, eval's with the pipeline.
-set(fusion_test_links dh_stereo dh_image)
-set(stereo_test_links dh_image)  # the native matcher's equality tests read and resize images
+set(fusion_test_links dh_stereo dh_image dh_synthetic)
+# The native matcher's equality tests read and resize images, and match synthetic frames.
+set(stereo_test_links dh_image dh_synthetic)
+set(synthetic_test_links dh_eval)  # reads the written disparity back with eval's KITTI reader
 set(eval_test_links dh_pipeline)
-foreach(stage dataset image stereo fusion store pipeline report eval apps)
+foreach(stage dataset synthetic image stereo fusion store pipeline report eval apps)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cc)
   if(NOT stage_sources)
     continue()
@@ -94,7 +96,7 @@ if(DEPTH_HINTS_BUILD_BENCHMARKS)
   if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
     message(WARNING "Benchmarks in a ${CMAKE_BUILD_TYPE} build measure unoptimised code")
   endif()
-  foreach(stage dataset image stereo fusion store pipeline report eval)
+  foreach(stage dataset synthetic image stereo fusion store pipeline report eval)
     file(GLOB benchmark_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_benchmark.cc)
     if(benchmark_sources)
       add_executable(${stage}_benchmarks ${benchmark_sources})

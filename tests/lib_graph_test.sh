@@ -2,13 +2,15 @@
 # Fails when a lib/ folder includes a lib/ folder it must not, or links a dh_ library it does not
 # include. The graph (docs/testing.md): data flows dataset -> image -> stereo -> fusion -> store
 # -> report / eval, each stage may use the stages before it; pipeline composes them; train reads
-# stores (and scores with eval); util is for all. Usage: lib_graph_test.sh SOURCE_ROOT
+# stores (and scores with eval); synthetic writes a dataset; util is for all.
+# Usage: lib_graph_test.sh SOURCE_ROOT
 set -uo pipefail
 root=${1:?usage: lib_graph_test.sh SOURCE_ROOT}
 
 declare -A allowed=(
   [util]=""
   [dataset]="util"
+  [synthetic]="util dataset"
   [image]="util dataset"
   [stereo]="util dataset image"
   [fusion]="util dataset image stereo"
@@ -16,7 +18,7 @@ declare -A allowed=(
   [report]="util dataset image stereo fusion store"
   [eval]="util dataset image stereo fusion store"
   [pipeline]="util dataset image stereo fusion store report eval"
-  [train]="util dataset image store eval"
+  [train]="util dataset synthetic image store eval"
 )
 
 status=0

@@ -6,7 +6,6 @@ add_library(dh_dataset STATIC
   kitti_layout.cc
   split_list.cc
   stereo_manifest.cc
-  synthetic_sequence.cc
 )
 target_include_directories(dh_dataset PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(dh_dataset PUBLIC fmt::fmt ${OpenCV_LIBS} TBB::tbb PRIVATE OpenSSL::Crypto)
+target_link_libraries(dh_dataset PUBLIC fmt::fmt ${OpenCV_LIBS} PRIVATE OpenSSL::Crypto)

@@ -9,5 +9,5 @@ add_library(dh_train STATIC
   training_data.cc
 )
 target_include_directories(dh_train PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(dh_train PUBLIC ${TORCH_LIBRARIES} dh_eval dh_store dh_image dh_dataset
+target_link_libraries(dh_train PUBLIC ${TORCH_LIBRARIES} dh_eval dh_store dh_image dh_synthetic dh_dataset
   dh_util PRIVATE nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)

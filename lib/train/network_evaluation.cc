@@ -8,10 +8,11 @@
 
 #include "dataset/calibration.h"
 #include "dataset/kitti_layout.h"
-#include "dataset/synthetic_sequence.h"
+#include "eval/disparity_ground_truth.h"
 #include "eval/ground_truth_error.h"
 #include "eval/lidar_ground_truth.h"
 #include "image/image_io.h"
+#include "synthetic/synthetic_sequence.h"
 
 namespace depth_hints {
 namespace {
@@ -48,10 +49,7 @@ class NetworkEvaluator {
     const std::string disparity_path =
         (sequence / GroundTruthDisparityFolder(id.side) / stem).string();
     if (!std::filesystem::exists(disparity_path)) return std::nullopt;
-    const cv::Mat disparity = ReadGroundTruthDisparity(disparity_path);
-    if (disparity.empty()) {
-      throw GroundTruthError(disparity_path + ": not a 16-bit disparity PNG");
-    }
+    const cv::Mat disparity = ReadKitti16BitPng(disparity_path);
     const std::string mask_path = (sequence / ThinMaskFolder(id.side) / stem).string();
     truth.thin_mask = cv::imread(mask_path, cv::IMREAD_GRAYSCALE);
     if (truth.thin_mask.size() != disparity.size()) {

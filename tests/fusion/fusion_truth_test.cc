@@ -1,23 +1,23 @@
 // Fused hints of the synthetic sequence against its known disparity.
 #include <gtest/gtest.h>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cstdio>
+#include <opencv2/imgproc.hpp>
 
-#include "dataset/synthetic_sequence.h"
 #include "fusion/fusion.h"
 #include "image/pillow_resize.h"
 #include "stereo/sgbm_sweep.h"
+#include "synthetic/synthetic_sequence.h"
 
 namespace depth_hints {
 namespace {
 
 // How well a disparity map (raw SGBM units at hint size) matches the truth where `region`.
 struct Agreement {
-  double coverage = 0;   // share of region pixels with a disparity
-  double within_1px = 0; // share of region pixels with a disparity within 1 px of the truth
-  double over_3px = 0;   // share of region pixels whose disparity is > 3 px off
+  double coverage = 0;    // share of region pixels with a disparity
+  double within_1px = 0;  // share of region pixels with a disparity within 1 px of the truth
+  double over_3px = 0;    // share of region pixels whose disparity is > 3 px off
 };
 
 Agreement Compare(const cv::Mat& raw, const cv::Mat& truth, const cv::Mat& region) {
@@ -66,8 +66,9 @@ TEST(FusionTruth, SyntheticHintsAreAccurateAndRecoverThinPoles) {
 
     const Agreement fused = Compare(hint.disparity, truth, everywhere);
     const Agreement fused_thin = Compare(hint.disparity, truth, thin);
-    std::printf("frame %d fused: coverage %.3f within 1px %.3f over 3px %.3f; thin within 1px %.3f\n",
-                frame, fused.coverage, fused.within_1px, fused.over_3px, fused_thin.within_1px);
+    std::printf(
+        "frame %d fused: coverage %.3f within 1px %.3f over 3px %.3f; thin within 1px %.3f\n",
+        frame, fused.coverage, fused.within_1px, fused.over_3px, fused_thin.within_1px);
     EXPECT_GT(fused.coverage, 0.85);
     EXPECT_GT(fused.within_1px, 0.80);
     EXPECT_LT(fused.over_3px, 0.05);
@@ -76,8 +77,7 @@ TEST(FusionTruth, SyntheticHintsAreAccurateAndRecoverThinPoles) {
     for (size_t run = 0; run < runs.size(); ++run) {
       const Agreement single_thin = Compare(runs[run], truth, thin);
       std::printf("  setting %d alone: thin within 1px %.3f, coverage %.3f\n",
-                  matcher.plan().setting_of_run[run], single_thin.within_1px,
-                  single_thin.coverage);
+                  matcher.plan().setting_of_run[run], single_thin.within_1px, single_thin.coverage);
       worst_thin = std::min(worst_thin, single_thin.within_1px);
       best_thin = std::max(best_thin, single_thin.within_1px);
     }

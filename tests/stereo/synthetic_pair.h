@@ -5,7 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <utility>
 
-#include "dataset/synthetic_sequence.h"
+#include "synthetic/synthetic_sequence.h"
 
 namespace depth_hints::testing {
 

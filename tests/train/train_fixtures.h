@@ -8,8 +8,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "dataset/split_list.h"
-#include "dataset/synthetic_sequence.h"
 #include "pipeline/generate_pipeline.h"
+#include "synthetic/synthetic_sequence.h"
 #include "train/stereo_losses.h"
 #include "train/training_data.h"
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 
 #include "dataset/split_list.h"
-#include "dataset/synthetic_sequence.h"
 #include "pipeline/generate_pipeline.h"
+#include "synthetic/synthetic_sequence.h"
 #include "test_support.h"
 #include "train_fixtures.h"
 

@@ -94,8 +94,4 @@ std::string ThinMaskFolder(Side side);
 std::vector<ImageId> WriteSyntheticSequence(const std::string& root,
                                             const SyntheticSequenceOptions& options);
 
-// Reads a 16-bit disparity PNG in the KITTI 2015 encoding: CV_32FC1 in pixels, 0 where invalid.
-// Returns an empty Mat when the file is missing or not a 16-bit single-channel image.
-cv::Mat ReadGroundTruthDisparity(const std::string& path);
-
 }  // namespace depth_hints

@@ -1,9 +1,8 @@
-#include "dataset/synthetic_sequence.h"
+#include "synthetic/synthetic_sequence.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/disparity_ground_truth.h"
 #include "test_support.h"
 
 namespace depth_hints {
@@ -138,7 +138,7 @@ TEST(SyntheticSequenceTest, WritesKittiRawLayout) {
 
     const fs::path disparity_path = dir / GroundTruthDisparityFolder(id.side) / file;
     EXPECT_EQ(cv::imread(disparity_path.string(), cv::IMREAD_UNCHANGED).type(), CV_16UC1);
-    const cv::Mat disparity = ReadGroundTruthDisparity(disparity_path.string());
+    const cv::Mat disparity = ReadKitti16BitPng(disparity_path.string());
     ASSERT_FALSE(disparity.empty());
     EXPECT_EQ(disparity.type(), CV_32FC1);
     EXPECT_EQ(disparity.size(), cv::Size(320, 96));
@@ -154,7 +154,6 @@ TEST(SyntheticSequenceTest, WritesKittiRawLayout) {
   EXPECT_EQ(GroundTruthDisparityFolder(Side::kRight), "disparity_03");
   EXPECT_EQ(ThinMaskFolder(Side::kLeft), "thin_mask_02");
   EXPECT_EQ(ThinMaskFolder(Side::kRight), "thin_mask_03");
-  EXPECT_TRUE(ReadGroundTruthDisparity((root / "missing.png").string()).empty());
 }
 
 TEST(SyntheticSequenceTest, CalibrationParsesBackToTheCamera) {
@@ -217,7 +216,7 @@ TEST(SyntheticSequenceTest, FilesHoldTheRenderedFrame) {
     const cv::Mat image = cv::imread((dir / CameraFolder(side) / "data" / file).string());
     EXPECT_EQ(cv::norm(image, view.image, cv::NORM_INF), 0.0);
     const cv::Mat disparity =
-        ReadGroundTruthDisparity((dir / GroundTruthDisparityFolder(side) / file).string());
+        ReadKitti16BitPng((dir / GroundTruthDisparityFolder(side) / file).string());
     EXPECT_LE(cv::norm(disparity, view.disparity, cv::NORM_INF), 0.5 / 256 + 1e-6);
     const cv::Mat mask =
         cv::imread((dir / ThinMaskFolder(side) / file).string(), cv::IMREAD_UNCHANGED);
@@ -264,20 +263,6 @@ TEST(SyntheticSequenceTest, RejectsInvalidOptionsAndFrames) {
   EXPECT_THROW(
       WriteSyntheticSequence(testing::MakeScratchDir("synthetic_invalid").string(), options),
       std::invalid_argument);
-}
-
-TEST(SyntheticSequenceTest, RendersAFullSizeStereoFrameQuickly) {
-  const SyntheticSequenceOptions options;
-  const auto start = std::chrono::steady_clock::now();
-  const SyntheticFrame frame = RenderSyntheticFrame(options, 0);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "1242x375 stereo frame rendered in " << seconds * 1e3 << " ms\n";
-  RecordProperty("render_ms", static_cast<int>(seconds * 1e3));
-  EXPECT_EQ(frame.left.image.size(), cv::Size(1242, 375));
-  EXPECT_EQ(frame.right.image.size(), cv::Size(1242, 375));
-  // Well under a second on two idle cores; the bound leaves room for a busy machine.
-  EXPECT_LT(seconds, 5.0);
 }
 
 TEST(SyntheticGroundTruthTest, DisparityIsFinitePositiveAndEncodable) {
