@@ -1,9 +1,14 @@
 add_library(dh_dataset STATIC
   calibration.cc
+  csv.cc
+  csv_manifest.cc
   hint_camera.cc
   image_id.cc
   input_text.cc
+  kitti_2015_layout.cc
   kitti_layout.cc
+  manifest_lines.cc
+  middlebury_2014_layout.cc
   split_list.cc
   stereo_manifest.cc
 )

@@ -4,12 +4,26 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <vector>
 
 namespace depth_hints {
 namespace {
+
+// <root>/<date>/calib_cam_to_cam.txt and calib_velo_to_cam.txt of "<date>/<drive>".
+std::pair<std::string, std::string> DayFiles(const std::string& kitti_root,
+                                             const std::string& sequence) {
+  const std::filesystem::path folder =
+      std::filesystem::path(kitti_root) / sequence.substr(0, sequence.find('/'));
+  return {(folder / "calib_cam_to_cam.txt").string(), (folder / "calib_velo_to_cam.txt").string()};
+}
+
+bool BothExist(const std::string& first, const std::string& second) {
+  std::error_code error;
+  return std::filesystem::exists(first, error) && std::filesystem::exists(second, error);
+}
 
 // Far beyond any camera; keeps image sizes well inside int.
 constexpr int kMaxImageSide = 1 << 20;
@@ -147,18 +161,57 @@ KittiCalibration ReadKittiCalibration(const std::string& cam_to_cam_path,
 
 KittiCalibration ReadKittiCalibrationOfSequence(const std::string& kitti_root,
                                                 const std::string& sequence) {
-  const std::string date = sequence.substr(0, sequence.find('/'));
-  const std::string folder = kitti_root + "/" + date + "/";
-  return ReadKittiCalibration(folder + "calib_cam_to_cam.txt", folder + "calib_velo_to_cam.txt");
+  const auto [cam_to_cam, velo_to_cam] = DayFiles(kitti_root, sequence);
+  return ReadKittiCalibration(cam_to_cam, velo_to_cam);
+}
+
+StereoCalibration ColourPairCalibration(const KittiCalibration& kitti,
+                                        const std::string& cam_to_cam_path) {
+  StereoCalibration calibration;
+  calibration.fx = kitti.FocalLength(Side::kLeft);
+  calibration.baseline = kitti.Baseline();
+  calibration.doffs = kitti.Projection(Side::kRight)(0, 2) - kitti.Projection(Side::kLeft)(0, 2);
+  const std::string problem = CalibrationProblem(calibration);
+  if (!problem.empty()) {
+    throw CalibrationError(fmt::format("{}: the colour pair's calibration cannot be used: {}",
+                                       cam_to_cam_path, problem));
+  }
+  return calibration;
+}
+
+std::optional<StereoCalibration> ReadKittiColourPairCalibration(
+    const std::string& cam_to_cam_path, const std::string& velo_to_cam_path) {
+  if (!BothExist(cam_to_cam_path, velo_to_cam_path)) return std::nullopt;
+  return ColourPairCalibration(ReadKittiCalibration(cam_to_cam_path, velo_to_cam_path),
+                               cam_to_cam_path);
+}
+
+const KittiCalibrationCache::Day& KittiCalibrationCache::DayOf(const std::string& sequence) {
+  const auto [found, is_new] = by_date_.try_emplace(sequence.substr(0, sequence.find('/')));
+  Day& day = found->second;
+  if (is_new) {
+    const auto [cam_to_cam, velo_to_cam] = DayFiles(root_, sequence);
+    day.cam_to_cam_path = cam_to_cam;
+    day.present = BothExist(cam_to_cam, velo_to_cam);
+    try {
+      day.calibration = ReadKittiCalibration(cam_to_cam, velo_to_cam);
+    } catch (const CalibrationError& error) {
+      day.error = error.what();
+    }
+  }
+  return day;
 }
 
 const KittiCalibration& KittiCalibrationCache::OfSequence(const std::string& sequence) {
-  const std::string date = sequence.substr(0, sequence.find('/'));
-  auto found = by_date_.find(date);
-  if (found == by_date_.end()) {
-    found = by_date_.emplace(date, ReadKittiCalibrationOfSequence(root_, sequence)).first;
-  }
-  return found->second;
+  const Day& day = DayOf(sequence);
+  if (!day.calibration) throw CalibrationError(day.error);
+  return *day.calibration;
+}
+
+std::optional<StereoCalibration> KittiCalibrationCache::ColourPairOf(const std::string& sequence) {
+  const Day& day = DayOf(sequence);
+  if (!day.present) return std::nullopt;
+  return ColourPairCalibration(OfSequence(sequence), day.cam_to_cam_path);
 }
 
 }  // namespace depth_hints

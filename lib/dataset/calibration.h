@@ -5,11 +5,13 @@
 #include <array>
 #include <map>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "dataset/image_id.h"
+#include "dataset/stereo_calibration.h"
 
 namespace depth_hints {
 
@@ -47,16 +49,39 @@ KittiCalibration ReadKittiCalibration(const std::string& cam_to_cam_path,
 KittiCalibration ReadKittiCalibrationOfSequence(const std::string& kitti_root,
                                                 const std::string& sequence);
 
-// The calibrations of a KITTI raw root, each recording day's read once, when first asked for.
+// The rectified colour pair (cameras 2 and 3) as a stereo pair: fx of camera 2, the baseline,
+// and doffs from the principal points. Throws CalibrationError naming cam_to_cam_path when the
+// pair cannot be used (CalibrationProblem).
+StereoCalibration ColourPairCalibration(const KittiCalibration& kitti,
+                                        const std::string& cam_to_cam_path);
+
+// ColourPairCalibration of the two files; nullopt unless both exist. Throws CalibrationError
+// naming the file when they cannot be read or the pair cannot be used.
+std::optional<StereoCalibration> ReadKittiColourPairCalibration(
+    const std::string& cam_to_cam_path, const std::string& velo_to_cam_path);
+
+// The calibrations of a KITTI raw root, each recording day's files read once (a failure is
+// remembered too), when first asked for. Not thread-safe.
 class KittiCalibrationCache {
  public:
   explicit KittiCalibrationCache(std::string kitti_root) : root_(std::move(kitti_root)) {}
   // Of a sequence "<date>/<date>_drive_XXXX_sync"; throws as ReadKittiCalibrationOfSequence.
   const KittiCalibration& OfSequence(const std::string& sequence);
+  // The colour pair of the sequence's day; nullopt when the day lacks either file. Throws
+  // CalibrationError naming the file when they cannot be read or the pair cannot be used.
+  std::optional<StereoCalibration> ColourPairOf(const std::string& sequence);
 
  private:
+  struct Day {
+    std::string cam_to_cam_path;
+    bool present = false;  // both files exist
+    std::optional<KittiCalibration> calibration;
+    std::string error;  // why they cannot be read, when calibration is unset
+  };
+  const Day& DayOf(const std::string& sequence);
+
   std::string root_;
-  std::map<std::string, KittiCalibration> by_date_;
+  std::map<std::string, Day> by_date_;
 };
 
 }  // namespace depth_hints

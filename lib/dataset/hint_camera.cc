@@ -41,9 +41,15 @@ float HintCamera::DepthFromRawDisparity(int16_t raw_disparity) const {
 
 std::array<float, 9> HintCamera::InverseIntrinsics() const {
   const double fx64 = fx, fy64 = fy;
-  return {static_cast<float>(1.0 / fx64), 0.f, static_cast<float>(-cx / fx64),
-          0.f, static_cast<float>(1.0 / fy64), static_cast<float>(-cy / fy64),
-          0.f, 0.f, 1.f};
+  return {static_cast<float>(1.0 / fx64),
+          0.f,
+          static_cast<float>(-cx / fx64),
+          0.f,
+          static_cast<float>(1.0 / fy64),
+          static_cast<float>(-cy / fy64),
+          0.f,
+          0.f,
+          1.f};
 }
 
 std::array<float, 9> HintCamera::WarpInverseIntrinsics() const {

@@ -14,7 +14,8 @@ constexpr int kDisparityScale = 16;
 struct HintCamera {
   int width = 0;
   int height = 0;
-  float fx = 0.f, fy = 0.f, cx = 0.f, cy = 0.f;  // pixels at width x height, float32 as the reference
+  float fx = 0.f, fy = 0.f, cx = 0.f,
+        cy = 0.f;  // pixels at width x height, float32 as the reference
   float baseline = 0.1f;
 
   // The reference's camera at a hint resolution of width x height.

@@ -10,6 +10,10 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "dataset/calibration.h"
+#include "dataset/input_text.h"
+#include "dataset/manifest_lines.h"
+
 namespace depth_hints {
 namespace {
 
@@ -135,6 +139,63 @@ std::vector<ImageId> ScanKittiRaw(const std::string& root) {
            std::make_tuple(b.sequence, b.frame, b.side);
   });
   return images;
+}
+
+StereoManifest KittiRawManifest(const std::string& root, const SplitList& split,
+                                ImageExtension extension) {
+  StereoManifest manifest;
+  manifest.source = root;
+  manifest.sha256 = split.sha256;
+  KittiCalibrationCache calibrations(root);
+  for (const SplitLine& split_line : split.lines) {
+    if (!split_line.id) {
+      manifest.lines.push_back(MakeLine(split_line.line_number, split_line.text, std::nullopt,
+                                        fmt::format("{}: {}", split.path, split_line.error)));
+      continue;
+    }
+    const ImageId& id = *split_line.id;
+    ManifestPair pair;
+    pair.sequence = id.sequence;
+    pair.frame = id.frame;
+    pair.only_side = id.side;
+    std::string error;
+    for (const Side camera : {Side::kLeft, Side::kRight}) {
+      const FoundImage found = FindKittiImageFile(root, id.sequence, id.frame, camera, extension);
+      const std::string stem = KittiImageStem(root, id.sequence, id.frame, camera);
+      if (!found.path && error.empty()) {
+        error = found.error;
+        for (const char* suffix : {".png", ".jpg"}) {  // a link to nothing, or a loop
+          std::error_code link_error;
+          if (fs::is_symlink(fs::symlink_status(stem + suffix, link_error))) {
+            error = UnreadableReason(camera == Side::kLeft ? "left" : "right", stem + suffix);
+            break;
+          }
+        }
+      }
+      (camera == Side::kLeft ? pair.left_path : pair.right_path) =
+          AbsoluteNormal(found.path ? *found.path : stem + ".png");
+    }
+    if (error.empty()) error = CheckImagesReadable(pair);
+    if (error.empty()) {
+      try {
+        pair.calibration = calibrations.ColourPairOf(id.sequence);
+      } catch (const CalibrationError& bad_calibration) {
+        error = bad_calibration.what();
+      }
+    }
+    if (!error.empty()) {
+      error = fmt::format("{}:{}: '{}': {}", split.path, split_line.line_number,
+                          ShortText(split_line.text), error);
+    }
+    manifest.lines.push_back(
+        MakeLine(split_line.line_number, split_line.text, std::move(pair), std::move(error)));
+  }
+  return manifest;
+}
+
+std::string VelodyneScanPath(const std::string& kitti_root, const ImageId& id) {
+  return fmt::format("{}/{}/velodyne_points/data/{}.bin", kitti_root, id.sequence,
+                     FrameFileStem(id.frame));
 }
 
 }  // namespace depth_hints

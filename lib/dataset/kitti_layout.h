@@ -1,5 +1,6 @@
-// File layout of a KITTI raw tree: <root>/<date>/<date>_drive_XXXX_sync/image_0X/data/
-// <frame:010d>.png (or .jpg, as many users convert them).
+// The kitti-raw layout: a KITTI raw tree <root>/<date>/<date>_drive_XXXX_sync/image_0X/data/
+// <frame:010d>.png (or .jpg, as many users convert them), its pairs for a split list, their
+// calibration (<root>/<date>/calib_*.txt) and where each frame's Velodyne ground truth lies.
 #pragma once
 
 #include <optional>
@@ -7,6 +8,8 @@
 #include <vector>
 
 #include "dataset/image_id.h"
+#include "dataset/split_list.h"
+#include "dataset/stereo_manifest.h"
 
 namespace depth_hints {
 
@@ -36,5 +39,15 @@ FoundImage FindKittiImageFile(const std::string& root, const std::string& sequen
 // sequence and frame. Throws std::runtime_error when `root` is not a readable folder or an image
 // file's frame number does not fit an int (naming the file).
 std::vector<ImageId> ScanKittiRaw(const std::string& root);
+
+// One line per split line, the pair of its frame, only_side its side; calibration from
+// <root>/<date>/calib_*.txt when both files are present (a file that is present but unreadable
+// makes the lines it calibrates bad); the images of `extension` (see FindKittiImageFile: a frame
+// with no such file, or with both kinds under kAuto, makes its line bad).
+StereoManifest KittiRawManifest(const std::string& root, const SplitList& split,
+                                ImageExtension extension = ImageExtension::kAuto);
+
+// <root>/<sequence>/velodyne_points/data/<frame:010d>.bin
+std::string VelodyneScanPath(const std::string& kitti_root, const ImageId& id);
 
 }  // namespace depth_hints

@@ -1,15 +1,7 @@
-// Stereo manifests: the rectified stereo pairs a job makes hints for, read from a CSV file or
-// made from a ready layout (kitti-raw, kitti-2015, middlebury-2014).
-//
-// CSV manifest: a header row naming the columns (any order), then one pair per line:
-//   id,left,right[,fx,baseline[,doffs]]
-// id: the pair's unique name, a relative folder path that stays inside any folder it is joined
-// to (UnsafeNameReason; a line with a NUL byte is bad). left, right: image paths, relative to the
-// manifest's folder unless absolute. fx: focal length in pixels of the images as stored; baseline:
-// metres between the cameras; doffs: x offset in pixels between the right and left principal points
-// (Middlebury's doffs; 0 when empty), so that depth = fx * baseline / (disparity + doffs). fx and
-// baseline come together or not at all. Fields may be double-quoted ("" is a quote inside quotes; a
-// field cannot span lines). Blank lines are skipped; a UTF-8 byte order mark is ignored.
+// Stereo manifests: the rectified stereo pairs a job makes hints for, from a CSV file
+// (csv_manifest.h) or a ready layout (kitti-raw: kitti_layout.h, kitti-2015, middlebury-2014),
+// and the names of the layouts. Readers keep a bad line with its error and throw only when the
+// whole input cannot be used.
 #pragma once
 
 #include <optional>
@@ -18,8 +10,6 @@
 #include <vector>
 
 #include "dataset/image_id.h"
-#include "dataset/kitti_layout.h"
-#include "dataset/split_list.h"
 #include "dataset/stereo_calibration.h"
 
 namespace depth_hints {
@@ -51,11 +41,6 @@ struct StereoManifest {
   std::vector<ManifestLine> lines;  // in file (scan) order
 };
 
-// Reads a CSV manifest. Bad lines are kept with their error; the images of good lines exist and
-// are readable files. Throws std::runtime_error naming the file when it cannot be read or its
-// header row is missing, lacks id/left/right, repeats a column or names an unknown one.
-StereoManifest ReadStereoManifest(const std::string& path);
-
 enum class StereoLayout { kKittiRaw, kKitti2015, kMiddlebury2014 };
 
 struct StereoLayoutInfo {
@@ -73,22 +58,14 @@ const char* StereoLayoutName(StereoLayout layout);
 std::string LayoutListing(StereoLayout layout, const std::string& root);
 std::optional<StereoLayout> LayoutOfListing(const std::string& listing);
 
-// The KITTI layouts take the colour pair's calibration (fx and baseline from P_rect_02/03) from
-// calib_cam_to_cam when it and its calib_velo_to_cam are present; a file that is present but
-// unreadable makes the lines it calibrates bad.
-// kitti-raw: one line per split line, the pair of its frame, only_side its side; calibration
-// from <root>/<date>/calib_*.txt; the images of `extension` (see FindKittiImageFile: a frame
-// with no such file, or with both kinds under kAuto, makes its line bad).
-StereoManifest KittiRawManifest(const std::string& root, const SplitList& split,
-                                ImageExtension extension = ImageExtension::kAuto);
-// kitti-2015: <root>/{training,testing}/image_2/<name>.png with image_3/<name>.png, named
-// "<training|testing>/<name>"; calibration from <split>/calib_cam_to_cam/<scene>.txt (and
-// calib_velo_to_cam/) for <scene>_NN.png. Throws std::runtime_error when root has neither
-// image_2 folder.
-StereoManifest Kitti2015Manifest(const std::string& root);
-// middlebury-2014: every folder under root holding im0.png and im1.png, named by its path under
-// root; calibration from its calib.txt (cam0 fx, baseline in mm, doffs) when present. Throws
-// std::runtime_error when root is not a folder or holds no such scene.
-StereoManifest Middlebury2014Manifest(const std::string& root);
+// The pairs of a scanned layout (kitti-2015 or middlebury-2014) under root, as
+// Kitti2015Manifest or Middlebury2014Manifest; kitti-raw is not scanned (its pairs come from a
+// split list: KittiRawManifest) and throws std::invalid_argument.
+StereoManifest ScanStereoLayout(StereoLayout layout, const std::string& root);
+
+// Where the layout keeps the ground-truth disparity of an image; nullopt when it has none for it
+// (kitti-raw, whose ground truth is a Velodyne scan: VelodyneScanPath; right images).
+std::optional<std::string> DisparityTruthPath(StereoLayout layout, const std::string& root,
+                                              const ImageId& id);
 
 }  // namespace depth_hints

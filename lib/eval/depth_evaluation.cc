@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 
+#include "dataset/csv.h"
 #include "eval/report_fields.h"
 
 namespace depth_hints {

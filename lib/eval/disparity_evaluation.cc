@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "dataset/csv.h"
 #include "eval/disparity_ground_truth.h"
 #include "eval/report_fields.h"
 
@@ -17,13 +18,11 @@ namespace fs = std::filesystem;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-
 std::string TruthDescription(StereoLayout layout) {
   return layout == StereoLayout::kKitti2015
              ? "KITTI 2015 disp_occ_0 (left images; the layout has no right ground truth)"
              : "Middlebury 2014 disp0GT.pfm (left images; no right ground truth)";
 }
-
 
 DisparityImageEvaluation Evaluate(const HintStoreReader& store, size_t row, StereoLayout layout,
                                   const std::string& root) {
@@ -71,23 +70,6 @@ BadPixelRule BadPixelRuleOf(StereoLayout layout) {
 
 cv::Mat ReadDisparityTruth(StereoLayout layout, const std::string& path) {
   return layout == StereoLayout::kKitti2015 ? ReadKitti16BitPng(path) : ReadPfmDisparity(path);
-}
-
-std::optional<std::string> DisparityTruthPath(StereoLayout layout, const std::string& root,
-                                              const ImageId& id) {
-  if (id.side != Side::kLeft) return std::nullopt;
-  const fs::path name(id.sequence);
-  switch (layout) {
-    case StereoLayout::kKitti2015:  // "training/000000_10"
-      return (fs::path(root) / name.parent_path() / "disp_occ_0" / name.filename())
-          .concat(".png")
-          .string();
-    case StereoLayout::kMiddlebury2014:  // "2014-MiddEval3-trainingQ/Motorcycle"
-      return (fs::path(root) / name / "disp0GT.pfm").string();
-    case StereoLayout::kKittiRaw:
-      break;
-  }
-  return std::nullopt;
 }
 
 DisparityScore DisparityEvaluation::Overall() const {

@@ -11,17 +11,13 @@
 #include "dataset/stereo_manifest.h"
 #include "eval/depth_evaluation.h"
 #include "eval/disparity_metrics.h"
-#include "util/progress.h"
 #include "store/hint_store_reader.h"
+#include "util/progress.h"
 
 namespace depth_hints {
 
-// The ground-truth disparity file of an image of `layout` under `root`; nullopt where the layout
-// has none (right images; kitti-raw, which has LiDAR instead).
-std::optional<std::string> DisparityTruthPath(StereoLayout layout, const std::string& root,
-                                              const ImageId& id);
-
-// The ground-truth disparity (pixels, 0 = none) of `layout` in `path`; throws GroundTruthError.
+// The ground-truth disparity (pixels, 0 = none) of `layout` in `path` (DisparityTruthPath of
+// dataset/stereo_manifest.h); throws GroundTruthError.
 cv::Mat ReadDisparityTruth(StereoLayout layout, const std::string& path);
 
 // KITTI 2015's D1 for kitti-2015, Middlebury's bad-2.0 otherwise.

@@ -57,11 +57,6 @@ cv::Mat ProjectVelodyneScan(const cv::Mat& scan, const KittiCalibration& calibra
   return depth;
 }
 
-std::string VelodyneScanPath(const std::string& kitti_root, const ImageId& id) {
-  return fmt::format("{}/{}/velodyne_points/data/{}.bin", kitti_root, id.sequence,
-                     FrameFileStem(id.frame));
-}
-
 std::optional<LidarGroundTruth> LoadLidarGroundTruth(const std::string& kitti_root,
                                                      const ImageId& id,
                                                      const KittiCalibration& calibration) {

@@ -15,6 +15,7 @@
 
 #include "dataset/calibration.h"
 #include "dataset/image_id.h"
+#include "dataset/kitti_layout.h"
 
 namespace depth_hints {
 
@@ -38,9 +39,6 @@ cv::Mat ReadVelodyneScan(const std::string& path);
 // Depth map (CV_32FC1 metres, 0 = no point) of a scan seen by camera `side` at `size`.
 cv::Mat ProjectVelodyneScan(const cv::Mat& scan, const KittiCalibration& calibration, Side side,
                             cv::Size size, const LidarProjection& projection = {});
-
-// <root>/<sequence>/velodyne_points/data/<frame:010d>.bin
-std::string VelodyneScanPath(const std::string& kitti_root, const ImageId& id);
 
 struct LidarGroundTruth {
   cv::Mat depth;                // CV_32FC1 metres at the camera's rectified size, 0 = none

@@ -1,5 +1,5 @@
-// Single values of the evaluation reports: JSON numbers with NaN as null, CSV fields quoted as
-// RFC 4180 asks.
+// Single values of the evaluation reports: JSON numbers with NaN as null (their CSV fields are
+// dataset/csv.h's CsvField).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -9,7 +9,5 @@ namespace depth_hints {
 
 // `value`, or null when it is not finite.
 nlohmann::json JsonNumber(double value);
-// `text` as one CSV field: quoted (quotes doubled) when it holds a comma, quote or line break.
-std::string CsvField(const std::string& text);
 
 }  // namespace depth_hints

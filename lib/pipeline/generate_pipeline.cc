@@ -22,7 +22,9 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "dataset/csv_manifest.h"
 #include "dataset/input_text.h"
+#include "dataset/kitti_layout.h"
 #include "dataset/split_list.h"
 #include "image/image_header.h"
 #include "image/image_io.h"
@@ -130,9 +132,8 @@ void CheckSweepFits(const SweepConfig& sweep, int width) {
 // The stereo pairs of the job, as a manifest whatever their source.
 StereoManifest ReadInputs(const GenerateOptions& options) {
   if (!options.manifest_path.empty()) return ReadStereoManifest(options.manifest_path);
-  if (options.layout == StereoLayout::kKitti2015) return Kitti2015Manifest(options.layout_root);
-  if (options.layout == StereoLayout::kMiddlebury2014) {
-    return Middlebury2014Manifest(options.layout_root);
+  if (options.layout && *options.layout != StereoLayout::kKittiRaw) {
+    return ScanStereoLayout(*options.layout, options.layout_root);
   }
   return KittiRawManifest(options.kitti_root, ReadSplitList(options.split_path),
                           options.image_extension);

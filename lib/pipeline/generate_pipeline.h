@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "dataset/kitti_layout.h"
 #include "dataset/stereo_manifest.h"
 #include "fusion/fusion.h"
 #include "pipeline/shard.h"

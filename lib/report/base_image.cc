@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "dataset/csv_manifest.h"
 #include "dataset/kitti_layout.h"
 #include "dataset/stereo_manifest.h"
 
@@ -37,10 +38,8 @@ BaseImage BaseImageFinder::FromLayoutOrManifest(const ImageRecord& record) {
     try {
       StereoManifest manifest;
       const std::optional<StereoLayout> layout = LayoutOfListing(listing);
-      if (layout == StereoLayout::kKitti2015) {
-        manifest = Kitti2015Manifest(root_);
-      } else if (layout == StereoLayout::kMiddlebury2014) {
-        manifest = Middlebury2014Manifest(root_);
+      if (layout && *layout != StereoLayout::kKittiRaw) {
+        manifest = ScanStereoLayout(*layout, root_);
       } else if (!layout && fs::path(listing).extension() == ".csv") {
         manifest = ReadStereoManifest(listing);
       }

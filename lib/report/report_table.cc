@@ -6,6 +6,8 @@
 #include <cctype>
 #include <cstdlib>
 
+#include "dataset/csv.h"
+
 namespace depth_hints {
 namespace {
 
@@ -18,21 +20,11 @@ bool LooksNumeric(const std::string& cell) {
   return end != number.c_str() && *end == '\0';
 }
 
-std::string CsvCell(const std::string& cell) {
-  if (cell.find_first_of(",\"\r\n") == std::string::npos) return cell;
-  std::string quoted = "\"";
-  for (const char c : cell) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + '"';
-}
-
 std::string CsvLine(const std::vector<std::string>& cells) {
   std::string line;
   for (size_t i = 0; i < cells.size(); ++i) {
     if (i > 0) line += ',';
-    line += CsvCell(cells[i]);
+    line += CsvField(cells[i]);
   }
   return line + "\r\n";
 }

@@ -5,7 +5,10 @@
 #include <fstream>
 #include <functional>
 
+#include "dataset/csv_manifest.h"
+#include "dataset/kitti_2015_layout.h"
 #include "dataset/kitti_layout.h"
+#include "dataset/middlebury_2014_layout.h"
 #include "test_support.h"
 
 namespace depth_hints {
