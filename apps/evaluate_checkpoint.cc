@@ -18,7 +18,7 @@ int EvaluateCheckpoint(const CheckpointEvaluationArgs& args) {
   options.post_process = args.post_process;
   std::vector<ImageId> images;
   for (size_t row = 0; row < store.size(); ++row) {
-    if (store.record(row).id.frame >= 0) images.push_back(store.record(row).id);
+    if (!IsBadLineId(store.record(row).id)) images.push_back(store.record(row).id);
   }
   const DepthPredictor predictor(args.checkpoint);
   std::optional<ProgressReporter> progress;

@@ -14,10 +14,6 @@ namespace {
 // Rows without a hint listed in the text output; --json lists all.
 constexpr size_t kListedWithoutHint = 20;
 
-std::string RowText(const ImageRecord& record) {
-  return record.id.frame < 0 ? record.id.sequence : ToString(record.id);
-}
-
 }  // namespace
 
 void AddExportCommand(CLI::App& app, int* status) {
@@ -62,7 +58,7 @@ void AddExportCommand(CLI::App& app, int* status) {
       for (const size_t row : exported.without_hint) {
         const ImageRecord& record = store.record(row);
         json["images_without_hint"].push_back({{"row", row},
-                                               {"image", EscapeText(RowText(record))},
+                                               {"image", EscapeText(SplitLineText(record.id))},
                                                {"status", StatusName(record.status)},
                                                {"error", EscapeText(record.error)}});
       }
@@ -74,7 +70,7 @@ void AddExportCommand(CLI::App& app, int* status) {
                    exported.without_hint.size(), store.size(), failed, pending);
         for (size_t i = 0; i < std::min(kListedWithoutHint, exported.without_hint.size()); ++i) {
           const ImageRecord& record = store.record(exported.without_hint[i]);
-          fmt::print("  {}: {}{}\n", ShortText(RowText(record)), StatusName(record.status),
+          fmt::print("  {}: {}{}\n", ShortText(SplitLineText(record.id)), StatusName(record.status),
                      record.error.empty() ? "" : ": " + ShortText(record.error, 500));
         }
         if (exported.without_hint.size() > kListedWithoutHint) {

@@ -26,6 +26,13 @@ struct ImageId {
 
 // "2011_09_26/2011_09_26_drive_0001_sync 5 l": the split-list form.
 std::string ToString(const ImageId& id);
+
+// A line of a split list or manifest that names no image still gets a store row: its id keeps
+// the line's text as the sequence, frame -1 and side kLeft.
+ImageId BadLineId(std::string line);
+bool IsBadLineId(const ImageId& id);
+// The line an id comes from: ToString(id), or a bad line's text.
+std::string SplitLineText(const ImageId& id);
 // Frame number zero-padded to 10 digits, as in KITTI raw file names.
 std::string FrameFileStem(int frame);
 

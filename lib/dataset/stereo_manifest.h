@@ -1,7 +1,9 @@
 // Stereo manifests: the rectified stereo pairs a job makes hints for, from a CSV file
 // (csv_manifest.h) or a ready layout (kitti-raw: kitti_layout.h, kitti-2015, middlebury-2014),
-// and the names of the layouts. Readers keep a bad line with its error and throw only when the
-// whole input cannot be used.
+// and the names of the layouts. Failures in lib/dataset: a bad line of a split list or manifest
+// is kept with its error (SplitLine, ManifestLine); an input that cannot be used at all throws
+// std::runtime_error naming the file (CalibrationError for calibration files), and invalid
+// arguments std::invalid_argument.
 #pragma once
 
 #include <optional>

@@ -146,7 +146,7 @@ void AddRows(const StereoManifest& manifest, SideChoice sides, std::vector<Image
   for (const ManifestLine& line : manifest.lines) {
     if (!line.pair) {
       ImageRecord record;
-      record.id = ImageId{line.text, -1, Side::kLeft};
+      record.id = BadLineId(line.text);
       record.status = ImageStatus::kFailed;
       record.error = line.error;
       rows->push_back(std::move(record));
@@ -235,9 +235,6 @@ void ComputeImage(const GenerateOptions& options, const SweepMatcher& matcher,
                         : "OpenCV failed on this pair: " + error.msg);
   }
 }
-
-// An image as its split line; a malformed line keeps its raw text in `sequence`.
-std::string SplitText(const ImageId& id) { return id.frame < 0 ? id.sequence : ToString(id); }
 
 // What one run makes: the rows of its store and where its files go.
 struct Job {
@@ -378,7 +375,7 @@ std::string JobText(const Job& job, const GenerateOptions& options) {
 std::vector<bool> JournaledRows(const HintJournal& journal, const Job& job) {
   std::vector<bool> journaled(job.rows.size(), false);
   for (const JournalEntry& entry : journal.loaded()) {
-    if (entry.row >= job.rows.size() || entry.image != SplitText(job.rows[entry.row].id)) {
+    if (entry.row >= job.rows.size() || entry.image != SplitLineText(job.rows[entry.row].id)) {
       throw StoreError(fmt::format("{}: its entry for row {} ({}) does not match the split list",
                                    journal.path(), entry.row, entry.image));
     }
@@ -450,8 +447,8 @@ void CheckStoreIsOurs(const Job& job, bool restart) {
     for (size_t row = 0; difference.empty() && row < store.size(); ++row) {
       if (!(store.record(row).id == job.rows[row].id)) {
         difference = fmt::format("its row {} is {}, this job's is {}", row,
-                                 ShortText(SplitText(store.record(row).id)),
-                                 ShortText(SplitText(job.rows[row].id)));
+                                 ShortText(SplitLineText(store.record(row).id)),
+                                 ShortText(SplitLineText(job.rows[row].id)));
       }
     }
   } catch (const StoreError& not_a_store) {
@@ -481,7 +478,7 @@ std::optional<std::string> NearbyKittiRoot(const std::string& root,
   for (const fs::path& candidate : candidates) {
     for (size_t row = 0; row < std::min(rows.size(), kTried); ++row) {
       const ImageId& id = rows[row].id;
-      if (id.frame < 0) continue;
+      if (IsBadLineId(id)) continue;
       if (FindKittiImageFile(candidate.string(), id.sequence, id.frame, id.side, extension).path) {
         return candidate.string();
       }
@@ -499,7 +496,7 @@ void JournalDoneRows(const Job& job, const GenerateOptions& options) {
   for (size_t row = 0; row < store.size(); ++row) {
     const ImageRecord& record = store.record(row);
     if (record.status != ImageStatus::kDone) continue;
-    journal.Append(row, SplitText(record.id), record,
+    journal.Append(row, SplitLineText(record.id), record,
                    EncodeHint(store.ReadHint(row), options.deflate_level, options.codec));
   }
   journal.Sync();
@@ -531,7 +528,7 @@ std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
         coverage_sum += record.coverage;
       } else {
         ++summary.images_failed;
-        summary.failures.push_back({SplitText(record.id), record.error});
+        summary.failures.push_back({SplitLineText(record.id), record.error});
       }
     }
     summary.store_path = job.store_path;
@@ -605,7 +602,7 @@ InputCheck CheckInputs(const GenerateOptions& options) {
     } else {
       ++group.missing;
       ++check.missing;
-      check.problems.push_back({SplitText(record.id), problem});
+      check.problems.push_back({SplitLineText(record.id), problem});
     }
   }
   if (check.present == 0 && !options.kitti_root.empty()) {
@@ -699,35 +696,36 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
                   if (in_flight) --*in_flight;
                   return task;
                 }) &
-            tbb::make_filter<std::shared_ptr<ImageTask>, void>(
-                tbb::filter_mode::serial_in_order, [&](std::shared_ptr<ImageTask> task) {
-                  if (!task) return;
-                  const auto write_start = Clock::now();
-                  if (task->hint) {
-                    journal.Append(task->row, SplitText(task->record.id), task->record,
-                                   *task->hint);
-                    ++summary.images_done;
-                    coverage_sum += task->record.coverage;
-                  } else {
-                    summary.failures.push_back({SplitText(task->record.id), task->record.error});
-                    ++summary.images_failed;
-                    failures.push_back(std::move(*task));
-                  }
-                  if (SecondsSince(last_sync) > kJournalSyncSeconds) {
-                    journal.Sync();
-                    last_sync = Clock::now();
-                  }
-                  StageSeconds& total = summary.stage_seconds;
-                  total.read += task->seconds.read;
-                  total.match += task->seconds.match;
-                  total.fuse += task->seconds.fuse;
-                  total.encode += task->seconds.encode;
-                  total.write += SecondsSince(write_start);
-                  if (progress) {
-                    progress(summary.images_done + summary.images_failed, summary.images_failed,
-                             summary.images_total);
-                  }
-                }));
+            tbb::make_filter<std::shared_ptr<ImageTask>,
+                             void>(tbb::filter_mode::serial_in_order, [&](std::shared_ptr<ImageTask>
+                                                                              task) {
+              if (!task) return;
+              const auto write_start = Clock::now();
+              if (task->hint) {
+                journal.Append(task->row, SplitLineText(task->record.id), task->record,
+                               *task->hint);
+                ++summary.images_done;
+                coverage_sum += task->record.coverage;
+              } else {
+                summary.failures.push_back({SplitLineText(task->record.id), task->record.error});
+                ++summary.images_failed;
+                failures.push_back(std::move(*task));
+              }
+              if (SecondsSince(last_sync) > kJournalSyncSeconds) {
+                journal.Sync();
+                last_sync = Clock::now();
+              }
+              StageSeconds& total = summary.stage_seconds;
+              total.read += task->seconds.read;
+              total.match += task->seconds.match;
+              total.fuse += task->seconds.fuse;
+              total.encode += task->seconds.encode;
+              total.write += SecondsSince(write_start);
+              if (progress) {
+                progress(summary.images_done + summary.images_failed, summary.images_failed,
+                         summary.images_total);
+              }
+            }));
     journal.Sync();
     summary.run_seconds = SecondsSince(pipeline_start);
   } catch (const StoreError& failure) {

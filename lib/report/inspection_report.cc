@@ -162,9 +162,7 @@ ReportTable FailedTable(const StoreInspection& inspection) {
           : "";
   table.columns = {"row", "image", "error"};
   for (const ImageScore& image : inspection.failed) {
-    table.rows.push_back({std::to_string(image.row),
-                          image.id.frame < 0 ? image.id.sequence : ToString(image.id),
-                          image.error});
+    table.rows.push_back({std::to_string(image.row), SplitLineText(image.id), image.error});
   }
   return table;
 }
@@ -223,7 +221,7 @@ json ImagesJson(const std::vector<ImageScore>& images) {
   json list = json::array();
   for (const ImageScore& image : images) {
     json entry = {{"row", image.row},
-                  {"image", image.id.frame < 0 ? image.id.sequence : ToString(image.id)},
+                  {"image", SplitLineText(image.id)},
                   {"status", StatusName(image.status)}};
     if (image.status == ImageStatus::kDone) {
       entry["coverage"] = image.coverage;

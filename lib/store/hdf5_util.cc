@@ -59,7 +59,7 @@ Handle OpenSingleValueAttribute(hid_t object, const char* name, const std::strin
   const Handle space(H5Aget_space(attribute.get()), H5Sclose, path,
                      fmt::format("cannot read attribute '{}'", name));
   if (H5Sget_simple_extent_npoints(space.get()) != 1) {
-    throw StoreError(fmt::format("{}: attribute '{}' is not a single value", path, name));
+    throw StoreError(path, fmt::format("attribute '{}' is not a single value", name));
   }
   return attribute;
 }
@@ -90,7 +90,7 @@ std::vector<std::string> TakeStrings(std::vector<char*>& strings, hid_t type, hi
 void DisableErrorPrinting() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 void Fail(const std::string& path, const std::string& what) {
-  throw StoreError(fmt::format("{}: {}: {}", path, what, TakeErrorStack()));
+  throw StoreError(path, what, TakeErrorStack());
 }
 
 void Check(herr_t status, const std::string& path, const std::string& what) {
@@ -221,10 +221,10 @@ Handle OpenDataset(hid_t parent, const char* name, const std::string& path) {
     Fail(path, fmt::format("not a hint store: cannot open dataset '{}'", name));
   }
   if (link.type != H5L_TYPE_HARD) {
-    throw StoreError(
-        fmt::format("{}: not a hint store: '{}' is {} link, not a dataset of the "
-                    "file itself",
-                    path, name, link.type == H5L_TYPE_SOFT ? "a soft" : "an external"));
+    throw StoreError(path,
+                     fmt::format("not a hint store: '{}' is {} link, not a dataset of the "
+                                 "file itself",
+                                 name, link.type == H5L_TYPE_SOFT ? "a soft" : "an external"));
   }
   Handle dataset(H5Dopen2(parent, name, H5P_DEFAULT), H5Dclose, path,
                  fmt::format("not a hint store: cannot open dataset '{}'", name));
@@ -232,8 +232,8 @@ Handle OpenDataset(hid_t parent, const char* name, const std::string& path) {
                           fmt::format("cannot inspect dataset '{}'", name));
   if (H5Pget_external_count(properties.get()) != 0 ||
       H5Pget_layout(properties.get()) == H5D_VIRTUAL) {
-    throw StoreError(fmt::format("{}: not a hint store: dataset '{}' keeps its data in other files",
-                                 path, name));
+    throw StoreError(
+        path, fmt::format("not a hint store: dataset '{}' keeps its data in other files", name));
   }
   return dataset;
 }
@@ -251,10 +251,12 @@ void CheckStorage(hid_t dataset, hsize_t elements, const std::string& path, cons
   const long double needed = static_cast<long double>(elements) * element_size;
   const long double can_hold = static_cast<long double>(stored) * (contiguous ? 1 : kMaxExpansion);
   if (needed > can_hold) {
-    throw StoreError(fmt::format(
-        "{}: bad hint store: dataset '{}' declares {} entries ({:.0f} bytes), but the file holds "
-        "only {} bytes of it",
-        path, name, elements, static_cast<double>(needed), stored));
+    throw StoreError(
+        path,
+        fmt::format(
+            "bad hint store: dataset '{}' declares {} entries ({:.0f} bytes), but the file holds "
+            "only {} bytes of it",
+            name, elements, static_cast<double>(needed), stored));
   }
 }
 
@@ -295,6 +297,18 @@ void WriteColumnRows(hid_t dataset, hid_t memory_type, hsize_t first, hsize_t co
         "cannot write index rows");
   Check(H5Dwrite(dataset, memory_type, memory_space.get(), file_space.get(), transfer.get(), data),
         path, fmt::format("cannot write index rows {}..{}", first, first + count - 1));
+}
+
+void ReadImageRow(hid_t dataset, hid_t memory_type, hsize_t row, hsize_t height, hsize_t width,
+                  void* data, const std::string& path, const std::string& what) {
+  const hsize_t start[3] = {row, 0, 0};
+  const hsize_t count[3] = {1, height, width};
+  const Handle file_space(H5Dget_space(dataset), H5Sclose, path, what);
+  Check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), path,
+        what);
+  const Handle memory_space(H5Screate_simple(3, count, nullptr), H5Sclose, path, what);
+  Check(H5Dread(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data),
+        path, what);
 }
 
 void ReadColumn(hid_t dataset, hid_t memory_type, void* data, const std::string& path) {

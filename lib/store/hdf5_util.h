@@ -110,6 +110,10 @@ std::vector<hsize_t> DatasetShape(hid_t dataset, const std::string& path);
 // one-dimensional dataset.
 void WriteColumnRows(hid_t dataset, hid_t memory_type, hsize_t first, hsize_t count,
                      const void* data, const std::string& path);
+// Reads image `row` of a [N,H,W] dataset through its filters (a corrupt chunk fails here): H x W
+// elements of `memory_type` into `data`; fails with `what`.
+void ReadImageRow(hid_t dataset, hid_t memory_type, hsize_t row, hsize_t height, hsize_t width,
+                  void* data, const std::string& path, const std::string& what);
 // Reads a whole one-dimensional dataset as `memory_type` into `data`.
 void ReadColumn(hid_t dataset, hid_t memory_type, void* data, const std::string& path);
 // Reads a whole one-dimensional variable-length string dataset.

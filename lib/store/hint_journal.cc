@@ -46,7 +46,7 @@ T Get(const char*& in) {
 }
 
 [[noreturn]] void FailSystem(const std::string& path, const std::string& what, int error) {
-  throw StoreError(fmt::format("{}: {}: {}", path, what, std::strerror(error)));
+  throw StoreError(path, fmt::format("{}: {}", what, std::strerror(error)));
 }
 
 // Reads exactly `size` bytes at `offset`; false when the file ends before.
@@ -99,17 +99,17 @@ std::string ReadHeader(int fd, const std::string& path, uint64_t* entries_offset
   if (!ReadAt(fd, 0, magic, kFileMagicSize, path) ||
       std::memcmp(magic, kFileMagic, kFileMagicSize) != 0 ||
       !ReadAt(fd, kFileMagicSize, &job_size, sizeof(job_size), path)) {
-    throw StoreError(fmt::format("{}: not a depth-hints journal", path));
+    throw StoreError(path, "not a depth-hints journal");
   }
   if (uint64_t{kFileMagicSize} + 4 + job_size + 4 > FileSize(fd)) {  // before allocating it
-    throw StoreError(fmt::format("{}: not a depth-hints journal (damaged header)", path));
+    throw StoreError(path, "not a depth-hints journal (damaged header)");
   }
   std::string job(job_size, '\0');
   uint32_t crc = 0;
   if (!ReadAt(fd, kFileMagicSize + 4, job.data(), job.size(), path) ||
       !ReadAt(fd, kFileMagicSize + 4 + job.size(), &crc, sizeof(crc), path) ||
       crc != Crc32(job.data(), job.size())) {
-    throw StoreError(fmt::format("{}: not a depth-hints journal (damaged header)", path));
+    throw StoreError(path, "not a depth-hints journal (damaged header)");
   }
   *entries_offset = kFileMagicSize + 4 + job.size() + 4;
   return job;
@@ -193,17 +193,19 @@ HintJournal::HintJournal(const std::string& path, const std::string& job) : path
     // The lock goes with the process, so a killed run never leaves it behind.
     if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       if (errno != EWOULDBLOCK) FailSystem(path, "cannot lock the journal", errno);
-      throw StoreError(fmt::format(
-          "{}: another depth-hints run is writing this journal; wait for it to end or stop it "
-          "(it resumes from what it journaled)",
-          path));
+      throw StoreError(
+          path,
+          "another depth-hints run is writing this journal; wait for it to end or stop it "
+          "(it resumes from what it journaled)");
     }
     const std::string stored_job = ReadHeader(fd_, path, &end_);
     if (stored_job != job) {
-      throw StoreError(fmt::format(
-          "{}: this journal belongs to another job; delete it to start over, or resume with the "
-          "options of that job:\n  journal: {}\n  now:     {}",
-          path, stored_job, job));
+      throw StoreError(
+          path,
+          fmt::format(
+              "this journal belongs to another job; delete it to start over, or resume with the "
+              "options of that job:\n  journal: {}\n  now:     {}",
+              stored_job, job));
     }
     loaded_ = LoadEntries(fd_, path, end_, &end_);
     if (ftruncate(fd_, static_cast<off_t>(end_)) != 0) {
@@ -294,8 +296,7 @@ EncodedHint HintJournal::ReadHint(const JournalEntry& entry) const {
               entry.setting_bytes, path_) ||
       !ReadAt(fd_, confidence_offset, hint.confidence_chunk.data(), entry.confidence_bytes,
               path_)) {
-    throw StoreError(
-        fmt::format("{}: the journal ends inside the entry of {}", path_, entry.image));
+    throw StoreError(path_, fmt::format("the journal ends inside the entry of {}", entry.image));
   }
   return hint;
 }

@@ -28,6 +28,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "dataset/hint_camera.h"
 #include "dataset/image_id.h"
@@ -65,7 +66,7 @@ const char* StatusName(ImageStatus status);
 
 // One row of the store index.
 struct ImageRecord {
-  ImageId id;  // for a split line that could not be parsed: sequence = the raw line, frame = -1
+  ImageId id;            // for a line that names no image: BadLineId of its text (see image_id.h)
   int source_width = 0;  // size of the base image as read from disk
   int source_height = 0;
   float coverage = 0.f;  // share of pixels with a hint
@@ -97,10 +98,35 @@ struct StoreAttributes {
   StoreCodec codec = StoreCodec::kDeflate;
 };
 
-// An I/O or format problem with a store; the message names the file.
+// An I/O or format problem with a store: the one failure lib/store throws for what is in a file
+// (arguments a caller must not pass are std::invalid_argument). what() is
+// "<path>: <problem>[: <hdf5_stack>]"; a message about several files names them itself and has
+// no path.
 class StoreError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  // The store file, what went wrong there, and HDF5's error stack when HDF5 reported the failure
+  // ("function(): description" entries joined by "; ", outermost call first).
+  StoreError(std::string path, std::string problem, std::string hdf5_stack = {})
+      : std::runtime_error(path + ": " + problem + (hdf5_stack.empty() ? "" : ": " + hdf5_stack)),
+        path_(std::move(path)),
+        problem_(std::move(problem)),
+        hdf5_stack_(std::move(hdf5_stack)) {}
+  explicit StoreError(const std::string& message) : std::runtime_error(message) {}
+
+  const std::string& path() const { return path_; }  // empty when the message names its files
+  // what() without the leading "<path>: ", for reports that name the store once.
+  std::string WithoutPath() const {
+    return path_.empty() ? what() : problem_ + (hdf5_stack_.empty() ? "" : ": " + hdf5_stack_);
+  }
+  // The innermost, most specific entry of HDF5's error stack; WithoutPath() when there is none.
+  std::string InnermostCause() const {
+    if (hdf5_stack_.empty()) return WithoutPath();
+    const size_t last = hdf5_stack_.rfind("; ");
+    return last == std::string::npos ? hdf5_stack_ : hdf5_stack_.substr(last + 2);
+  }
+
+ private:
+  std::string path_, problem_, hdf5_stack_;
 };
 
 }  // namespace depth_hints

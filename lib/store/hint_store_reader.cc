@@ -58,7 +58,7 @@ const char* StatusName(ImageStatus status) {
 
 struct HintStoreReader::Impl {
   std::string path;
-  hdf5::Handle file;  // declared first: closed last
+  hdf5::Handle file;                            // declared first: closed last
   hdf5::Handle disparity, setting, confidence;  // confidence: invalid when the store has none
   int min_confidence = 0;
   StoreAttributes attributes;
@@ -68,15 +68,15 @@ struct HintStoreReader::Impl {
   // Throws StoreError unless `row` exists and has status kDone.
   void CheckDone(size_t row) const {
     if (row >= records.size()) {
-      throw StoreError(fmt::format("{}: row {} is out of range (the store has {} rows)", path, row,
-                                   records.size()));
+      throw StoreError(
+          path, fmt::format("row {} is out of range (the store has {} rows)", row, records.size()));
     }
     const ImageRecord& record = records[row];
     if (record.status != ImageStatus::kDone) {
       throw StoreError(
-          fmt::format("{}: image {} (row {}) has no hint: its status is {}{}", path,
-                      ShortText(ToString(record.id)), row, StatusName(record.status),
-                      record.error.empty() ? "" : " (" + ShortText(record.error, 500) + ")"));
+          path, fmt::format("image {} (row {}) has no hint: its status is {}{}",
+                            ShortText(ToString(record.id)), row, StatusName(record.status),
+                            record.error.empty() ? "" : " (" + ShortText(record.error, 500) + ")"));
     }
   }
 
@@ -92,9 +92,8 @@ struct HintStoreReader::Impl {
   cv::Mat ReadRawConfidence(size_t row) const {
     CheckDone(row);
     if (confidence.get() == H5I_INVALID_HID) {
-      throw StoreError(fmt::format(
-          "{}: the store has no /hints/confidence (make it with generate --keep-confidence)",
-          path));
+      throw StoreError(
+          path, "the store has no /hints/confidence (make it with generate --keep-confidence)");
     }
     CheckChunk(confidence, row, store_schema::kConfidenceDataset);
     return ReadImage(confidence, hdf5::TypeOf<uint8_t>::Memory(), CV_8UC1, row);
@@ -104,10 +103,12 @@ struct HintStoreReader::Impl {
   // fill value: an image without any hint).
   void CheckChunk(const hdf5::Handle& dataset, size_t row, const char* name) const {
     if (!hdf5::HasChunk(dataset.get(), row)) {
-      throw StoreError(fmt::format(
-          "{}: damaged store: image {} (row {}) is marked done, but /hints/{} has no chunk for it "
-          "(`depth-hints verify` lists all such damage)",
-          path, ShortText(ToString(records[row].id)), row, name));
+      throw StoreError(
+          path,
+          fmt::format(
+              "damaged store: image {} (row {}) is marked done, but /hints/{} has no chunk for it "
+              "(`depth-hints verify` lists all such damage)",
+              ShortText(ToString(records[row].id)), row, name));
     }
   }
 
@@ -116,17 +117,8 @@ struct HintStoreReader::Impl {
     const std::string what =
         fmt::format("cannot read the hint of row {} ({})", row, ToString(records[row].id));
     cv::Mat image(attributes.camera.height, attributes.camera.width, cv_type);
-    const hsize_t start[3] = {row, 0, 0};
-    const hsize_t count[3] = {1, static_cast<hsize_t>(image.rows),
-                              static_cast<hsize_t>(image.cols)};
-    const hdf5::Handle file_space(H5Dget_space(dataset.get()), H5Sclose, path, what);
-    hdf5::Check(
-        H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), path,
-        what);
-    const hdf5::Handle memory_space(H5Screate_simple(3, count, nullptr), H5Sclose, path, what);
-    hdf5::Check(H5Dread(dataset.get(), memory_type, memory_space.get(), file_space.get(),
-                        H5P_DEFAULT, image.data),
-                path, what);
+    hdf5::ReadImageRow(dataset.get(), memory_type, row, image.rows, image.cols, image.data, path,
+                       what);
     return image;
   }
 };
@@ -147,22 +139,25 @@ HintStoreReader::HintStoreReader(const std::string& path, int min_confidence)
   const std::vector<hsize_t> shape = hdf5::DatasetShape(impl.disparity.get(), path);
   const HintCamera& camera = impl.attributes.camera;
   if (!WithinImageLimits(camera.width, camera.height)) {
-    throw StoreError(fmt::format(
-        "{}: bad hint store: its hint size {}x{} is beyond any image this tool makes (at most {} "
-        "px a side, {} px in all)",
-        path, camera.width, camera.height, kMaxImageSide, kMaxImagePixels));
+    throw StoreError(
+        path,
+        fmt::format(
+            "bad hint store: its hint size {}x{} is beyond any image this tool makes (at most {} "
+            "px a side, {} px in all)",
+            camera.width, camera.height, kMaxImageSide, kMaxImagePixels));
   }
   if (shape.size() != 3 || shape[1] != static_cast<hsize_t>(camera.height) ||
       shape[2] != static_cast<hsize_t>(camera.width) ||
       hdf5::DatasetShape(impl.setting.get(), path) != shape) {
-    throw StoreError(fmt::format(
-        "{}: not a hint store: /hints/disparity and /hints/setting must both be [N,{},{}]", path,
-        camera.height, camera.width));
+    throw StoreError(
+        path,
+        fmt::format("not a hint store: /hints/disparity and /hints/setting must both be [N,{},{}]",
+                    camera.height, camera.width));
   }
   const size_t rows = shape[0];
   if (rows == 0) {
-    throw StoreError(fmt::format(
-        "{}: bad hint store: it holds no images (generate never writes an empty store)", path));
+    throw StoreError(path,
+                     "bad hint store: it holds no images (generate never writes an empty store)");
   }
   const htri_t has_confidence =
       H5Lexists(hints.get(), store_schema::kConfidenceDataset, H5P_DEFAULT);
@@ -170,16 +165,16 @@ HintStoreReader::HintStoreReader(const std::string& path, int min_confidence)
   if (has_confidence > 0) {
     impl.confidence = hdf5::OpenDataset(hints.get(), store_schema::kConfidenceDataset, path);
     if (hdf5::DatasetShape(impl.confidence.get(), path) != shape) {
-      throw StoreError(fmt::format("{}: bad hint store: /hints/confidence must be [N,{},{}]", path,
-                                   camera.height, camera.width));
+      throw StoreError(path, fmt::format("bad hint store: /hints/confidence must be [N,{},{}]",
+                                         camera.height, camera.width));
     }
   }
   impl.min_confidence = min_confidence;
   if (min_confidence > 0 && has_confidence == 0) {
-    throw StoreError(fmt::format(
-        "{}: a minimum confidence needs /hints/confidence, which this store has not (make it "
-        "with generate --keep-confidence)",
-        path));
+    throw StoreError(
+        path,
+        "a minimum confidence needs /hints/confidence, which this store has not (make it "
+        "with generate --keep-confidence)");
   }
 
   const hdf5::Handle index(H5Gopen2(impl.file.get(), store_schema::kIndexGroup, H5P_DEFAULT),
@@ -225,9 +220,7 @@ FusedHint HintStoreReader::ReadHint(size_t row) const {
   return hint;
 }
 
-bool HintStoreReader::HasConfidence() const {
-  return impl_->confidence.get() != H5I_INVALID_HID;
-}
+bool HintStoreReader::HasConfidence() const { return impl_->confidence.get() != H5I_INVALID_HID; }
 
 cv::Mat HintStoreReader::ReadConfidence(size_t row, cv::Size size) const {
   cv::Mat confidence = impl_->ReadRawConfidence(row);
@@ -257,8 +250,9 @@ cv::Mat HintStoreReader::ReadMetricDepth(size_t row, cv::Size size) const {
   const cv::Mat raw = impl_->ReadRawDisparity(row);
   const ImageRecord& image = record(row);
   if (!image.calibration) {
-    throw StoreError(fmt::format("{}: image {} (row {}) has no calibration, so no metric depth",
-                                 impl_->path, ToString(image.id), row));
+    throw StoreError(impl_->path,
+                     fmt::format("image {} (row {}) has no calibration, so no metric depth",
+                                 ToString(image.id), row));
   }
   const StereoCalibration& calibration = *image.calibration;
   // Raw disparity (1/16 px at the hint width) to pixels of the source image.

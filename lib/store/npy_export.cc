@@ -40,15 +40,14 @@ std::string NpyPreamble(int rows, int cols) {
 }
 
 [[noreturn]] void FailWrite(const std::string& path, int error) {
-  throw StoreError(fmt::format("{}: cannot write .npy file: {}", path, std::strerror(error)));
+  throw StoreError(path, fmt::format("cannot write .npy file: {}", std::strerror(error)));
 }
 
 }  // namespace
 
 void WriteNpyDepth(const std::string& path, const cv::Mat& depth) {
   if (depth.type() != CV_32FC1 || depth.dims != 2) {
-    throw StoreError(
-        fmt::format("{}: cannot write .npy file: depth must be a 2-D CV_32FC1 image", path));
+    throw StoreError(path, "cannot write .npy file: depth must be a 2-D CV_32FC1 image");
   }
   std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "wb"), std::fclose);
   if (!file) FailWrite(path, errno);
@@ -74,22 +73,26 @@ NpyExport ExportNpy(const HintStoreReader& store, const std::string& out_dir) {
       continue;
     }
     const std::string unsafe = UnsafeNameReason(record.id.sequence);
-    if (!unsafe.empty() || record.id.frame < 0) {
-      throw StoreError(fmt::format(
-          "{}: row {}: its sequence '{}' cannot be a folder name: {}; the store is damaged, "
-          "nothing was exported",
-          store.path(), row, ShortText(record.id.sequence),
-          unsafe.empty() ? "its frame is negative" : unsafe));
+    if (!unsafe.empty() || IsBadLineId(record.id)) {
+      throw StoreError(
+          store.path(),
+          fmt::format(
+              "row {}: its sequence '{}' cannot be a folder name: {}; the store is damaged, "
+              "nothing was exported",
+              row, ShortText(record.id.sequence),
+              unsafe.empty() ? "its frame is negative" : unsafe));
     }
     const std::string file = (fs::path(record.id.sequence) / CameraFolder(record.id.side) /
                               (FrameFileStem(record.id.frame) + ".npy"))
                                  .string();
     const auto [first, is_new] = row_of_file.emplace(file, row);
     if (!is_new) {
-      throw StoreError(fmt::format(
-          "{}: row {} lists the same image as row {} ({}); the store is damaged, nothing was "
-          "exported",
-          store.path(), row, first->second, ShortText(ToString(record.id))));
+      throw StoreError(
+          store.path(),
+          fmt::format(
+              "row {} lists the same image as row {} ({}); the store is damaged, nothing was "
+              "exported",
+              row, first->second, ShortText(ToString(record.id))));
     }
     done.push_back(row);
   }
@@ -99,8 +102,8 @@ NpyExport ExportNpy(const HintStoreReader& store, const std::string& out_dir) {
     std::error_code error;
     fs::create_directories(folder, error);
     if (error) {
-      throw StoreError(fmt::format("{}: cannot create folder for .npy files: {}", folder.string(),
-                                   error.message()));
+      throw StoreError(folder.string(),
+                       fmt::format("cannot create folder for .npy files: {}", error.message()));
     }
     WriteNpyDepth((folder / (FrameFileStem(record.id.frame) + ".npy")).string(),
                   store.ReadDepth(row));

@@ -37,16 +37,17 @@ Shard OpenShard(const std::string& path) {
   shard.path = path;
   std::error_code error;
   if (!std::filesystem::exists(path, error)) {
-    throw StoreError(fmt::format("{}: no such shard store", path));
+    throw StoreError(path, "no such shard store");
   }
   shard.file = hdf5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
                             "cannot open the shard store");
   const hid_t file = shard.file.get();
   shard.attributes = store_schema::ReadAttributes(file, path);
   if (!hdf5::HasAttribute(file, shard_attribute::kIndex, path)) {
-    throw StoreError(fmt::format(
-        "{}: not a shard store (no '{}' attribute): it was not made with generate --shard", path,
-        shard_attribute::kIndex));
+    throw StoreError(
+        path,
+        fmt::format("not a shard store (no '{}' attribute): it was not made with generate --shard",
+                    shard_attribute::kIndex));
   }
   ShardPlacement& placement = shard.placement;
   placement.index = hdf5::ReadIntAttribute(file, shard_attribute::kIndex, path);
@@ -55,10 +56,11 @@ Shard OpenShard(const std::string& path) {
   const int32_t split_rows = hdf5::ReadIntAttribute(file, shard_attribute::kSplitRows, path);
   if (placement.count < 1 || placement.index < 0 || placement.index >= placement.count ||
       first_row < 0 || split_rows < 0) {
-    throw StoreError(fmt::format(
-        "{}: bad shard store: shard {} of {}, first row {} of {} rows cannot be (negative or "
-        "outside the count)",
-        path, placement.index, placement.count, first_row, split_rows));
+    throw StoreError(
+        path, fmt::format(
+                  "bad shard store: shard {} of {}, first row {} of {} rows cannot be (negative or "
+                  "outside the count)",
+                  placement.index, placement.count, first_row, split_rows));
   }
   placement.first_row = static_cast<size_t>(first_row);
   placement.split_rows = static_cast<size_t>(split_rows);
@@ -75,7 +77,7 @@ Shard OpenShard(const std::string& path) {
   if (shape.size() != 3 || shape[1] != static_cast<hsize_t>(camera.height) ||
       shape[2] != static_cast<hsize_t>(camera.width) ||
       hdf5::DatasetShape(shard.setting.get(), path) != shape) {
-    throw StoreError(fmt::format("{}: not a hint store: bad /hints dataset shapes", path));
+    throw StoreError(path, "not a hint store: bad /hints dataset shapes");
   }
   if (shape[0] == 0) {
     throw StoreError(fmt::format(
@@ -126,8 +128,8 @@ void CheckShardsFormOneRun(const std::vector<Shard>& shards) {
   std::vector<bool> present(count, false);
   for (const Shard& shard : shards) {
     if (shard.placement.index < 0 || shard.placement.index >= count) {
-      throw StoreError(fmt::format("{}: shard index {} is not below the count {}", shard.path,
-                                   shard.placement.index, count));
+      throw StoreError(shard.path, fmt::format("shard index {} is not below the count {}",
+                                               shard.placement.index, count));
     }
     present[shard.placement.index] = true;
   }
@@ -157,13 +159,13 @@ std::vector<uint8_t> ReadRawChunk(const hdf5::Handle& dataset, size_t row,
   const hsize_t offset[3] = {row, 0, 0};
   hsize_t bytes = 0;
   hdf5::Check(H5Dget_chunk_storage_size(dataset.get(), offset, &bytes), path, what);
-  if (bytes == 0) throw StoreError(fmt::format("{}: row {} is done but has no chunk", path, row));
+  if (bytes == 0) throw StoreError(path, fmt::format("row {} is done but has no chunk", row));
   std::vector<uint8_t> chunk(bytes);
   uint32_t filter_mask = 0;
   hdf5::Check(H5Dread_chunk(dataset.get(), H5P_DEFAULT, offset, &filter_mask, chunk.data()), path,
               what);
   if (filter_mask != 0) {
-    throw StoreError(fmt::format("{}: row {} was stored with a filter skipped", path, row));
+    throw StoreError(path, fmt::format("row {} was stored with a filter skipped", row));
   }
   return chunk;
 }
@@ -173,7 +175,7 @@ std::vector<uint8_t> ReadRawChunk(const hdf5::Handle& dataset, size_t row,
 MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
                               const std::string& out_path) {
   hdf5::DisableErrorPrinting();
-  if (shard_paths.empty()) throw StoreError(fmt::format("{}: no shard stores to merge", out_path));
+  if (shard_paths.empty()) throw StoreError(out_path, "no shard stores to merge");
   for (const std::string& path : shard_paths) {
     for (const std::string& output : {out_path, out_path + ".partial"}) {
       std::error_code error;

@@ -85,8 +85,8 @@ hdf5::Handle OpenColumn(hid_t index_group, const char* name, size_t rows, const 
   hdf5::Handle dataset = hdf5::OpenDataset(index_group, name, path);
   const std::vector<hsize_t> shape = hdf5::DatasetShape(dataset.get(), path);
   if (shape.size() != 1 || shape[0] != rows) {
-    throw StoreError(fmt::format("{}: not a hint store: /{}/{} does not hold {} rows", path,
-                                 kIndexGroup, name, rows));
+    throw StoreError(path, fmt::format("not a hint store: /{}/{} does not hold {} rows",
+                                       kIndexGroup, name, rows));
   }
   hdf5::CheckStorage(dataset.get(), rows, path, name);
   return dataset;
@@ -142,19 +142,20 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
 StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
   if (!hdf5::HasAttribute(file, kSchemaVersion, path)) {
     throw StoreError(
-        fmt::format("{}: not a hint store: the file has no '{}' attribute", path, kSchemaVersion));
+        path, fmt::format("not a hint store: the file has no '{}' attribute", kSchemaVersion));
   }
   const int32_t version = hdf5::ReadIntAttribute(file, kSchemaVersion, path);
   if (version < kOldestReadableSchemaVersion || version > kStoreSchemaVersion) {
     throw StoreError(
-        fmt::format("{}: unsupported hint store schema_version {} (this build reads {} to {})",
-                    path, version, kOldestReadableSchemaVersion, kStoreSchemaVersion));
+        path, fmt::format("unsupported hint store schema_version {} (this build reads {} to {})",
+                          version, kOldestReadableSchemaVersion, kStoreSchemaVersion));
   }
   for (const SchemaConstant& constant : kSchemaConstants) {
     const int32_t value = hdf5::ReadIntAttribute(file, constant.name, path);
     if (value != constant.value) {
-      throw StoreError(fmt::format("{}: bad hint store: {} is {}, schema {} has {}", path,
-                                   constant.name, value, kStoreSchemaVersion, constant.value));
+      throw StoreError(
+          path, fmt::format("bad hint store: {} is {}, schema {} has {}", constant.name, value,
+                            kStoreSchemaVersion, constant.value));
     }
   }
   StoreAttributes attributes;
@@ -169,8 +170,9 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
       hdf5::ReadIntArrayAttribute(file, "sweep_num_disparities", path);
   if (block_sizes.size() != num_disparities.size()) {
     throw StoreError(
-        fmt::format("{}: bad hint store: sweep_block_size has {} entries, sweep_num_disparities {}",
-                    path, block_sizes.size(), num_disparities.size()));
+        path,
+        fmt::format("bad hint store: sweep_block_size has {} entries, sweep_num_disparities {}",
+                    block_sizes.size(), num_disparities.size()));
   }
   for (size_t k = 0; k < block_sizes.size(); ++k) {
     attributes.sweep.settings.push_back({block_sizes[k], num_disparities[k]});
@@ -185,7 +187,7 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
     const std::string rule = hdf5::ReadStringAttribute(file, kHoleRule, path);
     const std::optional<HoleRule> hole_rule = ParseHoleRule(rule);
     if (!hole_rule) {
-      throw StoreError(fmt::format("{}: bad hint store: unknown {} '{}'", path, kHoleRule, rule));
+      throw StoreError(path, fmt::format("bad hint store: unknown {} '{}'", kHoleRule, rule));
     }
     attributes.hole_rule = *hole_rule;
     attributes.inverse_intrinsics = hdf5::ReadStringAttribute(file, kInverseIntrinsics, path);
@@ -335,12 +337,11 @@ std::vector<ImageRecord> ReadIndex(const IndexDatasets& index, size_t rows,
   std::vector<ImageRecord> records(rows);
   for (size_t row = 0; row < rows; ++row) {
     if (side[row] != 'l' && side[row] != 'r') {
-      throw StoreError(fmt::format("{}: bad hint store: row {} has side '{}'", path, row,
-                                   std::string(1, side[row])));
+      throw StoreError(path, fmt::format("bad hint store: row {} has side '{}'", row,
+                                         std::string(1, side[row])));
     }
     if (status[row] < 0 || status[row] > static_cast<int8_t>(ImageStatus::kFailed)) {
-      throw StoreError(
-          fmt::format("{}: bad hint store: row {} has status {}", path, row, status[row]));
+      throw StoreError(path, fmt::format("bad hint store: row {} has status {}", row, status[row]));
     }
     ImageRecord& record = records[row];
     record.id.sequence = sequence[row];

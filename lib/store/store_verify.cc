@@ -36,18 +36,6 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// The message of a StoreError without the leading "<path>: " (findings name the store once).
-std::string WithoutPath(const std::string& message, const std::string& path) {
-  const std::string prefix = path + ": ";
-  return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
-}
-
-// The innermost, most specific entry of the HDF5 error stack in a StoreError message.
-std::string InnermostCause(const std::string& message) {
-  const size_t last = message.rfind("; ");
-  return last == std::string::npos ? message : message.substr(last + 2);
-}
-
 // The index exactly as stored, so that bad values are reported rather than thrown.
 struct RawIndex {
   std::vector<std::string> sequence, error;
@@ -125,16 +113,14 @@ class Verifier {
         CheckHintDataset(disparity, store_schema::kDisparityDataset, H5T_STD_I16LE, attributes);
     if (CheckHintDataset(setting, store_schema::kSettingDataset, H5T_STD_U8LE, attributes) !=
         rows) {
-      throw StoreError(
-          fmt::format("{}: /hints/disparity and /hints/setting differ in rows", path_));
+      throw StoreError(path_, "/hints/disparity and /hints/setting differ in rows");
     }
 
     if (!attributes.confidence_scale.empty()) {
       confidence_ = hdf5::OpenDataset(hints.get(), store_schema::kConfidenceDataset, path_);
       if (CheckHintDataset(confidence_, store_schema::kConfidenceDataset, H5T_STD_U8LE,
                            attributes) != rows) {
-        throw StoreError(
-            fmt::format("{}: /hints/disparity and /hints/confidence differ in rows", path_));
+        throw StoreError(path_, "/hints/disparity and /hints/confidence differ in rows");
       }
     }
 
@@ -162,11 +148,10 @@ class Verifier {
         Add(StoreHealth::kIncomplete, "",
             "the generate that wrote it was stopped before it flushed the file, so it cannot be "
             "read: " +
-                InnermostCause(error.what()));
+                error.InnermostCause());
       } else {
         Add(StoreHealth::kDamaged, "",
-            "HDF5 cannot open it, it is truncated or not an HDF5 file: " +
-                InnermostCause(error.what()));
+            "HDF5 cannot open it, it is truncated or not an HDF5 file: " + error.InnermostCause());
       }
       return {};
     }
@@ -176,8 +161,8 @@ class Verifier {
     const HintCamera& camera = attributes.camera;
     if (!WithinImageLimits(camera.width, camera.height)) {
       throw StoreError(
-          fmt::format("{}: bad attributes: hint size {}x{} (at most {} px a side, {} px in all)",
-                      path_, camera.width, camera.height, kMaxImageSide, kMaxImagePixels));
+          path_, fmt::format("bad attributes: hint size {}x{} (at most {} px a side, {} px in all)",
+                             camera.width, camera.height, kMaxImageSide, kMaxImagePixels));
     }
     for (const float value : {camera.fx, camera.fy, camera.cx, camera.cy, camera.baseline}) {
       if (!(std::isfinite(value) && value > 0)) {
@@ -223,19 +208,18 @@ class Verifier {
     const hsize_t height = attributes.camera.height, width = attributes.camera.width;
     if (H5Tequal(type.get(), file_type) <= 0 || shape.size() != 3 || shape[1] != height ||
         shape[2] != width) {
-      throw StoreError(fmt::format("{}: not a hint store: /hints/{} must be [N,{},{}] of {}", path_,
-                                   name, height, width,
-                                   file_type == H5T_STD_I16LE ? "int16" : "uint8"));
+      throw StoreError(
+          path_, fmt::format("not a hint store: /hints/{} must be [N,{},{}] of {}", name, height,
+                             width, file_type == H5T_STD_I16LE ? "int16" : "uint8"));
     }
     const hdf5::Handle properties(H5Dget_create_plist(dataset.get()), H5Pclose, path_, what);
     hsize_t chunk[3] = {0, 0, 0};
     if (H5Pget_layout(properties.get()) != H5D_CHUNKED ||
         H5Pget_chunk(properties.get(), 3, chunk) != 3 || chunk[0] != 1 || chunk[1] != height ||
         chunk[2] != width) {
-      throw StoreError(
-          fmt::format("{}: not a hint store: /hints/{} is not stored in chunks of "
-                      "one image (1,{},{})",
-                      path_, name, height, width));
+      throw StoreError(path_, fmt::format("not a hint store: /hints/{} is not stored in chunks of "
+                                          "one image (1,{},{})",
+                                          name, height, width));
     }
     return shape[0];
   }
@@ -323,7 +307,7 @@ class Verifier {
       disparity = ReadImage(disparity_dataset, H5T_NATIVE_INT16, CV_16SC1, row, size, "disparity");
       setting = ReadImage(setting_dataset, H5T_NATIVE_UINT8, CV_8UC1, row, size, "setting");
     } catch (const StoreError& error) {
-      Add(StoreHealth::kDamaged, name, WithoutPath(error.what(), path_));
+      Add(StoreHealth::kDamaged, name, error.WithoutPath());
       return;
     }
     CheckHint(row, name, index.coverage[row], disparity, setting, attributes.sweep);
@@ -339,7 +323,7 @@ class Verifier {
       confidence = ReadImage(confidence_, H5T_NATIVE_UINT8, CV_8UC1, row, size,
                              store_schema::kConfidenceDataset);
     } catch (const StoreError& error) {
-      Add(StoreHealth::kDamaged, name, WithoutPath(error.what(), path_));
+      Add(StoreHealth::kDamaged, name, error.WithoutPath());
       return;
     }
     const int mismatched = cv::countNonZero((confidence == 0) != (disparity <= 0));
@@ -368,17 +352,8 @@ class Verifier {
     const std::string what =
         fmt::format("row {}: its chunk of /hints/{} cannot be read", row, dataset_name);
     cv::Mat image(size, cv_type);
-    const hsize_t start[3] = {row, 0, 0};
-    const hsize_t count[3] = {1, static_cast<hsize_t>(size.height),
-                              static_cast<hsize_t>(size.width)};
-    const hdf5::Handle file_space(H5Dget_space(dataset.get()), H5Sclose, path_, what);
-    hdf5::Check(
-        H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr),
-        path_, what);
-    const hdf5::Handle memory_space(H5Screate_simple(3, count, nullptr), H5Sclose, path_, what);
-    hdf5::Check(H5Dread(dataset.get(), memory_type, memory_space.get(), file_space.get(),
-                        H5P_DEFAULT, image.data),
-                path_, what);
+    hdf5::ReadImageRow(dataset.get(), memory_type, row, size.height, size.width, image.data, path_,
+                       what);
     return image;
   }
 
@@ -501,8 +476,8 @@ class Verifier {
     const int32_t first_row = hdf5::ReadIntAttribute(file, shard_attribute::kFirstRow, path_);
     const int32_t split_rows = hdf5::ReadIntAttribute(file, shard_attribute::kSplitRows, path_);
     if (first_row < 0 || split_rows < 0) {
-      throw StoreError(fmt::format("{}: bad shard attributes: first row {} of {} rows", path_,
-                                   first_row, split_rows));
+      throw StoreError(path_, fmt::format("bad shard attributes: first row {} of {} rows",
+                                          first_row, split_rows));
     }
     shard.first_row = static_cast<size_t>(first_row);
     shard.split_rows = static_cast<size_t>(split_rows);
@@ -539,7 +514,7 @@ StoreVerification VerifyStore(const std::string& path, const std::string& split_
   if (!store_exists && !named_partial && fs::exists(partial_path, error)) {
     result.path = partial_path;
   } else if (!store_exists && !journal_exists) {
-    throw std::runtime_error(
+    throw StoreError(
         fmt::format("no hint store at {} (nor {}, nor {})", path, partial_path, journal_path));
   }
   result.partial = EndsWith(result.path, kPartialSuffix);
@@ -571,7 +546,7 @@ StoreVerification VerifyStore(const std::string& path, const std::string& split_
   try {
     verifier.CheckFile(split_path.empty() ? nullptr : &split);
   } catch (const StoreError& store_error) {
-    verifier.Add(StoreHealth::kDamaged, "", WithoutPath(store_error.what(), result.path));
+    verifier.Add(StoreHealth::kDamaged, "", store_error.WithoutPath());
   }
   return result;
 }

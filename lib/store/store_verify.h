@@ -40,9 +40,9 @@ using VerifyProgress = std::function<void(size_t rows_checked, size_t rows)>;
 // Verifies the store at `path`, or `<path>.partial` when only that exists; a `<path>.journal`
 // of an unfinished generate makes it incomplete (only noted beside a finished store).
 // `split_path` (empty: none) is a split list the store must hold in the same order and with the
-// same SHA-256 (a shard store: its rows of it). Throws std::runtime_error naming the file when
-// none of the three files exists or the split list cannot be read; every problem of the store
-// itself is a finding.
+// same SHA-256 (a shard store: its rows of it). Throws StoreError naming the files when none of
+// the three exists, and std::runtime_error (ReadSplitList) when the split list cannot be read;
+// every problem of the store itself is a finding, its text without the store's path.
 StoreVerification VerifyStore(const std::string& path, const std::string& split_path,
                               const VerifyProgress& progress = {});
 
