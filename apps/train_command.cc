@@ -5,8 +5,8 @@
 #include "commands.h"
 #include "pipeline/stop_signals.h"
 #include "train/depth_network.h"
-#include "util/progress.h"
 #include "train/trainer.h"
+#include "util/progress.h"
 
 namespace depth_hints::cli {
 namespace {
@@ -15,6 +15,7 @@ struct TrainArgs {
   TrainOptions options;
   std::string size = "320x96";
   std::string loss = "depth-hints";
+  std::string mask = "ours";
   bool no_automask = false, no_flip = false, no_jitter = false;
   int bench_steps = 0;
 };
@@ -47,6 +48,7 @@ int Run(TrainArgs& args) {
     }
   }
   o.trainer.loss.kind = ParseLossKind(args.loss);
+  o.trainer.loss.mask = ParseHintMaskRule(args.mask);
   o.trainer.loss.automask = !args.no_automask;
   o.data.flip = !args.no_flip;
   o.data.colour_jitter = !args.no_jitter;
@@ -91,6 +93,19 @@ void AddTrainCommand(CLI::App& app, int* status) {
   command->add_option("--hints", o.data.hint_store, "hint store (.h5) covering the split");
   command->add_option("--out", o.out_dir, "folder for checkpoints and logs");
   command->add_option("--loss", args->loss, "photometric | depth-hints | l_ps | l_sum")
+      ->capture_default_str();
+  command
+      ->add_option("--mask", args->mask,
+                   "where the depth-hints loss uses the hint and the reprojection loss: ours (hint "
+                   "where it reprojects better than the prediction) or reference (the reference "
+                   "trainer's argmin over prediction, identity and hint)")
+      ->check(CLI::IsMember({"ours", "reference"}))
+      ->capture_default_str();
+  command
+      ->add_option("--min-hint-confidence", o.data.min_hint_confidence,
+                   "treat hints whose stored confidence (1-255, generate --keep-confidence) is "
+                   "below this as holes (0: use every hint)")
+      ->check(CLI::Range(0, 255))
       ->capture_default_str();
   command->add_option("--size", args->size, "training resolution WIDTHxHEIGHT (multiples of 32)")
       ->capture_default_str();

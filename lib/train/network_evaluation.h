@@ -9,8 +9,8 @@
 #include "dataset/image_id.h"
 #include "eval/depth_evaluation.h"
 #include "eval/depth_metrics.h"
-#include "util/progress.h"
 #include "train/depth_predictor.h"
+#include "util/progress.h"
 
 namespace depth_hints {
 

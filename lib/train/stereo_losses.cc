@@ -91,9 +91,41 @@ torch::Tensor SmoothnessLoss(const torch::Tensor& disparity, const torch::Tensor
   return (dx(d) * weight_x).mean() + (dy(d) * weight_y).mean();
 }
 
-torch::Tensor HintMask(const torch::Tensor& hint_reprojection,
-                       const torch::Tensor& predicted_reprojection, const torch::Tensor& hint) {
-  return ((hint_reprojection < predicted_reprojection) & (hint > 0)).to(hint.scalar_type());
+std::string HintMaskRuleName(HintMaskRule rule) {
+  return rule == HintMaskRule::kOurs ? "ours" : "reference";
+}
+
+HintMaskRule ParseHintMaskRule(const std::string& name) {
+  for (HintMaskRule rule : {HintMaskRule::kOurs, HintMaskRule::kReference}) {
+    if (name == HintMaskRuleName(rule)) return rule;
+  }
+  throw std::invalid_argument("unknown hint mask '" + name + "' (expected ours or reference)");
+}
+
+LossMasks DepthHintsMasks(HintMaskRule rule, const torch::Tensor& predicted_reprojection,
+                          const torch::Tensor& identity, const torch::Tensor& hint_reprojection,
+                          const torch::Tensor& hint) {
+  const auto type = predicted_reprojection.scalar_type();
+  const torch::Tensor valid = hint > 0;
+  LossMasks masks;
+  if (rule == HintMaskRule::kOurs) {
+    masks.reprojection = identity.defined() ? (predicted_reprojection <= identity).to(type)
+                                            : torch::ones_like(predicted_reprojection);
+    masks.hint = ((hint_reprojection < predicted_reprojection) & valid).to(type);
+    return masks;
+  }
+  // trainer.py: depth_hint_reproj_loss += 1000 * (1 - depth_hint_mask), then argmin, which
+  // takes the first of equal losses.
+  const torch::Tensor penalised = hint_reprojection + 1000 * (~valid).to(type);
+  std::vector<torch::Tensor> candidates = {predicted_reprojection};
+  if (identity.defined()) candidates.push_back(identity);
+  candidates.push_back(penalised);
+  const torch::Tensor winner = torch::argmin(torch::cat(candidates, 1), 1, /*keepdim=*/true);
+  const int64_t hint_index = static_cast<int64_t>(candidates.size()) - 1;
+  masks.reprojection =
+      identity.defined() ? (winner != 1).to(type) : torch::ones_like(predicted_reprojection);
+  masks.hint = (winner == hint_index).to(type);
+  return masks;
 }
 
 torch::Tensor HintTerm(const torch::Tensor& depth, const torch::Tensor& hint,
@@ -140,7 +172,7 @@ LossTerms ComputeLosses(const std::vector<torch::Tensor>& sigmoid_disparities,
     hint_valid = (batch.hint > 0).to(batch.target.scalar_type());
     if (options.kind == LossKind::kDepthHints) {
       torch::NoGradGuard no_grad;
-      // Holes get any positive depth to keep the warp finite; HintMask excludes them.
+      // Holes get any positive depth to keep the warp finite; the masks exclude them.
       const torch::Tensor warp_depth = torch::where(batch.hint > 0, batch.hint, kMaxDepth);
       hint_reprojection = ReprojectionLoss(
           WarpFromOtherView(batch.source, warp_depth, batch.baseline, camera), batch.target);
@@ -160,25 +192,32 @@ LossTerms ComputeLosses(const std::vector<torch::Tensor>& sigmoid_disparities,
     const torch::Tensor depth = DepthFromSigmoid(UpsampleTo(sigmoid, height, width));
     const torch::Tensor reprojection = ReprojectionLoss(
         WarpFromOtherView(batch.source, depth, batch.baseline, camera), batch.target);
-    const torch::Tensor photometric_mask =
-        options.automask ? (reprojection <= identity).to(reprojection.scalar_type())
-                         : torch::ones_like(reprojection);
+    LossMasks masks;
+    if (options.kind == LossKind::kDepthHints) {
+      masks = DepthHintsMasks(options.mask, reprojection.detach(), identity, hint_reprojection,
+                              batch.hint);
+    } else {
+      masks.reprojection = options.automask
+                               ? (reprojection.detach() <= identity).to(reprojection.scalar_type())
+                               : torch::ones_like(reprojection);
+      masks.hint = hint_valid;
+    }
     const torch::Tensor reprojection_term =
-        (reprojection * photometric_mask).sum() / (photometric_mask.sum() + 1e-7);
+        (reprojection * masks.reprojection).sum() / (masks.reprojection.sum() + 1e-7);
     torch::Tensor total = reprojection_optimised ? reprojection_term : zero;
     terms.reprojection = terms.reprojection + reprojection_term.detach();
 
     if (hints) {
-      const torch::Tensor mask =
-          options.kind == LossKind::kDepthHints
-              ? HintMask(hint_reprojection, reprojection.detach(), batch.hint)
-              : hint_valid;
-      const torch::Tensor hint_term = HintTerm(depth, batch.hint, mask);
+      const torch::Tensor hint_term = HintTerm(depth, batch.hint, masks.hint);
       total = total + hint_term;
       terms.hint = terms.hint + hint_term.detach();
       if (scale == 0) {
-        terms.hint_used_pixels = mask.sum();
+        terms.hint_used_pixels = masks.hint.sum();
         terms.hint_valid_pixels = hint_valid.sum();
+        if (batch.thin.defined()) {
+          terms.thin_hint_used_pixels = (masks.hint * batch.thin).sum();
+          terms.thin_hint_valid_pixels = (hint_valid * batch.thin).sum();
+        }
       }
     }
     if (options.smoothness > 0) {
@@ -199,6 +238,9 @@ LossTerms ComputeLosses(const std::vector<torch::Tensor>& sigmoid_disparities,
   terms.hint = terms.hint / scales;
   terms.smoothness = terms.smoothness / scales;
   if (!hints) terms.hint_used_pixels = zero, terms.hint_valid_pixels = zero;
+  if (!terms.thin_hint_used_pixels.defined()) {
+    terms.thin_hint_used_pixels = zero, terms.thin_hint_valid_pixels = zero;
+  }
   return terms;
 }
 

@@ -30,10 +30,30 @@ torch::Tensor ReprojectionLoss(const torch::Tensor& predicted, const torch::Tens
 // monodepth2's edge-aware smoothness of a disparity map, normalised by its mean, weighted by the
 // image gradients: mean |dx d| e^-|dx I| + mean |dy d| e^-|dy I| (a scalar).
 torch::Tensor SmoothnessLoss(const torch::Tensor& disparity, const torch::Tensor& image);
-// Where the hint term applies under the Depth Hints loss: the hint is valid (depth > 0) and its
-// reprojection loss is strictly lower than the prediction's. Float 0/1, B x 1 x H x W.
-torch::Tensor HintMask(const torch::Tensor& hint_reprojection,
-                       const torch::Tensor& predicted_reprojection, const torch::Tensor& hint);
+// Which pixels the Depth Hints loss trains with the reprojection loss and with the hint term.
+enum class HintMaskRule {
+  // The hint term where the hint is valid (depth > 0) and its reprojection loss is strictly lower
+  // than the prediction's; the reprojection loss where the prediction's is <= the identity's.
+  kOurs,
+  // The reference trainer's (trainer.py compute_loss_masks): per pixel the first minimum of
+  // [prediction, identity, hint + 1000 * (hint invalid)] reprojection losses; the reprojection
+  // loss where it is not the identity, the hint term where it is the hint. Without automasking,
+  // of [prediction, hint + 1000 * (hint invalid)]: reprojection everywhere, hint where it wins.
+  kReference,
+};
+// "ours", "reference"; parsing throws std::invalid_argument.
+std::string HintMaskRuleName(HintMaskRule rule);
+HintMaskRule ParseHintMaskRule(const std::string& name);
+
+// Float 0/1 masks, B x 1 x H x W.
+struct LossMasks {
+  torch::Tensor reprojection, hint;
+};
+// The masks of the Depth Hints loss from per-pixel reprojection losses (B x 1 x H x W each) and
+// the hint depth (0 = no hint). `identity` is undefined without automasking.
+LossMasks DepthHintsMasks(HintMaskRule rule, const torch::Tensor& predicted_reprojection,
+                          const torch::Tensor& identity, const torch::Tensor& hint_reprojection,
+                          const torch::Tensor& hint);
 // sum(log(1 + |hint - depth|) * mask) / (sum(mask) + 1e-7), a scalar.
 torch::Tensor HintTerm(const torch::Tensor& depth, const torch::Tensor& hint,
                        const torch::Tensor& mask);
@@ -51,8 +71,9 @@ bool UsesHints(LossKind kind);
 
 struct LossOptions {
   LossKind kind = LossKind::kDepthHints;
-  bool automask = true;     // identity automasking of the reprojection loss
-  double smoothness = 0.0;  // weight of SmoothnessLoss at scale 0, halved per scale
+  bool automask = true;                     // identity automasking of the reprojection loss
+  double smoothness = 0.0;                  // weight of SmoothnessLoss at scale 0, halved per scale
+  HintMaskRule mask = HintMaskRule::kOurs;  // the masks of kDepthHints
 };
 
 // One training batch as the losses see it (all un-augmented, flipped together).
@@ -61,6 +82,7 @@ struct StereoBatch {
   torch::Tensor source;    // the other view
   torch::Tensor baseline;  // B: stereo_T[0, 3]
   torch::Tensor hint;      // B x 1 x H x W hint depth at the training resolution, 0 = no hint
+  torch::Tensor thin;      // B x 1 x H x W, 1 on thin structures (synthetic data), or undefined
 };
 
 struct LossTerms {
@@ -70,6 +92,8 @@ struct LossTerms {
   torch::Tensor smoothness;
   // Scale 0: pixels where the hint term applied, and pixels with a valid hint (counts).
   torch::Tensor hint_used_pixels, hint_valid_pixels;
+  // The same on thin-structure pixels (0 when the batch has no thin mask).
+  torch::Tensor thin_hint_used_pixels, thin_hint_valid_pixels;
 };
 
 // The loss of the network's sigmoid disparities (kNumScales, scale s at 1/2^s), each upsampled

@@ -1,7 +1,6 @@
 #include "train/trainer.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -31,6 +30,7 @@ void WriteConfig(torch::serialize::OutputArchive& archive, const TrainerConfig& 
   archive.write("loss", c10::IValue(LossKindName(c.loss.kind)));
   archive.write("automask", c10::IValue(c.loss.automask));
   archive.write("smoothness", c10::IValue(c.loss.smoothness));
+  archive.write("mask", c10::IValue(HintMaskRuleName(c.loss.mask)));
   archive.write("batch_size", c10::IValue(static_cast<int64_t>(c.batch_size)));
   archive.write("learning_rate", c10::IValue(c.learning_rate));
   archive.write("lr_step_epochs", c10::IValue(static_cast<int64_t>(c.lr_step_epochs)));
@@ -52,6 +52,8 @@ TrainerConfig ReadConfig(torch::serialize::InputArchive& archive) {
   c.loss.kind = ParseLossKind(ReadValue(archive, "loss").toStringRef());
   c.loss.automask = ReadValue(archive, "automask").toBool();
   c.loss.smoothness = ReadValue(archive, "smoothness").toDouble();
+  c10::IValue mask;  // absent from checkpoints made before the option: ours
+  if (archive.try_read("mask", mask)) c.loss.mask = ParseHintMaskRule(mask.toStringRef());
   c.batch_size = static_cast<int>(ReadValue(archive, "batch_size").toInt());
   c.learning_rate = ReadValue(archive, "learning_rate").toDouble();
   c.lr_step_epochs = static_cast<int>(ReadValue(archive, "lr_step_epochs").toInt());
@@ -82,46 +84,11 @@ auto CheckpointPart(const std::string& path, Action action) {
   }
 }
 
-// A redrawn bar on a terminal; a plain line every interval otherwise.
-class TrainingProgress {
- public:
-  TrainingProgress(int64_t total_steps, double interval_seconds)
-      : total_(total_steps),
-        terminal_(isatty(fileno(stderr)) == 1),
-        interval_(terminal_ ? 0.2 : interval_seconds),
-        start_(Clock::now()),
-        last_(start_) {}
-
-  void Update(int epoch, int epochs, int64_t done, double loss, double hint_share, int batch,
-              bool final = false) {
-    if (!final && std::chrono::duration<double>(Clock::now() - last_).count() < interval_) return;
-    last_ = Clock::now();
-    const double elapsed = SecondsSince(start_);
-    const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0;
-    const std::string eta =
-        rate > 0 ? FormatDuration(static_cast<double>(total_ - done) / rate) : "?";
-    const std::string text =
-        fmt::format("epoch {}/{} {}/{} steps, loss {:.4f}, hint used {:.1f}%, {:.2f} img/s, {} {}",
-                    epoch, epochs, done, total_, loss, 100 * hint_share, rate * batch,
-                    final ? "took" : "ETA", final ? FormatDuration(elapsed) : eta);
-    if (terminal_) {
-      constexpr int kWidth = 24;
-      const int filled =
-          total_ > 0 ? static_cast<int>(kWidth * static_cast<double>(done) / total_) : kWidth;
-      fmt::print(stderr, "\rtrain [{}{}] {}\x1b[K{}", std::string(filled, '#'),
-                 std::string(kWidth - filled, '.'), text, final ? "\n" : "");
-    } else {
-      fmt::print(stderr, "train: {}\n", text);
-    }
-    std::fflush(stderr);
-  }
-
- private:
-  int64_t total_;
-  bool terminal_;
-  double interval_;
-  Clock::time_point start_, last_;
-};
+// What the progress line says besides the step count, rate and ETA.
+std::string ProgressDetail(int epoch, int epochs, double loss, double hint_share) {
+  return fmt::format("epoch {}/{}, loss {:.4f}, hint used {:.1f}%", epoch, epochs, loss,
+                     100 * hint_share);
+}
 
 nlohmann::json EpochJson(const EpochLog& e) {
   return {{"epoch", e.epoch},
@@ -132,6 +99,7 @@ nlohmann::json EpochJson(const EpochLog& e) {
           {"smoothness", e.smoothness},
           {"hint_used_share", e.hint_used_share},
           {"hint_coverage", e.hint_coverage},
+          {"thin_hint_used_share", e.thin_hint_used_share},
           {"learning_rate", e.learning_rate},
           {"seconds", e.seconds},
           {"images_per_second", e.images_per_second},
@@ -232,6 +200,8 @@ StepResult Trainer::Step(const TrainingBatch& batch) {
   result.smoothness = terms.smoothness.item<double>();
   result.hint_used_pixels = terms.hint_used_pixels.item<double>();
   result.hint_valid_pixels = terms.hint_valid_pixels.item<double>();
+  result.thin_hint_used_pixels = terms.thin_hint_used_pixels.item<double>();
+  result.thin_hint_valid_pixels = terms.thin_hint_valid_pixels.item<double>();
   result.seconds = SecondsSince(start);
   return result;
 }
@@ -291,7 +261,8 @@ TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop
   std::vector<double> shares;
   double step_seconds = 0;
   const auto run_start = Clock::now();
-  TrainingProgress progress(remaining, options.log_interval_seconds);
+  ProgressReporter progress("train", static_cast<size_t>(remaining), stderr,
+                            options.log_interval_seconds, 0, "steps");
   std::string last_path = (out / "last.pt").string();
   while (summary.steps < remaining && summary.interrupted_by == 0) {
     const int epoch = trainer->epoch();
@@ -299,7 +270,7 @@ TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop
     EpochLog e;
     e.epoch = epoch + 1;
     e.learning_rate = trainer->LearningRate();
-    double used = 0, valid = 0, pixels = 0;
+    double used = 0, valid = 0, pixels = 0, thin_used = 0, thin_valid = 0;
     const double wait_before = loader.wait_seconds();
     const auto epoch_start = Clock::now();
     TrainingBatch batch;
@@ -311,11 +282,12 @@ TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop
       e.loss += r.total, e.reprojection += r.reprojection, e.hint += r.hint;
       e.smoothness += r.smoothness;
       used += r.hint_used_pixels, valid += r.hint_valid_pixels;
+      thin_used += r.thin_hint_used_pixels, thin_valid += r.thin_hint_valid_pixels;
       pixels += static_cast<double>(batch.stereo.hint.numel());
       shares.push_back(r.hint_valid_pixels > 0 ? r.hint_used_pixels / r.hint_valid_pixels : 0);
       if (!options.quiet) {
-        progress.Update(e.epoch, options.epochs, summary.steps, r.total, shares.back(),
-                        config.batch_size);
+        progress.Update(static_cast<size_t>(summary.steps), 0,
+                        ProgressDetail(e.epoch, options.epochs, r.total, shares.back()));
       }
       if (stop && (summary.interrupted_by = stop()) != 0) break;
     }
@@ -326,20 +298,24 @@ TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop
       e.loss /= n, e.reprojection /= n, e.hint /= n, e.smoothness /= n;
       e.hint_used_share = valid > 0 ? used / valid : 0;
       e.hint_coverage = pixels > 0 ? valid / pixels : 0;
+      e.thin_hint_used_share = thin_valid > 0 ? thin_used / thin_valid : 0;
       e.seconds = SecondsSince(epoch_start);
       e.images_per_second = n * config.batch_size / e.seconds;
       e.data_wait_share = (loader.wait_seconds() - wait_before) / e.seconds;
       if (!options.quiet && summary.steps == remaining) {
-        progress.Update(e.epoch, options.epochs, summary.steps, e.loss, e.hint_used_share,
-                        config.batch_size, /*final=*/true);
+        progress.Finish(static_cast<size_t>(summary.steps), 0, std::nullopt,
+                        ProgressDetail(e.epoch, options.epochs, e.loss, e.hint_used_share));
       }
       fmt::print(
           "epoch {:>3}/{}: loss {:.4f} = reprojection {:.4f} + hint {:.4f} + smoothness {:.4f}; "
-          "hint used at {:.1f}% of hinted pixels (hints cover {:.1f}%); lr {:.1e}; {} steps in "
+          "hint used at {:.1f}% of hinted pixels (hints cover {:.1f}%){}; lr {:.1e}; {} steps in "
           "{}, {:.2f} img/s, data wait {:.1f}%\n",
           e.epoch, options.epochs, e.loss, e.reprojection, e.hint, e.smoothness,
-          100 * e.hint_used_share, 100 * e.hint_coverage, e.learning_rate, e.steps,
-          FormatDuration(e.seconds), e.images_per_second, 100 * e.data_wait_share);
+          100 * e.hint_used_share, 100 * e.hint_coverage,
+          thin_valid > 0 ? fmt::format(", {:.1f}% on thin structures", 100 * e.thin_hint_used_share)
+                         : "",
+          e.learning_rate, e.steps, FormatDuration(e.seconds), e.images_per_second,
+          100 * e.data_wait_share);
       std::fflush(stdout);
       log << EpochJson(e).dump() << "\n" << std::flush;
       summary.epochs.push_back(e);
@@ -384,6 +360,9 @@ TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop
                          {"data_wait_share", summary.data_wait_share},
                          {"hint_used_share_start", summary.hint_used_share_start},
                          {"hint_used_share_end", summary.hint_used_share_end},
+                         {"seed", config.seed},
+                         {"mask", HintMaskRuleName(config.loss.mask)},
+                         {"min_hint_confidence", data_options.min_hint_confidence},
                          {"last_checkpoint", summary.last_checkpoint},
                          {"epochs", nlohmann::json::array()}};
   for (const EpochLog& e : summary.epochs) json["epochs"].push_back(EpochJson(e));

@@ -31,8 +31,9 @@ struct TrainerConfig {
 
 struct StepResult {
   double total = 0, reprojection = 0, hint = 0, smoothness = 0;
-  double hint_used_pixels = 0, hint_valid_pixels = 0;  // scale 0, summed over the batch
-  double seconds = 0;                                  // forward + backward + update
+  double hint_used_pixels = 0, hint_valid_pixels = 0;            // scale 0, summed over the batch
+  double thin_hint_used_pixels = 0, thin_hint_valid_pixels = 0;  // of them on thin structures
+  double seconds = 0;                                            // forward + backward + update
 };
 
 // The network, its Adam optimiser and the position in training. Every step is a function of
@@ -74,8 +75,9 @@ struct EpochLog {
   int epoch = 0;  // 1-based
   int64_t steps = 0;
   double loss = 0, reprojection = 0, hint = 0, smoothness = 0;  // means over the epoch's steps
-  double hint_used_share = 0;  // hint-used pixels / valid-hint pixels, scale 0
-  double hint_coverage = 0;    // valid-hint pixels / pixels
+  double hint_used_share = 0;       // hint-used pixels / valid-hint pixels, scale 0
+  double hint_coverage = 0;         // valid-hint pixels / pixels
+  double thin_hint_used_share = 0;  // hint_used_share on thin structures (0 without thin masks)
   double learning_rate = 0;
   double seconds = 0, images_per_second = 0, data_wait_share = 0;
 };

@@ -6,13 +6,16 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <numeric>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <stdexcept>
 
 #include "dataset/kitti_layout.h"
 #include "dataset/split_list.h"
+#include "dataset/synthetic_sequence.h"
 #include "image/image_io.h"
 #include "image/pillow_resize.h"
 #include "store/hint_store_reader.h"
@@ -133,7 +136,7 @@ TrainingSet::TrainingSet(const TrainingDataOptions& options) : options_(options)
   const SplitList split = ReadSplitList(options.split_path);
   if (!options.hint_store.empty()) {
     try {
-      store_ = std::make_unique<HintStoreReader>(options.hint_store);
+      store_ = std::make_unique<HintStoreReader>(options.hint_store, options.min_hint_confidence);
     } catch (const std::exception& error) {
       throw std::runtime_error(error.what());
     }
@@ -179,6 +182,13 @@ TrainingSet::TrainingSet(const TrainingDataOptions& options) : options_(options)
   if (images_.empty()) {
     throw std::runtime_error(fmt::format("{}: the split list names no image", options.split_path));
   }
+  for (const ImageId& id : images_) {
+    const std::filesystem::path path = std::filesystem::path(options.kitti_root) / id.sequence /
+                                       ThinMaskFolder(id.side) / (FrameFileStem(id.frame) + ".png");
+    if (!std::filesystem::exists(path)) break;
+    thin_paths_.push_back(path.string());
+  }
+  if (thin_paths_.size() != images_.size()) thin_paths_.clear();
 }
 
 TrainingSet::~TrainingSet() = default;
@@ -198,18 +208,29 @@ TrainingExample TrainingSet::Load(size_t index, uint64_t augmentation_seed) cons
   } else {
     hint = cv::Mat::zeros(options_.size, CV_32FC1);
   }
+  cv::Mat thin;
+  if (has_thin_masks()) {
+    const cv::Mat mask = cv::imread(thin_paths_[index], cv::IMREAD_GRAYSCALE);
+    if (mask.empty()) {
+      throw std::runtime_error(thin_paths_[index] + ": not a readable thin-structure mask");
+    }
+    cv::resize(mask > 0, thin, options_.size, 0, 0, cv::INTER_NEAREST);
+    thin.convertTo(thin, CV_32FC1, 1.0 / 255.0);
+  }
   // The hint is flipped after its resize, like the images: flipping before the nearest resize
   // (not centre-aligned), as the reference does, shifts it by up to a pixel against them.
   if (flip) {
     target = Flipped(target);
     source = Flipped(source);
     hint = Flipped(hint);
+    if (!thin.empty()) thin = Flipped(thin);
   }
   TrainingExample example;
   example.target = ToChw(target);
   example.source = ToChw(source);
   example.network_input = jitter ? ToChw(ColourJitter(target, random)) : example.target;
   example.hint = ToChw(hint);
+  if (!thin.empty()) example.thin = ToChw(thin);
   const float side_sign = images_[index].side == Side::kLeft ? -1.f : 1.f;
   example.baseline = side_sign * (flip ? -1.f : 1.f) * 0.1f;
   return example;
@@ -263,7 +284,7 @@ TrainingBatch BatchLoader::LoadBatch(int epoch, int64_t batch) const {
   std::mt19937_64 random(MixSeed({seed_, static_cast<uint64_t>(epoch)}));
   std::shuffle(order.begin(), order.end(), random);
 
-  std::vector<torch::Tensor> inputs, targets, sources, hints;
+  std::vector<torch::Tensor> inputs, targets, sources, hints, thins;
   std::vector<float> baselines;
   for (int i = 0; i < batch_size_; ++i) {
     const size_t index = order[static_cast<size_t>(batch * batch_size_ + i)];
@@ -273,6 +294,7 @@ TrainingBatch BatchLoader::LoadBatch(int epoch, int64_t batch) const {
     targets.push_back(example.target);
     sources.push_back(example.source);
     hints.push_back(example.hint);
+    if (example.thin.defined()) thins.push_back(example.thin);
     baselines.push_back(example.baseline);
   }
   TrainingBatch result;
@@ -280,6 +302,7 @@ TrainingBatch BatchLoader::LoadBatch(int epoch, int64_t batch) const {
   result.stereo.target = torch::stack(targets);
   result.stereo.source = torch::stack(sources);
   result.stereo.hint = torch::stack(hints);
+  if (!thins.empty()) result.stereo.thin = torch::stack(thins);
   result.stereo.baseline = torch::tensor(baselines);
   return result;
 }

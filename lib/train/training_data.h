@@ -23,8 +23,11 @@ class HintStoreReader;
 
 struct TrainingDataOptions {
   std::string kitti_root;
-  std::string split_path;     // one line per base image; its stereo partner is the other side
-  std::string hint_store;     // empty: no hints (photometric loss only)
+  std::string split_path;  // one line per base image; its stereo partner is the other side
+  std::string hint_store;  // empty: no hints (photometric loss only)
+  // Hints whose stored confidence is below this count as holes (0: all hints; > 0 needs a store
+  // made with --keep-confidence).
+  int min_hint_confidence = 0;
   cv::Size size{320, 96};     // training resolution (width x height)
   bool flip = true;           // random horizontal flip of the whole example, p = 0.5
   bool colour_jitter = true;  // monodepth2's jitter of the network input, p = 0.5
@@ -36,6 +39,7 @@ struct TrainingExample {
   torch::Tensor target, source;  // base and other view, un-jittered
   float baseline = 0;            // stereo_T[0, 3]
   torch::Tensor hint;
+  torch::Tensor thin;  // 1 x H x W, 1 on thin structures; undefined without a thin mask
 };
 
 struct TrainingBatch {
@@ -47,11 +51,14 @@ class TrainingSet {
  public:
   // Reads the split list and checks, before any training, that every line parses, both images
   // of every pair exist and, with a store, that it holds a finished hint for every line. Throws
-  // std::runtime_error naming the file and the first problems.
+  // std::runtime_error naming the file and the first problems. Where the data has the
+  // synthetic generator's thin-structure masks (thin_mask_0X beside image_0X) for every line,
+  // examples carry them, so that training can report the hints used on thin structures.
   explicit TrainingSet(const TrainingDataOptions& options);
   ~TrainingSet();
 
   size_t size() const { return images_.size(); }
+  bool has_thin_masks() const { return !thin_paths_.empty(); }
   const ImageId& image(size_t index) const { return images_[index]; }
   const TrainingDataOptions& options() const { return options_; }
 
@@ -63,7 +70,7 @@ class TrainingSet {
  private:
   TrainingDataOptions options_;
   std::vector<ImageId> images_;
-  std::vector<std::string> base_paths_, other_paths_;
+  std::vector<std::string> base_paths_, other_paths_, thin_paths_;
   std::vector<size_t> store_rows_;
   std::unique_ptr<HintStoreReader> store_;
   mutable std::mutex store_mutex_;

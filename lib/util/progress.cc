@@ -16,13 +16,15 @@ std::string FormatDuration(double seconds) {
 }
 
 ProgressReporter::ProgressReporter(std::string label, size_t total, std::FILE* stream,
-                                   double log_interval_seconds, size_t already_done)
+                                   double log_interval_seconds, size_t already_done,
+                                   std::string unit)
     : label_(std::move(label)),
       total_(total),
       stream_(stream),
       terminal_(isatty(fileno(stream)) == 1),
       interval_seconds_(terminal_ ? 0.2 : log_interval_seconds),
       already_done_(already_done),
+      unit_(std::move(unit)),
       start_(std::chrono::steady_clock::now()),
       last_print_(start_) {}
 
@@ -36,18 +38,20 @@ double ProgressReporter::ItemsPerSecond(size_t done) const {
   return elapsed > 0 ? static_cast<double>(made) / elapsed : 0.0;
 }
 
-void ProgressReporter::Update(size_t done, size_t failed) {
+void ProgressReporter::Update(size_t done, size_t failed, const std::string& detail) {
   const auto now = std::chrono::steady_clock::now();
   if (std::chrono::duration<double>(now - last_print_).count() < interval_seconds_) return;
   last_print_ = now;
-  Print(done, failed, false, ItemsPerSecond(done));
+  Print(done, failed, false, ItemsPerSecond(done), detail);
 }
 
-void ProgressReporter::Finish(size_t done, size_t failed, std::optional<double> items_per_second) {
-  Print(done, failed, true, items_per_second.value_or(ItemsPerSecond(done)));
+void ProgressReporter::Finish(size_t done, size_t failed, std::optional<double> items_per_second,
+                              const std::string& detail) {
+  Print(done, failed, true, items_per_second.value_or(ItemsPerSecond(done)), detail);
 }
 
-void ProgressReporter::Print(size_t done, size_t failed, bool final, double rate) {
+void ProgressReporter::Print(size_t done, size_t failed, bool final, double rate,
+                             const std::string& detail) {
   const double elapsed = Elapsed();
   // No ETA before this run has finished an item: a guess from nothing is worse than none.
   const std::string eta =
@@ -57,19 +61,20 @@ void ProgressReporter::Print(size_t done, size_t failed, bool final, double rate
   const std::string failures = failed > 0 ? fmt::format(", {} failed", failed) : "";
   const std::string resumed =
       already_done_ > 0 ? fmt::format(" ({} from before)", already_done_) : "";
+  const std::string details = detail.empty() ? "" : ", " + detail;
   if (terminal_) {
     constexpr int kBarWidth = 30;
     const double fraction = total_ > 0 ? static_cast<double>(done) / total_ : 1.0;
     const int filled = static_cast<int>(std::min(1.0, fraction) * kBarWidth);
-    fmt::print(stream_, "\r{} [{}{}] {}/{}{} {:.2f} img/s {} {}{}\x1b[K", label_,
+    fmt::print(stream_, "\r{} [{}{}] {}/{}{} {:.2f} {}/s {} {}{}{}\x1b[K", label_,
                std::string(filled, '#'), std::string(kBarWidth - filled, '.'), done, total_,
-               resumed, rate, final ? "took" : "ETA", final ? FormatDuration(elapsed) : eta,
-               failures);
+               resumed, rate, unit_, final ? "took" : "ETA", final ? FormatDuration(elapsed) : eta,
+               failures, details);
     if (final) fmt::print(stream_, "\n");
   } else {
-    fmt::print(stream_, "{}: {}/{} images{}{}, {:.2f} images/s, {} {}\n", label_, done, total_,
-               resumed, failures, rate, final ? "took" : "ETA",
-               final ? FormatDuration(elapsed) : eta);
+    fmt::print(stream_, "{}: {}/{} {}{}{}, {:.2f} {}/s, {} {}{}\n", label_, done, total_, unit_,
+               resumed, failures, rate, unit_, final ? "took" : "ETA",
+               final ? FormatDuration(elapsed) : eta, details);
   }
   std::fflush(stream_);
 }

@@ -1,18 +1,25 @@
 #!/usr/bin/env bash
 # The Depth Hints proof: what the hints do to training, in two parts, each training the same
-# network with the same seed, resolution, batch and number of steps for every loss
-# (photometric, depth-hints, l_ps, l_sum):
+# network with the same resolution, batch and number of steps for every run:
 #   1. real  - the 16 KITTI raw pairs of ../shared (both sides) trained on and evaluated on the
 #              11 frames with LiDAR: a TRAINING-SET fit (the paper's Figure 1 point).
 #   2. synth - a synthetic street (train drive) with hints from `generate`, evaluated on pairs of
 #              another street (test drive) against the known depth, overall and on thin
 #              structures alone.
-# Writes <work>/proof.md (both tables) beside every run's checkpoints and logs.
+# Runs: photometric and depth-hints with every seed of SEEDS; l_ps, l_sum, depth-hints with
+# confidence-filtered hints (depth-hints_conf: --min-hint-confidence MIN_HINT_CONFIDENCE) and
+# depth-hints with the reference trainer's mask (depth-hints_refmask: --mask reference) with the
+# first seed. The hints are generate's defaults (hole rule reference) with --keep-confidence. The
+# synthetic training street's hints are also made with the other hole rules and scored against
+# its exact disparity (synth/hint_accuracy.json).
+# Writes <work>/proof.md (the tables) beside every run's checkpoints and logs; each run is
+# evaluated as soon as it is trained, so a cut-short proof keeps what it finished.
 #
 # Usage: pipelines/train/prove_depth_hints.sh [WORK_DIR]      (default build/proof)
 # Settings (environment): DEPTH_HINTS (the binary), SHARED (../shared), SIZE, BATCH,
-# REAL_STEPS, SYNTH_STEPS, LR_STEP, THREADS, SYNTH_TRAIN_FRAMES, SYNTH_TEST_FRAMES, SYNTH_SIZE, LOSSES, SEED,
-# STAGES (any of "data train evaluate"). CI runs a smoke version with a few steps:
+# REAL_STEPS, SYNTH_STEPS, LR_STEP, THREADS, SYNTH_TRAIN_FRAMES, SYNTH_TEST_FRAMES, SYNTH_SIZE,
+# SEEDS, MIN_HINT_CONFIDENCE, RUNS (the run names, default all), JOBS (runs at once), STAGES (any
+# of "data train evaluate"). CI runs a smoke version with a few steps:
 #   SMOKE=1 pipelines/train/prove_depth_hints.sh build/proof-smoke
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -21,19 +28,36 @@ bin="${DEPTH_HINTS:-$repo/build/apps/depth-hints}"
 shared="${SHARED:-$repo/../shared}"
 if [[ "${SMOKE:-0}" == 1 ]]; then
   : "${REAL_STEPS:=3}" "${SYNTH_STEPS:=9}" "${SYNTH_TRAIN_FRAMES:=4}" "${SYNTH_TEST_FRAMES:=2}"
-  : "${SIZE:=192x64}" "${BATCH:=2}"
+  : "${SIZE:=192x64}" "${BATCH:=2}" "${SEEDS:=1 2}"
 fi
 size="${SIZE:-192x64}"
 batch="${BATCH:-4}"
-seed="${SEED:-1}"
-real_steps="${REAL_STEPS:-500}"
-synth_steps="${SYNTH_STEPS:-500}"
-threads="${THREADS:-0}"  # torch threads per run; 0: all cores
+seeds="${SEEDS:-1 2 3}"
+first_seed="${seeds%% *}"
+min_confidence="${MIN_HINT_CONFIDENCE:-33}"
+real_steps="${REAL_STEPS:-600}"
+synth_steps="${SYNTH_STEPS:-1200}"
+# Torch threads per run and runs at once. On a busy machine one torch thread per run is far
+# faster than two (a 2-thread step waits for its slower thread at every operation).
+threads="${THREADS:-1}"
+jobs="${JOBS:-2}"
 lr_step="${LR_STEP:-0}"  # epochs between learning-rate drops; 0: constant (short runs)
 synth_train_frames="${SYNTH_TRAIN_FRAMES:-100}"
 synth_test_frames="${SYNTH_TEST_FRAMES:-50}"
 synth_size="${SYNTH_SIZE:-640x192}"
-losses="${LOSSES:-photometric depth-hints l_ps l_sum}"
+# Run names: a loss, or a loss with a suffix for a variant; ".seedN" for the seeds after the
+# first (of photometric and depth-hints only), run right after the first seed's.
+runs=""
+for run in ${RUNS:-photometric depth-hints depth-hints_refmask depth-hints_conf l_ps l_sum}; do
+  runs="$runs $run"
+  if [[ "$run" == depth-hints ]]; then
+    for seed in ${seeds#"$first_seed"}; do
+      for loss in photometric depth-hints; do
+        [[ " ${RUNS:-photometric depth-hints} " == *" $loss "* ]] && runs="$runs $loss.seed$seed"
+      done
+    done
+  fi
+done
 stages="${STAGES:-data train evaluate}"
 [[ -x "$bin" ]] || { echo "prove: no depth-hints binary at $bin (build it, or set DEPTH_HINTS)" >&2; exit 1; }
 mkdir -p "$work"
@@ -48,47 +72,95 @@ synth_test="$work/synth/test"
 if has_stage data; then
   log "hints of the 16 real pairs"
   "$bin" generate --kitti-root "$real_root" --split "$real_split" --out "$work/real_hints.h5" \
-    --size 1024x320 --quiet > "$work/real_generate.txt"
+    --size 1024x320 --keep-confidence --quiet > "$work/real_generate.txt"
   log "synthetic streets: $synth_train_frames training frames, $synth_test_frames test frames"
   "$bin" sample --out "$synth_train" --frames "$synth_train_frames" --seed 11 --drive 1 \
     --width "${synth_size%x*}" --height "${synth_size#*x}" > /dev/null
   "$bin" sample --out "$synth_test" --frames "$synth_test_frames" --seed 12 --drive 2 \
     --width "${synth_size%x*}" --height "${synth_size#*x}" > /dev/null
   "$bin" generate --kitti-root "$synth_train" --split "$synth_train/split.txt" \
-    --out "$work/synth_hints.h5" --size "$synth_size" --quiet > "$work/synth_generate.txt"
+    --out "$work/synth_hints.h5" --size "$synth_size" --keep-confidence --quiet \
+    > "$work/synth_generate.txt"
   # The test drive's store only names its images for `evaluate` (its hints are not trained on).
   "$bin" generate --kitti-root "$synth_test" --split "$synth_test/split.txt" \
     --out "$work/synth_test_hints.h5" --size "$synth_size" --quiet > "$work/synth_test_generate.txt"
+  # The training street's hints under the other hole rules, only to score them.
+  for rule in never-win confidence; do
+    "$bin" generate --kitti-root "$synth_train" --split "$synth_train/split.txt" \
+      --out "$work/synth_hints_$rule.h5" --size "$synth_size" --holes "$rule" --quiet \
+      > "$work/synth_generate_$rule.txt"
+  done
+  mkdir -p "$work/synth"
+  /usr/bin/python3 "$repo/pipelines/train/hint_accuracy.py" "$synth_train" \
+    "reference=$work/synth_hints.h5" "never-win=$work/synth_hints_never-win.h5" \
+    "confidence=$work/synth_hints_confidence.h5" \
+    "reference, confidence at least $min_confidence=$work/synth_hints.h5@$min_confidence" \
+    > "$work/synth/hint_accuracy.json"
 fi
 
-train() {  # part loss root split hints steps
-  local part=$1 loss=$2 root=$3 split=$4 hints=$5 steps=$6
-  local out="$work/$part/$loss"
-  mkdir -p "$work/$part"
-  log "train $part $loss: $steps steps"
+train() {  # part run
+  local part=$1 run=$2
+  local name="${run%.seed*}" seed="$first_seed" extra=() root split hints steps
+  [[ "$run" == *.seed* ]] && seed="${run##*.seed}"
+  local loss="${name%_refmask}"
+  loss="${loss%_conf}"
+  case "$name" in
+    *_refmask) extra=(--mask reference) ;;
+    *_conf) extra=(--min-hint-confidence "$min_confidence") ;;
+  esac
+  if [[ "$part" == real ]]; then
+    root="$real_root" split="$real_split" hints="$work/real_hints.h5" steps="$real_steps"
+  else
+    root="$synth_train" split="$synth_train/split.txt" hints="$work/synth_hints.h5"
+    steps="$synth_steps"
+  fi
+  local out="$work/$part/$run"
+  log "train $part $run: $steps steps"
   "$bin" train --kitti-root "$root" --split "$split" --hints "$hints" --out "$out" \
     --loss "$loss" --size "$size" --batch "$batch" --seed "$seed" --epochs 100000 \
-    --max-steps "$steps" --lr-step "$lr_step" --threads "$threads" --keep-checkpoints 1 --quiet > "$out.log.txt" 2>&1 || { cat "$out.log.txt" >&2; exit 1; }
+    --max-steps "$steps" --lr-step "$lr_step" --threads "$threads" --keep-checkpoints 1 \
+    ${extra[@]+"${extra[@]}"} --quiet > "$out.log.txt" 2>&1 || { cat "$out.log.txt" >&2; exit 1; }
 }
 
-if has_stage train; then
-  for loss in $losses; do
-    train real "$loss" "$real_root" "$real_split" "$work/real_hints.h5" "$real_steps"
-    train synth "$loss" "$synth_train" "$synth_train/split.txt" "$work/synth_hints.h5" \
-      "$synth_steps"
+evaluate() {  # part run
+  local part=$1 run=$2
+  log "evaluate $part $run"
+  if [[ "$part" == real ]]; then
+    "$bin" evaluate "$work/real_hints.h5" --kitti-root "$real_root" --quiet \
+      --checkpoint "$work/real/$run/last.pt" --json > "$work/real/$run.eval.json"
+  else
+    "$bin" evaluate "$work/synth_test_hints.h5" --kitti-root "$synth_test" --synthetic-truth \
+      --no-crop --quiet --checkpoint "$work/synth/$run/last.pt" --json \
+      > "$work/synth/$run.eval.json"
+  fi
+}
+
+# Every (part, run) is one job, trained then evaluated; JOBS of them run at once.
+mkdir -p "$work/real" "$work/synth"
+start=$SECONDS
+running=0
+failed=0
+for run in $runs; do
+  for part in synth real; do
+    if ((running >= jobs)); then
+      wait -n || failed=1
+      running=$((running - 1))
+    fi
+    (if has_stage train; then train "$part" "$run"; fi
+     if has_stage evaluate; then evaluate "$part" "$run"; fi) &
+    running=$((running + 1))
   done
-fi
+done
+while ((running > 0)); do
+  wait -n || failed=1
+  running=$((running - 1))
+done
+((failed == 0)) || { log "a run failed (its log is above)"; exit 1; }
+log "runs took $(((SECONDS - start) / 60)) min"
 
 if has_stage evaluate; then
-  for loss in $losses; do
-    log "evaluate $loss"
-    "$bin" evaluate "$work/real_hints.h5" --kitti-root "$real_root" \
-      --checkpoint "$work/real/$loss/last.pt" --json > "$work/real/$loss.eval.json"
-    "$bin" evaluate "$work/synth_test_hints.h5" --kitti-root "$synth_test" --synthetic-truth \
-      --no-crop --checkpoint "$work/synth/$loss/last.pt" --json > "$work/synth/$loss.eval.json"
-  done
-  "$bin" evaluate "$work/real_hints.h5" --kitti-root "$real_root" --json \
+  "$bin" evaluate "$work/real_hints.h5" --kitti-root "$real_root" --json --quiet \
     > "$work/real/hints.eval.json"
-  /usr/bin/python3 "$repo/pipelines/train/proof_tables.py" "$work" $losses > "$work/proof.md"
+  /usr/bin/python3 "$repo/pipelines/train/proof_tables.py" "$work" $runs > "$work/proof.md"
   cat "$work/proof.md"
 fi

@@ -47,6 +47,22 @@ TEST(ProgressReporter, RateAndEtaCountOnlyThisRunsItems) {
       << text;
 }
 
+TEST(ProgressReporter, NamesItsUnitAndEndsTheLineWithTheDetail) {
+  std::FILE* log = std::tmpfile();
+  ASSERT_NE(log, nullptr);
+  ProgressReporter reporter("train", 40, log, /*log_interval_seconds=*/0.0, 0, "steps");
+  reporter.Update(10, 0, "epoch 1/4, loss 0.2500");
+  reporter.Finish(40, 0, 2.5, "epoch 4/4, loss 0.1250");
+  const std::string text = Contents(log);
+  std::fclose(log);
+  EXPECT_NE(text.find("train: 10/40 steps, "), std::string::npos) << text;
+  EXPECT_NE(text.find(" steps/s, ETA "), std::string::npos) << text;
+  EXPECT_NE(text.find(", epoch 1/4, loss 0.2500\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("train: 40/40 steps, 2.50 steps/s, took 0s, epoch 4/4, loss 0.1250\n"),
+            std::string::npos)
+      << text;
+}
+
 TEST(ProgressReporter, FormatsDurations) {
   EXPECT_EQ(FormatDuration(42.4), "42s");
   EXPECT_EQ(FormatDuration(185), "3m05s");

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iterator>
 
 #include "train/depth_network.h"
 
@@ -89,23 +90,87 @@ TEST(StereoLosses, HintTermIsLogL1OverTheMask) {
   EXPECT_NEAR(HintTerm(depth, hint, torch::zeros_like(mask)).item<double>(), 0.0, 1e-12);
 }
 
-TEST(StereoLosses, HintMaskIsExactlyLowerHintLossAndValidHint) {
+TEST(StereoLosses, OurMaskIsExactlyLowerHintLossAndValidHint) {
   torch::manual_seed(7);
   const torch::Tensor hint_loss = torch::rand({2, 1, 16, 16});
   torch::Tensor predicted_loss = torch::rand({2, 1, 16, 16});
   predicted_loss.view(-1).slice(0, 0, 20).copy_(hint_loss.view(-1).slice(0, 0, 20));  // ties
+  const torch::Tensor identity = torch::rand({2, 1, 16, 16});
   const torch::Tensor hint = torch::rand({2, 1, 16, 16}) * 10 * (torch::rand({2, 1, 16, 16}) > 0.3);
-  const torch::Tensor mask = HintMask(hint_loss, predicted_loss, hint);
+  const LossMasks masks =
+      DepthHintsMasks(HintMaskRule::kOurs, predicted_loss, identity, hint_loss, hint);
   int64_t used = 0;
   for (int64_t i = 0; i < hint.numel(); ++i) {
     const float h = hint.view(-1)[i].item<float>();
-    const bool expected =
-        hint_loss.view(-1)[i].item<float>() < predicted_loss.view(-1)[i].item<float>() && h > 0;
-    ASSERT_EQ(mask.view(-1)[i].item<float>(), expected ? 1.f : 0.f) << "pixel " << i;
+    const float predicted = predicted_loss.view(-1)[i].item<float>();
+    const bool expected = hint_loss.view(-1)[i].item<float>() < predicted && h > 0;
+    ASSERT_EQ(masks.hint.view(-1)[i].item<float>(), expected ? 1.f : 0.f) << "pixel " << i;
+    ASSERT_EQ(masks.reprojection.view(-1)[i].item<float>(),
+              predicted <= identity.view(-1)[i].item<float>() ? 1.f : 0.f)
+        << "pixel " << i;
     used += expected;
   }
   EXPECT_GT(used, 50);
   EXPECT_LT(used, hint.numel() - 50);
+}
+
+// One pixel per case: losses of the prediction, the identity and the hint, and the hint depth.
+struct MaskCase {
+  const char* what;
+  float predicted, identity, hint_loss, hint;
+  // Expected masks (reprojection, hint) under the reference's rule and under ours.
+  float reference_reprojection, reference_hint, ours_reprojection, ours_hint;
+};
+constexpr MaskCase kMaskCases[] = {
+    {"prediction wins", 0.1f, 0.3f, 0.2f, 5.f, 1, 0, 1, 0},
+    {"identity wins, hint beats prediction", 0.3f, 0.1f, 0.2f, 5.f, 0, 0, 0, 1},
+    {"hint wins, identity beats prediction", 0.3f, 0.2f, 0.1f, 5.f, 1, 1, 0, 1},
+    {"hint wins, prediction beats identity", 0.2f, 0.3f, 0.1f, 5.f, 1, 1, 1, 1},
+    {"invalid hint with the lowest loss, prediction next", 0.2f, 0.3f, 0.05f, 0.f, 1, 0, 1, 0},
+    {"invalid hint with the lowest loss, identity next", 0.3f, 0.1f, 0.05f, 0.f, 0, 0, 0, 0},
+    {"hint ties the prediction: the prediction is first", 0.2f, 0.3f, 0.2f, 5.f, 1, 0, 1, 0},
+    {"hint ties the identity: the identity is first", 0.3f, 0.1f, 0.1f, 5.f, 0, 0, 0, 1},
+    {"identity ties the prediction: the prediction is first", 0.2f, 0.2f, 0.3f, 5.f, 1, 0, 1, 0},
+};
+
+torch::Tensor MaskCaseColumn(float MaskCase::*field) {
+  std::vector<float> values;
+  for (const MaskCase& c : kMaskCases) values.push_back(c.*field);
+  return torch::tensor(values).view({1, 1, 1, static_cast<int64_t>(values.size())});
+}
+
+TEST(StereoLosses, ReferenceMaskIsTheArgminOfPredictionIdentityAndHint) {
+  const torch::Tensor predicted = MaskCaseColumn(&MaskCase::predicted);
+  const torch::Tensor identity = MaskCaseColumn(&MaskCase::identity);
+  const torch::Tensor hint_loss = MaskCaseColumn(&MaskCase::hint_loss);
+  const torch::Tensor hint = MaskCaseColumn(&MaskCase::hint);
+  const LossMasks reference =
+      DepthHintsMasks(HintMaskRule::kReference, predicted, identity, hint_loss, hint);
+  const LossMasks ours = DepthHintsMasks(HintMaskRule::kOurs, predicted, identity, hint_loss, hint);
+  for (size_t i = 0; i < std::size(kMaskCases); ++i) {
+    const MaskCase& c = kMaskCases[i];
+    const int64_t x = static_cast<int64_t>(i);
+    EXPECT_EQ(reference.reprojection[0][0][0][x].item<float>(), c.reference_reprojection) << c.what;
+    EXPECT_EQ(reference.hint[0][0][0][x].item<float>(), c.reference_hint) << c.what;
+    EXPECT_EQ(ours.reprojection[0][0][0][x].item<float>(), c.ours_reprojection) << c.what;
+    EXPECT_EQ(ours.hint[0][0][0][x].item<float>(), c.ours_hint) << c.what;
+  }
+  // Without automasking the identity takes no part: reprojection everywhere, the hint where it
+  // (valid) beats the prediction; both rules agree.
+  const torch::Tensor no_identity;
+  for (const HintMaskRule rule : {HintMaskRule::kReference, HintMaskRule::kOurs}) {
+    const LossMasks masks = DepthHintsMasks(rule, predicted, no_identity, hint_loss, hint);
+    for (size_t i = 0; i < std::size(kMaskCases); ++i) {
+      const MaskCase& c = kMaskCases[i];
+      const int64_t x = static_cast<int64_t>(i);
+      EXPECT_EQ(masks.reprojection[0][0][0][x].item<float>(), 1.f) << c.what;
+      EXPECT_EQ(masks.hint[0][0][0][x].item<float>(),
+                c.hint > 0 && c.hint_loss < c.predicted ? 1.f : 0.f)
+          << HintMaskRuleName(rule) << ": " << c.what;
+    }
+  }
+  EXPECT_EQ(ParseHintMaskRule("reference"), HintMaskRule::kReference);
+  EXPECT_THROW(ParseHintMaskRule("paper"), std::invalid_argument);
 }
 
 TEST(StereoLosses, DispToDepthMapsTheSigmoidToTheDepthRange) {
@@ -156,16 +221,35 @@ TEST(StereoLosses, LossKindsCombineTheTerms) {
               hints.reprojection.item<double>() + hints.hint.item<double>(), 1e-6);
   EXPECT_GT(hints.hint_used_pixels.item<double>(), 0);
   EXPECT_LT(hints.hint_used_pixels.item<double>(), ps.hint_used_pixels.item<double>());
-  // The hint mask at scale 0 is HintMask of the hint's and the prediction's reprojection.
+  // The masks at scale 0 are DepthHintsMasks of the prediction's, the identity's (with the tie
+  // noise drawn from torch's generator) and the hint's reprojection losses.
   const torch::Tensor depth0 = DepthFromSigmoid(disparities[0]);
   const torch::Tensor hint_warp_depth = torch::where(batch.hint > 0, batch.hint, 100.f);
-  const torch::Tensor mask = HintMask(
-      ReprojectionLoss(WarpFromOtherView(batch.source, hint_warp_depth, batch.baseline, camera),
-                       batch.target),
-      ReprojectionLoss(WarpFromOtherView(batch.source, depth0, batch.baseline, camera),
-                       batch.target),
-      batch.hint);
-  EXPECT_EQ(hints.hint_used_pixels.item<double>(), mask.sum().item<double>());
+  const torch::Tensor hint_loss = ReprojectionLoss(
+      WarpFromOtherView(batch.source, hint_warp_depth, batch.baseline, camera), batch.target);
+  const torch::Tensor predicted_loss = ReprojectionLoss(
+      WarpFromOtherView(batch.source, depth0, batch.baseline, camera), batch.target);
+  batch.thin = (torch::rand({2, 1, h, w}) > 0.8).to(torch::kFloat);
+  for (const HintMaskRule rule : {HintMaskRule::kOurs, HintMaskRule::kReference}) {
+    options.mask = rule;
+    torch::manual_seed(11);
+    const LossTerms one_scale = ComputeLosses({disparities[0]}, batch, camera, options);
+    torch::manual_seed(11);
+    const torch::Tensor identity =
+        ReprojectionLoss(batch.source, batch.target) + torch::randn({2, 1, h, w}) * 1e-5;
+    const LossMasks masks = DepthHintsMasks(rule, predicted_loss, identity, hint_loss, batch.hint);
+    EXPECT_EQ(one_scale.hint_used_pixels.item<double>(), masks.hint.sum().item<double>());
+    EXPECT_EQ(one_scale.thin_hint_used_pixels.item<double>(),
+              (masks.hint * batch.thin).sum().item<double>());
+    EXPECT_EQ(one_scale.thin_hint_valid_pixels.item<double>(),
+              ((batch.hint > 0).to(torch::kFloat) * batch.thin).sum().item<double>());
+    EXPECT_NEAR(
+        one_scale.reprojection.item<double>(),
+        ((predicted_loss * masks.reprojection).sum() / masks.reprojection.sum()).item<double>(),
+        1e-6);
+    EXPECT_NEAR(one_scale.hint.item<double>(),
+                HintTerm(depth0, batch.hint, masks.hint).item<double>(), 1e-6);
+  }
   EXPECT_THROW(ParseLossKind("l_sup"), std::invalid_argument);
   EXPECT_EQ(ParseLossKind("l_sum"), LossKind::kSum);
 }

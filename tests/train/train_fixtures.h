@@ -56,9 +56,10 @@ inline TrainingBatch SyntheticPairBatch(int width, int height, uint32_t seed = 3
 }
 
 // A `frames`-frame synthetic drive of `size` under `root` (KITTI raw layout, split.txt) with its
-// hint store hints.h5; the training data options that read them at that size.
+// hint store hints.h5 (with /hints/confidence when `keep_confidence`); the training data
+// options that read them at that size.
 inline TrainingDataOptions WriteSyntheticDrive(const std::filesystem::path& root, int frames,
-                                               cv::Size size) {
+                                               cv::Size size, bool keep_confidence = false) {
   SyntheticSequenceOptions options;
   options.width = size.width;
   options.height = size.height;
@@ -70,6 +71,7 @@ inline TrainingDataOptions WriteSyntheticDrive(const std::filesystem::path& root
   generate.split_path = (root / "split.txt").string();
   generate.out_path = (root / "hints.h5").string();
   generate.hint_size = size;
+  generate.fusion.keep_confidence = keep_confidence;
   RunGenerate(generate, nullptr);
   TrainingDataOptions data;
   data.kitti_root = root.string();

@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 
 #include "dataset/split_list.h"
 #include "dataset/synthetic_sequence.h"
 #include "pipeline/generate_pipeline.h"
+#include "store/hint_store_reader.h"
 #include "test_support.h"
 #include "train_fixtures.h"
 
@@ -15,12 +18,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A two-frame synthetic drive at 192x64 with its hint store, made once for the suite.
+// A two-frame synthetic drive at 192x64 with its hint store (with confidence), made once for the
+// suite.
 class TrainingDataTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = new fs::path(testing::MakeScratchDir("training_data"));
-    options_ = new TrainingDataOptions(testing::WriteSyntheticDrive(*root_, 2, {192, 64}));
+    options_ = new TrainingDataOptions(
+        testing::WriteSyntheticDrive(*root_, 2, {192, 64}, /*keep_confidence=*/true));
   }
   static void TearDownTestSuite() {
     delete root_;
@@ -43,11 +48,16 @@ TEST_F(TrainingDataTest, FlipMovesImagesHintAndStereoDirectionTogether) {
   ASSERT_EQ(plain.size(), 4u);
   options.flip = true;
   const TrainingSet flipping(options);
+  ASSERT_TRUE(plain.has_thin_masks());
   int flipped = 0;
   for (size_t index : {0, 1}) {  // a left and a right base image
     const TrainingExample reference = plain.Load(index, 0);
     EXPECT_FLOAT_EQ(reference.baseline, plain.image(index).side == Side::kLeft ? -0.1f : 0.1f);
     EXPECT_GT((reference.hint > 0).to(torch::kFloat).mean().item<double>(), 0.5);
+    ASSERT_TRUE(reference.thin.defined());
+    const double thin_share = reference.thin.mean().item<double>();
+    EXPECT_GT(thin_share, 0.0);
+    EXPECT_LT(thin_share, 0.5);
     for (uint64_t seed = 0; seed < 8; ++seed) {
       const TrainingExample example = flipping.Load(index, seed);
       if (example.baseline == reference.baseline) {
@@ -59,6 +69,7 @@ TEST_F(TrainingDataTest, FlipMovesImagesHintAndStereoDirectionTogether) {
       EXPECT_TRUE(torch::equal(example.target, reference.target.flip({2})));
       EXPECT_TRUE(torch::equal(example.source, reference.source.flip({2})));
       EXPECT_TRUE(torch::equal(example.hint, reference.hint.flip({2})));
+      EXPECT_TRUE(torch::equal(example.thin, reference.thin.flip({2})));
     }
   }
   EXPECT_GT(flipped, 0);
@@ -99,6 +110,92 @@ TEST_F(TrainingDataTest, LoaderGivesTheSameBatchesWhateverThePrefetch) {
   EXPECT_TRUE(torch::equal(a.stereo.baseline, b.stereo.baseline));
   EXPECT_FALSE(one.Next(&a));
   EXPECT_FALSE(three.Next(&b));
+}
+
+TEST_F(TrainingDataTest, ThinMasksAreTheGeneratorsAtTheTrainingSize) {
+  TrainingDataOptions options = Options();
+  options.flip = false;
+  const TrainingSet set(options);
+  const ImageId& id = set.image(0);
+  const cv::Mat mask = cv::imread((fs::path(options.kitti_root) / id.sequence /
+                                   ThinMaskFolder(id.side) / (FrameFileStem(id.frame) + ".png"))
+                                      .string(),
+                                  cv::IMREAD_GRAYSCALE);
+  ASSERT_EQ(mask.size(), options.size);  // stored at the training size: nothing to resize
+  const torch::Tensor thin = set.Load(0, 0).thin;
+  int64_t thin_pixels = 0;
+  for (int y = 0; y < mask.rows; ++y) {
+    for (int x = 0; x < mask.cols; ++x) {
+      const bool expected = mask.at<uint8_t>(y, x) > 0;
+      ASSERT_EQ(thin[0][y][x].item<float>(), expected ? 1.f : 0.f) << x << "," << y;
+      thin_pixels += expected;
+    }
+  }
+  EXPECT_GT(thin_pixels, 0);
+  // A drive without the masks (a KITTI one) gives examples without them.
+  const fs::path dir = testing::MakeScratchDir("no_thin_masks");
+  fs::copy(options.kitti_root, dir, fs::copy_options::recursive);
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    fs::remove_all(dir / id.sequence / ThinMaskFolder(side));
+  }
+  options.kitti_root = dir.string();
+  options.hint_store.clear();
+  const TrainingSet kitti_like(options);
+  EXPECT_FALSE(kitti_like.has_thin_masks());
+  EXPECT_FALSE(kitti_like.Load(0, 0).thin.defined());
+}
+
+TEST_F(TrainingDataTest, MinHintConfidenceMakesLessConfidentHintsHoles) {
+  TrainingDataOptions options = Options();
+  options.flip = false;
+  const TrainingSet all(options);
+  const HintStoreReader store(options.hint_store);
+  ASSERT_TRUE(store.HasConfidence());
+  const size_t row = *store.Find(all.image(0));
+  const cv::Mat confidence = store.ReadConfidence(row, options.size);
+  // A threshold inside the stored range: some hints stay, some go.
+  std::vector<uint8_t> values;
+  for (int y = 0; y < confidence.rows; ++y) {
+    for (int x = 0; x < confidence.cols; ++x) {
+      if (confidence.at<uint8_t>(y, x) > 0) values.push_back(confidence.at<uint8_t>(y, x));
+    }
+  }
+  ASSERT_FALSE(values.empty());
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  const int threshold = values[values.size() / 2];
+  ASSERT_GT(threshold, 1);
+  options.min_hint_confidence = threshold;
+  const TrainingSet confident(options);
+  const torch::Tensor hint = all.Load(0, 0).hint, kept = confident.Load(0, 0).hint;
+  int64_t dropped = 0, stayed = 0;
+  for (int y = 0; y < confidence.rows; ++y) {
+    for (int x = 0; x < confidence.cols; ++x) {
+      const float h = hint[0][y][x].item<float>(), k = kept[0][y][x].item<float>();
+      const int c = confidence.at<uint8_t>(y, x);
+      if (h > 0 && c >= threshold) {
+        ASSERT_EQ(k, h) << x << "," << y;
+        ++stayed;
+      } else {
+        ASSERT_EQ(k, 0.f) << x << "," << y << " confidence " << c;
+        dropped += h > 0;
+      }
+    }
+  }
+  EXPECT_GT(dropped, 0);
+  EXPECT_GT(stayed, 0);
+  // A store without confidence cannot be thresholded: the error names the store.
+  const fs::path dir = testing::MakeScratchDir("no_confidence");
+  const TrainingDataOptions plain = testing::WriteSyntheticDrive(dir, 1, options.size);
+  options.kitti_root = plain.kitti_root;
+  options.split_path = plain.split_path;
+  options.hint_store = plain.hint_store;
+  try {
+    TrainingSet set(options);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find(plain.hint_store), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("confidence"), std::string::npos) << error.what();
+  }
 }
 
 TEST_F(TrainingDataTest, MissingImagesAndHintsAreNamedBeforeTraining) {

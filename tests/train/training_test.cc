@@ -66,6 +66,7 @@ TEST(Training, CheckpointResumeGivesTheSameNextStep) {
   config.size = cv::Size(w, h);
   config.batch_size = 2;
   config.loss.kind = LossKind::kDepthHints;
+  config.loss.mask = HintMaskRule::kReference;
   config.seed = 5;
   Trainer trainer(config);
   for (int i = 0; i < 3; ++i) trainer.Step(batch);
@@ -79,6 +80,7 @@ TEST(Training, CheckpointResumeGivesTheSameNextStep) {
   EXPECT_EQ(resumed->epoch(), 2);
   EXPECT_EQ(resumed->next_batch(), 1);
   EXPECT_EQ(resumed->config().loss.kind, LossKind::kDepthHints);
+  EXPECT_EQ(resumed->config().loss.mask, HintMaskRule::kReference);
   EXPECT_EQ(resumed->config().seed, 5u);
   const StepResult actual = resumed->Step(batch);
   EXPECT_DOUBLE_EQ(actual.total, expected.total);
