@@ -18,8 +18,8 @@
 # Usage: pipelines/train/prove_depth_hints.sh [WORK_DIR]      (default build/proof)
 # Settings (environment): DEPTH_HINTS (the binary), SHARED (../shared), SIZE, BATCH,
 # REAL_STEPS, SYNTH_STEPS, LR_STEP, THREADS, SYNTH_TRAIN_FRAMES, SYNTH_TEST_FRAMES, SYNTH_SIZE,
-# SEEDS, MIN_HINT_CONFIDENCE, RUNS (the run names, default all), JOBS (runs at once), STAGES (any
-# of "data train evaluate"). CI runs a smoke version with a few steps:
+# SEEDS, MIN_HINT_CONFIDENCE, RUNS (the run names, default all), PARTS (default "synth real"),
+# JOBS (runs at once), STAGES (any of "data train evaluate"). CI runs a smoke version with a few steps:
 #   SMOKE=1 pipelines/train/prove_depth_hints.sh build/proof-smoke
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -34,7 +34,10 @@ size="${SIZE:-192x64}"
 batch="${BATCH:-4}"
 seeds="${SEEDS:-1 2 3}"
 first_seed="${seeds%% *}"
-min_confidence="${MIN_HINT_CONFIDENCE:-33}"
+# 128 drops 8 % of the synthetic street's reference-rule hints (22 % on thin structures); 33, the
+# threshold of generate --holes confidence, drops 0.5 % and changes nothing (docs/training.md).
+min_confidence="${MIN_HINT_CONFIDENCE:-128}"
+parts="${PARTS:-synth real}"
 real_steps="${REAL_STEPS:-600}"
 synth_steps="${SYNTH_STEPS:-1200}"
 # Torch threads per run and runs at once. On a busy machine one torch thread per run is far
@@ -141,7 +144,7 @@ start=$SECONDS
 running=0
 failed=0
 for run in $runs; do
-  for part in synth real; do
+  for part in $parts; do
     if ((running >= jobs)); then
       wait -n || failed=1
       running=$((running - 1))
@@ -159,8 +162,10 @@ done
 log "runs took $(((SECONDS - start) / 60)) min"
 
 if has_stage evaluate; then
-  "$bin" evaluate "$work/real_hints.h5" --kitti-root "$real_root" --json --quiet \
-    > "$work/real/hints.eval.json"
+  if [[ " $parts " == *" real "* ]]; then
+    "$bin" evaluate "$work/real_hints.h5" --kitti-root "$real_root" --json --quiet \
+      > "$work/real/hints.eval.json"
+  fi
   /usr/bin/python3 "$repo/pipelines/train/proof_tables.py" "$work" $runs > "$work/proof.md"
   cat "$work/proof.md"
 fi
