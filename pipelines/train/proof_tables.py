@@ -41,6 +41,16 @@ def share(value):
     return "-" if value is None else f"{100 * value:.1f} %"
 
 
+def describe(name, train):
+    """The run's name and what sets it apart."""
+    notes = []
+    if train.get("mask", "ours") != "ours":
+        notes.append(f"--mask {train['mask']}")
+    if train.get("min_hint_confidence", 0) > 0:
+        notes.append(f"confidence >= {train['min_hint_confidence']}")
+    return name + (f" ({', '.join(notes)})" if notes else "")
+
+
 def run_name(run):
     return run.split(".seed")[0]
 
@@ -74,7 +84,8 @@ def table(groups, sources):
         hinted = runs[0]["train"]["loss"] != "photometric"
         for source, label in sources:
             scores = [overall(r["eval"], source) for r in runs]
-            row = [name if label == "all" else "", str(len(runs)), label]
+            row = [describe(name, runs[0]["train"]) if label == "all" else "", str(len(runs)),
+                   label]
             row += [cell([s[m] for s in scores]) for m in METRICS]
             if label == "all":
                 row.append(cell([r["train"]["seconds"] / 60 for r in runs], 1) + " min")

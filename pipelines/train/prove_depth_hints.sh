@@ -7,7 +7,8 @@
 #              another street (test drive) against the known depth, overall and on thin
 #              structures alone.
 # Runs: photometric and depth-hints with every seed of SEEDS; l_ps, l_sum, depth-hints with
-# confidence-filtered hints (depth-hints_conf: --min-hint-confidence MIN_HINT_CONFIDENCE) and
+# confidence-filtered hints (depth-hints_conf: --min-hint-confidence MIN_HINT_CONFIDENCE; a run
+# named depth-hints_confN uses N) and
 # depth-hints with the reference trainer's mask (depth-hints_refmask: --mask reference) with the
 # first seed. The hints are generate's defaults (hole rule reference) with --keep-confidence. The
 # synthetic training street's hints are also made with the other hole rules and scored against
@@ -106,10 +107,11 @@ train() {  # part run
   local name="${run%.seed*}" seed="$first_seed" extra=() root split hints steps
   [[ "$run" == *.seed* ]] && seed="${run##*.seed}"
   local loss="${name%_refmask}"
-  loss="${loss%_conf}"
+  loss="${loss%_conf*}"
   case "$name" in
     *_refmask) extra=(--mask reference) ;;
     *_conf) extra=(--min-hint-confidence "$min_confidence") ;;
+    *_conf[0-9]*) extra=(--min-hint-confidence "${name##*_conf}") ;;
   esac
   if [[ "$part" == real ]]; then
     root="$real_root" split="$real_split" hints="$work/real_hints.h5" steps="$real_steps"
