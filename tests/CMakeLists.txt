@@ -19,12 +19,14 @@ set(system_tests
   # /usr/bin/python3 with h5py, numpy, PIL:
   Readers.* PillowReferenceTest.* H5pyCompatTest.* NpyExportTest.WritesWhatNumpySaveWrites
   HintEncodingTest.ChunksAreTheOnesHdf5WritesThroughItsFilters
+  HintEncodingTest.SzipChunksRoundTripAndAreHdf5sOwnBytes
   HintStoreTest.ReaderRejectsOtherHdf5FilesAndSchemaVersions
   HintStoreTest.ReadsSchema1StoresWithoutCalibration
   HintStoreTest.Schema3AttributesRoundTripAndAnUnknownHoleRuleIsRefused
   VerifyTest.ACorruptChunkNamesItsImage VerifyTest.AnIndexThatDisagreesWithTheDataNamesEachImage
   VerifyTest.AMissingChunkOrAMissingAttributeIsDamage VerifyTest.AFileThatIsNotAStoreIsDamaged
   VerifyTest.FailedImagesAreListedWithTheirReason VerifyTest.APartialStoreWithPendingRowsIsIncomplete
+  Merge.NegativeShardRowRangesAreRefused
 )
 set(integration_tests
   StereoCorpusTest.*         # depth-hints generate/verify/inspect/evaluate on KITTI 2015, Middlebury

@@ -15,10 +15,10 @@
 
 #include "dataset/kitti_layout.h"
 #include "dataset/split_list.h"
-#include "dataset/synthetic_sequence.h"
 #include "image/image_io.h"
 #include "image/pillow_resize.h"
 #include "store/hint_store_reader.h"
+#include "synthetic/synthetic_sequence.h"
 
 namespace depth_hints {
 namespace {

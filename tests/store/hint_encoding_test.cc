@@ -160,7 +160,7 @@ StoreAttributes SzipAttributes(cv::Size size) {
 // the bytes HDF5 itself writes through H5Pset_szip (h5py decodes ours and encodes theirs:
 // Debian's h5py reads and writes SZIP). Where SZIP does not shrink the data (the random hints)
 // HDF5 stores the chunk unfiltered; ours stays SZIP-coded, a little larger, and decodes the same.
-TEST(HintEncodingTest, SzipStoresRoundTripVerifyMergeAndAreHdf5sOwnBytes) {
+TEST(HintEncodingTest, SzipChunksRoundTripAndAreHdf5sOwnBytes) {
   ASSERT_EQ(StoreCodecUnavailable(StoreCodec::kSzip), "") << "Debian's HDF5 has SZIP";
   const auto dir = MakeScratchDir("szip_store");
   std::mt19937 rng(7);
