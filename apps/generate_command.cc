@@ -375,7 +375,9 @@ void AddGenerateCommand(CLI::App& app, int* status) {
       ->check(CountOrZero("all cores"))
       ->capture_default_str();
   command
-      ->add_option("--in-flight", o.images_in_flight, "images in memory at once (0: 2 per thread)")
+      ->add_option("--in-flight", o.pairs_in_flight,
+                   "stereo pairs in memory at once, each making the sides of it the split lists "
+                   "(0: 2 per thread)")
       ->check(CountOrZero("2 per thread"))
       ->capture_default_str();
   command->add_option("--deflate-level", o.deflate_level, "store compression 0..9")

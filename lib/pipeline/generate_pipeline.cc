@@ -190,49 +190,79 @@ std::optional<cv::Size> FirstPairSize(const std::vector<PairFiles>& files) {
   return std::nullopt;
 }
 
-void ComputeImage(const GenerateOptions& options, const SweepMatcher& matcher,
-                  const HintCamera& camera, FusionWorkspace* workspace, ImageTask& task) {
-  if (task.record.status == ImageStatus::kFailed) return;  // a bad split or manifest line
-  const ImageId& id = task.record.id;
-  const cv::Size hint_size(camera.width, camera.height);
+// The rows made from one stereo pair: both sides of a frame when the job has both, so the pair
+// is decoded and resized once for the two of them.
+struct PairTask {
+  std::vector<ImageTask> images;
+};
+
+// Runs `work`; an error of the input (a file, the memory left, OpenCV on this pair) becomes the
+// failure of every task in `tasks`, named after `file`.
+template <typename Work>
+void RecordFailure(const std::vector<ImageTask*>& tasks, const std::string& file, Work&& work) {
+  std::string error;
   try {
+    work();
+    return;
+  } catch (const InputError& input_error) {
+    error = input_error.what();
+  } catch (const std::bad_alloc&) {
+    // One image too large for the memory left fails alone; the others go on.
+    error = fmt::format("{}: out of memory while making the hint of this pair", file);
+  } catch (const cv::Exception& cv_error) {
+    error = fmt::format("{}: {}", file,
+                        cv_error.code == cv::Error::StsNoMem
+                            ? std::string("out of memory while making the hint of this pair")
+                            : "OpenCV failed on this pair: " + cv_error.msg);
+  }
+  for (ImageTask* task : tasks) {
+    task->record.status = ImageStatus::kFailed;
+    task->record.error = error;
+  }
+}
+
+void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
+                 const HintCamera& camera, FusionWorkspace* workspace, PairTask& pair_task) {
+  std::vector<ImageTask*> tasks;
+  for (ImageTask& task : pair_task.images) {
+    // A bad split or manifest line has failed already.
+    if (task.record.status != ImageStatus::kFailed) tasks.push_back(&task);
+  }
+  if (tasks.empty()) return;
+  const PairFiles& files = tasks.front()->files;
+  const cv::Size hint_size(camera.width, camera.height);
+  StereoPair pair;
+  bool loaded = false;
+  RecordFailure(tasks, files.left, [&] {
     const auto start = Clock::now();
-    const StereoPair pair = LoadStereoPairFiles(task.files.left, task.files.right, hint_size);
-    task.seconds.read = SecondsSince(start);
+    pair = LoadStereoPairFiles(files.left, files.right, hint_size);
+    tasks.front()->seconds.read = SecondsSince(start);
     if (options.native_size && pair.source_size != hint_size) {
       throw InputError(fmt::format(
           "{} is {}x{}, but this store holds the native size of its first image, {}x{}: give "
           "--size to resize images of several sizes",
-          task.files.left, pair.source_size.width, pair.source_size.height, hint_size.width,
+          files.left, pair.source_size.width, pair.source_size.height, hint_size.width,
           hint_size.height));
     }
-    HintTimings timings;
-    const FusedHint hint =
-        MakeHint(pair, id.side, matcher, camera, options.fusion, workspace, &timings);
-    task.seconds.match = timings.match;
-    task.seconds.fuse = timings.fuse;
-    const auto encode_start = Clock::now();
-    task.hint = EncodeHint(hint, options.deflate_level, options.codec);
-    task.seconds.encode = SecondsSince(encode_start);
-    task.record.source_width = pair.source_size.width;
-    task.record.source_height = pair.source_size.height;
-    task.record.coverage = static_cast<float>(hint.coverage);
-    task.record.status = ImageStatus::kDone;
-  } catch (const InputError& error) {
-    task.record.status = ImageStatus::kFailed;
-    task.record.error = error.what();
-  } catch (const std::bad_alloc&) {
-    // One image too large for the memory left fails alone; the others go on.
-    task.record.status = ImageStatus::kFailed;
-    task.record.error =
-        fmt::format("{}: out of memory while making the hint of this pair", task.files.left);
-  } catch (const cv::Exception& error) {
-    task.record.status = ImageStatus::kFailed;
-    task.record.error =
-        fmt::format("{}: {}", task.files.left,
-                    error.code == cv::Error::StsNoMem
-                        ? std::string("out of memory while making the hint of this pair")
-                        : "OpenCV failed on this pair: " + error.msg);
+    loaded = true;
+  });
+  if (!loaded) return;
+  for (ImageTask* task : tasks) {
+    RecordFailure({task}, files.left, [&] {
+      HintTimings timings;
+      const FusedHint hint =
+          MakeHint(pair, task->record.id.side, matcher, camera, options.fusion, workspace,
+                   &timings);
+      task->seconds.match = timings.match;
+      task->seconds.fuse = timings.fuse;
+      const auto encode_start = Clock::now();
+      task->hint = EncodeHint(hint, options.deflate_level, options.codec);
+      task->seconds.encode = SecondsSince(encode_start);
+      task->record.source_width = pair.source_size.width;
+      task->record.source_height = pair.source_size.height;
+      task->record.coverage = static_cast<float>(hint.coverage);
+      task->record.status = ImageStatus::kDone;
+    });
   }
 }
 
@@ -244,6 +274,27 @@ struct Job {
   std::optional<ShardPlacement> placement;  // set for a shard store
   std::string store_path, partial_path, journal_path;
 };
+
+// The rows still to make, grouped by stereo pair (the two sides of a frame, wherever the split
+// lists them), in the order of each pair's first row.
+std::vector<std::vector<size_t>> PairsToMake(const Job& job, const std::vector<bool>& journaled) {
+  std::vector<std::vector<size_t>> pairs;
+  std::map<std::pair<std::string, std::string>, size_t> pair_of_files;
+  for (size_t row = 0; row < job.rows.size(); ++row) {
+    if (journaled[row]) continue;
+    const PairFiles& files = job.files[row];
+    if (!files.left.empty()) {
+      const auto [found, added] =
+          pair_of_files.emplace(std::make_pair(files.left, files.right), pairs.size());
+      if (!added) {
+        pairs[found->second].push_back(row);
+        continue;
+      }
+    }
+    pairs.push_back({row});
+  }
+  return pairs;
+}
 
 // Throws std::runtime_error when a file generate writes (the store, its .partial, .journal and
 // summary) is one of its inputs (split list, manifest, an image of any row): it would be
@@ -650,7 +701,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
 
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
-  const size_t tokens = options.images_in_flight > 0 ? options.images_in_flight : 2 * threads;
+  const size_t tokens = options.pairs_in_flight > 0 ? options.pairs_in_flight : 2 * threads;
   const SweepMatcher matcher(job.attributes.sweep, options.matcher);
   // Fusion never waits on TBB, so a thread never uses its workspace for two images at once.
   tbb::enumerable_thread_specific<FusionWorkspace> workspaces;
@@ -666,66 +717,72 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   for (const JournalEntry& entry : journal.loaded()) coverage_sum += entry.coverage;
   const auto stop_signal = [&stop] { return stop ? stop() : 0; };
   std::vector<ImageTask> failures;
-  size_t next_row = 0;
+  const std::vector<std::vector<size_t>> pairs = PairsToMake(job, journaled);
+  size_t next_pair = 0;
   if (progress) progress(summary.images_done, 0, summary.images_total);
   const auto pipeline_start = Clock::now();
   auto last_sync = pipeline_start;
+  const auto write = [&](ImageTask& task) {
+    const auto write_start = Clock::now();
+    StageSeconds& total = summary.stage_seconds;
+    total.read += task.seconds.read;
+    total.match += task.seconds.match;
+    total.fuse += task.seconds.fuse;
+    total.encode += task.seconds.encode;
+    if (task.hint) {
+      journal.Append(task.row, SplitLineText(task.record.id), task.record, *task.hint);
+      ++summary.images_done;
+      coverage_sum += task.record.coverage;
+    } else {
+      summary.failures.push_back({SplitLineText(task.record.id), task.record.error});
+      ++summary.images_failed;
+      failures.push_back(std::move(task));
+    }
+    if (SecondsSince(last_sync) > kJournalSyncSeconds) {
+      journal.Sync();
+      last_sync = Clock::now();
+    }
+    total.write += SecondsSince(write_start);
+    if (progress) {
+      progress(summary.images_done + summary.images_failed, summary.images_failed,
+               summary.images_total);
+    }
+  };
   try {
     tbb::parallel_pipeline(
         tokens,
-        tbb::make_filter<void, std::shared_ptr<ImageTask>>(
+        tbb::make_filter<void, std::shared_ptr<PairTask>>(
             tbb::filter_mode::serial_in_order,
-            [&](tbb::flow_control& flow) -> std::shared_ptr<ImageTask> {
-              while (next_row < job.rows.size() && journaled[next_row]) ++next_row;
-              if (next_row == job.rows.size() || stop_signal() != 0) {
+            [&](tbb::flow_control& flow) -> std::shared_ptr<PairTask> {
+              if (next_pair == pairs.size() || stop_signal() != 0) {
                 flow.stop();
                 return nullptr;
               }
-              auto task = std::make_shared<ImageTask>();
-              task->row = next_row;
-              task->files = job.files[next_row];
-              task->record = job.rows[next_row++];
+              auto task = std::make_shared<PairTask>();
+              for (size_t row : pairs[next_pair]) {
+                ImageTask& image = task->images.emplace_back();
+                image.row = row;
+                image.files = job.files[row];
+                image.record = job.rows[row];
+              }
+              ++next_pair;
               return task;
             }) &
-            tbb::make_filter<std::shared_ptr<ImageTask>, std::shared_ptr<ImageTask>>(
+            tbb::make_filter<std::shared_ptr<PairTask>, std::shared_ptr<PairTask>>(
                 tbb::filter_mode::parallel,
-                [&](std::shared_ptr<ImageTask> task) -> std::shared_ptr<ImageTask> {
+                [&](std::shared_ptr<PairTask> task) -> std::shared_ptr<PairTask> {
                   if (stop_signal() != 0) return nullptr;  // dropped: a re-run makes it
-                  if (in_flight) ++*in_flight;
-                  ComputeImage(options, matcher, job.attributes.camera, &workspaces.local(), *task);
-                  if (in_flight) --*in_flight;
+                  const int images = static_cast<int>(task->images.size());
+                  if (in_flight) *in_flight += images;
+                  ComputePair(options, matcher, job.attributes.camera, &workspaces.local(), *task);
+                  if (in_flight) *in_flight -= images;
                   return task;
                 }) &
-            tbb::make_filter<std::shared_ptr<ImageTask>,
-                             void>(tbb::filter_mode::serial_in_order, [&](std::shared_ptr<ImageTask>
-                                                                              task) {
-              if (!task) return;
-              const auto write_start = Clock::now();
-              if (task->hint) {
-                journal.Append(task->row, SplitLineText(task->record.id), task->record,
-                               *task->hint);
-                ++summary.images_done;
-                coverage_sum += task->record.coverage;
-              } else {
-                summary.failures.push_back({SplitLineText(task->record.id), task->record.error});
-                ++summary.images_failed;
-                failures.push_back(std::move(*task));
-              }
-              if (SecondsSince(last_sync) > kJournalSyncSeconds) {
-                journal.Sync();
-                last_sync = Clock::now();
-              }
-              StageSeconds& total = summary.stage_seconds;
-              total.read += task->seconds.read;
-              total.match += task->seconds.match;
-              total.fuse += task->seconds.fuse;
-              total.encode += task->seconds.encode;
-              total.write += SecondsSince(write_start);
-              if (progress) {
-                progress(summary.images_done + summary.images_failed, summary.images_failed,
-                         summary.images_total);
-              }
-            }));
+            tbb::make_filter<std::shared_ptr<PairTask>, void>(
+                tbb::filter_mode::serial_in_order, [&](std::shared_ptr<PairTask> task) {
+                  if (!task) return;
+                  for (ImageTask& image : task->images) write(image);
+                }));
     journal.Sync();
     summary.run_seconds = SecondsSince(pipeline_start);
   } catch (const StoreError& failure) {

@@ -57,7 +57,7 @@ struct GenerateOptions {
   // made for), rounded to multiples of 16; for a sweep that was not given explicitly.
   bool scale_sweep = false;
   int threads = 0;           // 0: all cores
-  int images_in_flight = 0;  // 0: 2 per thread
+  int pairs_in_flight = 0;  // stereo pairs in memory at once; 0: 2 per thread
   int deflate_level = kDefaultDeflateLevel;
   StoreCodec codec = StoreCodec::kDeflate;  // how the store's chunks are compressed
   std::string tool_version;
@@ -94,7 +94,8 @@ struct GenerateSummary {
 };
 
 // Called once before the first image (done = the images of an earlier run, resumed), then
-// from the writing thread after each image, in split order.
+// from the writing thread after each image, in split order but that the second side of a frame
+// follows its first (the two are made from one decoded pair).
 using ProgressCallback = std::function<void(size_t done, size_t failed, size_t total)>;
 // Polled while images are read in: a signal number to stop (see ScopedStopSignals), else 0.
 using StopCheck = std::function<int()>;

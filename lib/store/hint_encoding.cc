@@ -32,15 +32,39 @@ std::vector<uint8_t> Shuffle(const cv::Mat& image) {
   return shuffled;
 }
 
-// HDF5's deflate filter: one zlib stream made by compress2 at `level`.
-std::vector<uint8_t> Deflate(const std::vector<uint8_t>& bytes, int level) {
-  uLongf size = compressBound(bytes.size());
-  std::vector<uint8_t> compressed(size);
-  const int status = compress2(compressed.data(), &size, bytes.data(), bytes.size(), level);
+// How the planes of a shuffled chunk are best compressed (measured on KITTI hints): a disparity's
+// low bytes need zlib's match search; its high bytes and the one-byte maps are long runs, which
+// Z_RLE codes in fewer bytes and about half the time.
+enum class PlaneCoding { kMatches, kRuns };
+
+// HDF5's deflate filter: one zlib stream of the planes of `shuffled` (equal parts, in order),
+// each coded as `planes` says, at `level` (0 stores them all). Any inflater decodes it as one.
+std::vector<uint8_t> Deflate(const std::vector<uint8_t>& shuffled,
+                             const std::vector<PlaneCoding>& planes, int level) {
+  const auto strategy = [&](size_t plane) {
+    return planes[plane] == PlaneCoding::kRuns ? Z_RLE : Z_DEFAULT_STRATEGY;
+  };
+  z_stream stream{};
+  int status = deflateInit2(&stream, level, Z_DEFLATED, 15, 8, strategy(0));
   if (status == Z_MEM_ERROR) throw std::bad_alloc();
-  if (status != Z_OK) {
-    throw std::runtime_error("zlib compress2 failed with status " + std::to_string(status));
+  if (status != Z_OK) throw std::runtime_error("zlib deflateInit2 failed: " + std::to_string(status));
+  // Room for stored blocks (the worst case) and one block end per plane.
+  std::vector<uint8_t> compressed(deflateBound(&stream, shuffled.size()) + 64 * planes.size());
+  stream.next_out = compressed.data();
+  stream.avail_out = static_cast<uInt>(compressed.size());
+  const size_t plane_bytes = shuffled.size() / planes.size();
+  for (size_t plane = 0; plane < planes.size() && status == Z_OK; ++plane) {
+    if (plane > 0 && strategy(plane) != strategy(plane - 1)) {
+      status = deflateParams(&stream, level, strategy(plane));  // ends the block coded so far
+    }
+    stream.next_in = const_cast<Bytef*>(shuffled.data() + plane * plane_bytes);
+    stream.avail_in = static_cast<uInt>(plane_bytes);
+    if (status == Z_OK) status = deflate(&stream, plane + 1 == planes.size() ? Z_FINISH : Z_NO_FLUSH);
   }
+  const size_t size = stream.total_out;
+  deflateEnd(&stream);
+  if (status == Z_MEM_ERROR) throw std::bad_alloc();
+  if (status != Z_STREAM_END) throw std::runtime_error("zlib deflate failed: " + std::to_string(status));
   compressed.resize(size);
   return compressed;
 }
@@ -109,10 +133,12 @@ EncodedHint EncodeHint(const FusedHint& hint, int deflate_level, StoreCodec code
   encoded.size = hint.disparity.size();
   encoded.disparity_chunk = codec == StoreCodec::kSzip
                                 ? Szip(hint.disparity)
-                                : Deflate(Shuffle(hint.disparity), deflate_level);
-  encoded.setting_chunk = Deflate(Shuffle(hint.setting), deflate_level);
+                                : Deflate(Shuffle(hint.disparity),
+                                          {PlaneCoding::kMatches, PlaneCoding::kRuns}, deflate_level);
+  encoded.setting_chunk = Deflate(Shuffle(hint.setting), {PlaneCoding::kRuns}, deflate_level);
   if (!hint.confidence.empty()) {
-    encoded.confidence_chunk = Deflate(Shuffle(hint.confidence), deflate_level);
+    encoded.confidence_chunk =
+        Deflate(Shuffle(hint.confidence), {PlaneCoding::kMatches}, deflate_level);
   }
   return encoded;
 }

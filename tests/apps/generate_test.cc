@@ -146,6 +146,58 @@ TEST(Generate, ReadsJpegCopiesOfKittiFrames) {
   }
 }
 
+// The two sides of a frame are made from one decoded pair wherever the split lists them: the
+// hints equal those of jobs listing one side only, and a bad file fails both sides, named once
+// per row.
+TEST(Generate, BothSidesOfAFrameListedApartGetTheHintsOfOneSidedJobs) {
+  const fs::path root = SampleTree("generate_sides_apart", 4);
+  fs::remove(Image(root, 3, "image_03"));
+  const std::string sequence = "2000_01_01/2000_01_01_drive_0001_sync ";
+  const std::vector<std::string> mixed = {"0 l", "1 l", "3 r", "2 r", "0 r", "3 l", "1 r"};
+  const auto write_split = [&](const fs::path& path, const std::vector<std::string>& lines) {
+    std::ofstream split(path);
+    for (const std::string& line : lines) split << sequence << line << "\n";
+  };
+  write_split(root / "mixed.txt", mixed);
+  std::vector<std::string> one_side[2];
+  for (const std::string& line : mixed) one_side[line.back() == 'r'].push_back(line);
+  write_split(root / "left.txt", one_side[0]);
+  write_split(root / "right.txt", one_side[1]);
+  for (const char* name : {"mixed", "left", "right"}) {
+    std::string output;
+    EXPECT_EQ(testing::RunDepthHints("generate --kitti-root " + root.string() + " --split " +
+                                         (root / name).string() + ".txt --out " +
+                                         (root / name).string() + ".h5" + kSmallJob,
+                                     &output),
+              3)
+        << output;
+  }
+  const HintStoreReader store((root / "mixed.h5").string());
+  const HintStoreReader left((root / "left.h5").string()), right((root / "right.h5").string());
+  ASSERT_EQ(store.size(), mixed.size());
+  size_t next[2] = {0, 0};
+  for (size_t row = 0; row < store.size(); ++row) {
+    const ImageRecord& record = store.record(row);
+    const bool is_right = record.id.side == Side::kRight;
+    const HintStoreReader& alone = is_right ? right : left;
+    const size_t alone_row = next[is_right]++;
+    SCOPED_TRACE(mixed[row]);
+    ASSERT_TRUE(alone.record(alone_row).id == record.id);
+    ASSERT_EQ(record.status, alone.record(alone_row).status);
+    if (record.id.frame == 3) {
+      EXPECT_EQ(record.status, ImageStatus::kFailed);
+      EXPECT_NE(record.error.find(Image(root, 3, "image_03").stem().string()), std::string::npos)
+          << record.error;
+      continue;
+    }
+    ASSERT_EQ(record.status, ImageStatus::kDone);
+    const FusedHint hint = store.ReadHint(row), expected = alone.ReadHint(alone_row);
+    EXPECT_EQ(cv::countNonZero(hint.disparity != expected.disparity), 0);
+    EXPECT_EQ(cv::countNonZero(hint.setting != expected.setting), 0);
+    EXPECT_EQ(record.coverage, alone.record(alone_row).coverage);
+  }
+}
+
 TEST(Generate, BothMatchersMakeTheSameHintsAndTheStoreSaysWhich) {
   DEPTH_HINTS_REQUIRE_SHARED();
   const fs::path dir = testing::MakeScratchDir("generate_matchers");

@@ -164,7 +164,7 @@ TEST(Resume, ASecondRunOfTheSameJobIsRefusedWhileTheFirstRuns) {
 }
 
 TEST(Resume, StopSignalsEndCleanlyWithTheResumableStatus) {
-  const Sample sample = MakeSample("resume_signals", 12);
+  const Sample sample = MakeSample("resume_signals", 20);
   const fs::path reference = sample.dir / "reference.h5";
   std::string output;
   ASSERT_EQ(testing::RunDepthHints(

@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <random>
 #include <stdexcept>
@@ -94,17 +95,26 @@ TEST(HintEncodingTest, RejectsBadInput) {
 
 // The chunks written with H5Dwrite_chunk are byte for byte the ones HDF5 makes when h5py writes
 // the same images through the dataset's own shuffle + deflate pipeline.
-TEST(HintEncodingTest, ChunksAreTheOnesHdf5WritesThroughItsFilters) {
+// HDF5's own filters (through h5py) decode our chunks to the images, the datasets advertise the
+// filters HDF5 gives shuffle + deflate, and our chunks are smaller than the ones HDF5 makes.
+TEST(HintEncodingTest, ChunksDecodeThroughHdf5sFiltersAndAreSmallerThanItsOwn) {
   const auto dir = MakeScratchDir("hdf5_pipeline");
   const cv::Size size(1024, 320);
   std::mt19937 rng(5);
   std::vector<ImageRecord> records = {TestRecord(0), TestRecord(1), TestRecord(2)};
+  const std::vector<FusedHint> hints = {RealisticHint(rng, size), RandomHint(rng, size, 0.3),
+                                        RealisticHint(rng, size)};
   {
     HintStoreWriter writer((dir / "hints.h5").string(), TestAttributes(size.width, size.height),
                            records);
-    writer.WriteHint(0, EncodeHint(RealisticHint(rng, size)), records[0]);
-    writer.WriteHint(1, EncodeHint(RandomHint(rng, size, 0.3)), records[1]);
-    writer.WriteHint(2, EncodeHint(RealisticHint(rng, size)), records[2]);
+    for (size_t i = 0; i < hints.size(); ++i) {
+      writer.WriteHint(i, EncodeHint(hints[i]), records[i]);
+      for (const auto& [name, image] : {std::pair{"disparity", hints[i].disparity},
+                                        std::pair{"setting", hints[i].setting}}) {
+        std::ofstream(dir / fmt::format("{}{}.raw", name, i), std::ios::binary)
+            .write(reinterpret_cast<const char*>(image.data), image.total() * image.elemSize());
+      }
+    }
     writer.Close();
   }
   std::string output;
@@ -122,18 +132,23 @@ with h5py.File('hints.h5', 'r') as ours, h5py.File('theirs.h5', 'w') as theirs:
         for k in range(2):
             assert ours_plist.get_filter(k)[:3] == theirs_plist.get_filter(k)[:3], k
         for i in range(d.shape[0]):
-            t[i] = d[i]
+            image = d[i]
+            assert image.tobytes() == open(f'{name}{i}.raw', 'rb').read(), (name, i)
+            t[i] = image
             ours_mask, ours_bytes = d.id.read_direct_chunk((i, 0, 0))
             theirs_mask, theirs_bytes = t.id.read_direct_chunk((i, 0, 0))
             assert ours_mask == theirs_mask == 0, (name, i, ours_mask, theirs_mask)
-            assert ours_bytes == theirs_bytes, (name, i, len(ours_bytes), len(theirs_bytes))
+            realistic = i != 1
+            if realistic:
+                assert len(ours_bytes) < len(theirs_bytes), (name, i, len(ours_bytes), len(theirs_bytes))
+            print(name, i, 'ours', len(ours_bytes), 'theirs', len(theirs_bytes))
             compared += 1
-print('identical chunks:', compared)
+print('decoded chunks:', compared)
 )",
                       &output),
             0)
       << output;
-  EXPECT_NE(output.find("identical chunks: 6"), std::string::npos) << output;
+  EXPECT_NE(output.find("decoded chunks: 6"), std::string::npos) << output;
 }
 
 // Hints with a confidence (random, 0 where there is no hint) for the SZIP tests.
