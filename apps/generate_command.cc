@@ -28,7 +28,7 @@ struct GenerateArgs {
   std::string image_ext = "auto";
   std::string sweep;
   std::string holes = "reference";
-  std::string confidence_signal = ConfidenceSignalName(ConfidenceSignal::kCombined);
+  std::string confidence_signal = ConfidenceSignalName(ConfidenceSignal::kCombinedHole);
   int min_confidence = kDefaultMinConfidence;
   std::string matcher = MatcherName(kDefaultMatcher);
   std::string codec = StoreCodecName(StoreCodec::kDeflate);
@@ -359,7 +359,8 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   command
       ->add_option("--confidence-signal", args->confidence_signal,
                    "what the confidence is made from (docs/hint-modes.md has the curves)")
-      ->check(CLI::IsMember({"loss", "margin", "identity-margin", "agreement", "combined"}))
+      ->check(CLI::IsMember({"loss", "margin", "identity-margin", "hole-margin", "agreement",
+                             "combined", "combined-hole"}))
       ->capture_default_str();
   command
       ->add_option("--min-confidence", args->min_confidence,

@@ -246,10 +246,14 @@ const char* ConfidenceSignalName(ConfidenceSignal signal) {
       return "margin";
     case ConfidenceSignal::kIdentityMargin:
       return "identity-margin";
+    case ConfidenceSignal::kHoleMargin:
+      return "hole-margin";
     case ConfidenceSignal::kAgreement:
       return "agreement";
     case ConfidenceSignal::kCombined:
       return "combined";
+    case ConfidenceSignal::kCombinedHole:
+      return "combined-hole";
   }
   return "";
 }
@@ -257,7 +261,8 @@ const char* ConfidenceSignalName(ConfidenceSignal signal) {
 std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name) {
   for (ConfidenceSignal signal :
        {ConfidenceSignal::kLoss, ConfidenceSignal::kMargin, ConfidenceSignal::kIdentityMargin,
-        ConfidenceSignal::kAgreement, ConfidenceSignal::kCombined}) {
+        ConfidenceSignal::kHoleMargin, ConfidenceSignal::kAgreement, ConfidenceSignal::kCombined,
+        ConfidenceSignal::kCombinedHole}) {
     if (name == ConfidenceSignalName(signal)) return signal;
   }
   return std::nullopt;
@@ -278,33 +283,45 @@ inline uint8_t Quantise(double value) {
 double LossScore(float loss) { return std::exp(-loss / 0.1); }
 double MarginScore(float margin) { return 1.0 - std::exp(-margin / 0.02); }
 double IdentityMarginScore(float margin) { return 1.0 / (1.0 + std::exp(-margin / 0.03)); }
+double HoleMarginScore(float margin) { return 1.0 / (1.0 + std::exp(-margin / 0.02)); }
 double AgreementScore(int agreement, int candidates) {
   return candidates > 1 ? (agreement - 1.0) / (candidates - 1.0) : 1.0;
 }
 
+// kCombined's score, raised by kHoleBonus where a hole loses to the winner (the reference rule
+// keeps the hint), scaled back to [0, 1]. The bonus was chosen on the synthetic sample only: it
+// lets a hint the reference rule drops outrank one it keeps when many more runs agree with it.
+constexpr double kHoleBonus = 0.2;
+double CombinedHoleScore(const PixelSignals& pixel, int candidates) {
+  const double combined = (pixel.agreement - 1 + LossScore(pixel.loss)) / std::max(candidates, 1);
+  return (combined + (pixel.hole_margin > 0 ? kHoleBonus : 0.0)) / (1 + kHoleBonus);
+}
+
 // ConfidenceFromSignals, inline for the fusion's per-pixel loop.
-inline uint8_t Confidence(ConfidenceSignal signal, float loss, float margin, float identity_margin,
-                          int agreement, int candidates) {
+inline uint8_t Confidence(ConfidenceSignal signal, const PixelSignals& pixel, int candidates) {
   switch (signal) {
     case ConfidenceSignal::kLoss:
-      return Quantise(LossScore(loss));
+      return Quantise(LossScore(pixel.loss));
     case ConfidenceSignal::kMargin:
-      return Quantise(MarginScore(margin));
+      return Quantise(MarginScore(pixel.margin));
     case ConfidenceSignal::kIdentityMargin:
-      return Quantise(IdentityMarginScore(identity_margin));
+      return Quantise(IdentityMarginScore(pixel.identity_margin));
+    case ConfidenceSignal::kHoleMargin:
+      return Quantise(HoleMarginScore(pixel.hole_margin));
     case ConfidenceSignal::kAgreement:
-      return Quantise(AgreementScore(agreement, candidates));
+      return Quantise(AgreementScore(pixel.agreement, candidates));
     case ConfidenceSignal::kCombined:  // the agreement first, the loss within each agreement
-      return Quantise((agreement - 1 + LossScore(loss)) / std::max(candidates, 1));
+      return Quantise((pixel.agreement - 1 + LossScore(pixel.loss)) / std::max(candidates, 1));
+    case ConfidenceSignal::kCombinedHole:
+      return Quantise(CombinedHoleScore(pixel, candidates));
   }
   return 1;
 }
 
 }  // namespace
 
-uint8_t ConfidenceFromSignals(ConfidenceSignal signal, float loss, float margin,
-                              float identity_margin, int agreement, int candidates) {
-  return Confidence(signal, loss, margin, identity_margin, agreement, candidates);
+uint8_t ConfidenceFromSignals(ConfidenceSignal signal, const PixelSignals& pixel, int candidates) {
+  return Confidence(signal, pixel, candidates);
 }
 
 std::string ConfidenceScale(ConfidenceSignal signal) {
@@ -317,12 +334,20 @@ std::string ConfidenceScale(ConfidenceSignal signal) {
       return common + "1 - exp(-m / 0.02), m = lowest loss of another disparity minus the winner's";
     case ConfidenceSignal::kIdentityMargin:
       return common + "1 / (1 + exp(-m / 0.03)), m = unwarped loss minus the winner's";
+    case ConfidenceSignal::kHoleMargin:
+      return common +
+             "1 / (1 + exp(-h / 0.02)), h = lowest loss of a candidate without a disparity (the "
+             "reference's corner colour) minus the winner's";
     case ConfidenceSignal::kAgreement:
       return common + "(a - 1) / (n - 1), a of the n sweep runs within 1 px of the winner";
     case ConfidenceSignal::kCombined:
       return common +
              "(a - 1 + exp(-loss / 0.1)) / n: a of the n sweep runs within 1 px of the winner, "
              "loss the winner's reprojection loss";
+    case ConfidenceSignal::kCombinedHole:
+      return common +
+             "(c + 0.2 [h > 0]) / 1.2: c the combined s ((a - 1 + exp(-loss / 0.1)) / n), h the "
+             "lowest loss of a candidate without a disparity minus the winner's";
   }
   return common;
 }
@@ -335,6 +360,7 @@ struct ConfidenceNeeds {
   bool any = false;        // a confidence is made at all
   bool runner_up = false;  // the lowest loss of another disparity (margin)
   bool identity = false;   // the unwarped loss (identity margin), one extra loss pass
+  bool hole = false;       // the lowest loss of a hole candidate (hole margin)
   bool agreement = false;  // the runs within 1 px of the winner
 };
 
@@ -346,8 +372,11 @@ ConfidenceNeeds NeedsOf(const FusionOptions& options) {
   const ConfidenceSignal signal = options.confidence_signal;
   needs.runner_up = options.keep_signals || signal == ConfidenceSignal::kMargin;
   needs.identity = options.keep_signals || signal == ConfidenceSignal::kIdentityMargin;
+  needs.hole = options.keep_signals || signal == ConfidenceSignal::kHoleMargin ||
+               signal == ConfidenceSignal::kCombinedHole;
   needs.agreement = options.keep_signals || signal == ConfidenceSignal::kAgreement ||
-                    signal == ConfidenceSignal::kCombined;
+                    signal == ConfidenceSignal::kCombined ||
+                    signal == ConfidenceSignal::kCombinedHole;
   return needs;
 }
 
@@ -369,6 +398,7 @@ struct ConfidenceRow {
   const float* best = nullptr;
   const float* other = nullptr;     // with needs.runner_up
   const float* identity = nullptr;  // with needs.identity
+  const float* hole = nullptr;      // with needs.hole
   uint8_t* agreement = nullptr;     // width counts (0 without needs.agreement)
 };
 
@@ -382,11 +412,17 @@ void ConfidenceValues(const ConfidenceRow& row, const int16_t* __restrict dispar
       confidence[x] = 0;
       continue;
     }
-    const float best = row.best[x];
-    confidence[x] =
-        Confidence(kSignal, best, kSignal == ConfidenceSignal::kMargin ? row.other[x] - best : 0.f,
-                   kSignal == ConfidenceSignal::kIdentityMargin ? row.identity[x] - best : 0.f,
-                   row.agreement[x], count);
+    PixelSignals pixel;
+    pixel.loss = row.best[x];
+    if (kSignal == ConfidenceSignal::kMargin) pixel.margin = row.other[x] - pixel.loss;
+    if (kSignal == ConfidenceSignal::kIdentityMargin) {
+      pixel.identity_margin = row.identity[x] - pixel.loss;
+    }
+    if (kSignal == ConfidenceSignal::kHoleMargin || kSignal == ConfidenceSignal::kCombinedHole) {
+      pixel.hole_margin = row.hole[x] - pixel.loss;
+    }
+    pixel.agreement = row.agreement[x];
+    confidence[x] = Confidence(kSignal, pixel, count);
   }
 }
 
@@ -417,23 +453,31 @@ size_t ConfidenceOfRow(const FusionInputs& inputs, const std::vector<FusionCandi
     case ConfidenceSignal::kIdentityMargin:
       ConfidenceValues<ConfidenceSignal::kIdentityMargin>(row, disparity, width, count, confidence);
       break;
+    case ConfidenceSignal::kHoleMargin:
+      ConfidenceValues<ConfidenceSignal::kHoleMargin>(row, disparity, width, count, confidence);
+      break;
     case ConfidenceSignal::kAgreement:
       ConfidenceValues<ConfidenceSignal::kAgreement>(row, disparity, width, count, confidence);
       break;
     case ConfidenceSignal::kCombined:
       ConfidenceValues<ConfidenceSignal::kCombined>(row, disparity, width, count, confidence);
       break;
+    case ConfidenceSignal::kCombinedHole:
+      ConfidenceValues<ConfidenceSignal::kCombinedHole>(row, disparity, width, count, confidence);
+      break;
   }
   if (options.keep_signals) {
     float* loss = hint->signals.loss.ptr<float>(y);
     float* margin = hint->signals.margin.ptr<float>(y);
     float* identity_margin = hint->signals.identity_margin.ptr<float>(y);
+    float* hole_margin = hint->signals.hole_margin.ptr<float>(y);
     uint8_t* agreement = hint->signals.agreement.ptr<uint8_t>(y);
     for (int x = 0; x < width; ++x) {
       if (disparity[x] <= 0) continue;
       loss[x] = row.best[x];
       margin[x] = row.other[x] - row.best[x];
       identity_margin[x] = row.identity[x] - row.best[x];
+      hole_margin[x] = row.hole[x] - row.best[x];
       agreement[x] = row.agreement[x];
     }
   }
@@ -459,6 +503,7 @@ struct FusionWorkspace::Buffers {
   cv::Mat best_loss, best_index;
   cv::Mat other_loss, winner_raw;  // for the confidence: see Kernels::score_row
   cv::Mat identity_loss;
+  cv::Mat hole_loss;  // for the hole margin
   std::vector<float> loss, loss_scratch, sample_x, sample_y;
   std::vector<uint8_t> column_differs, agreement;
   std::vector<Span> spans;
@@ -531,6 +576,10 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
                          b.identity_loss.ptr<float>(y));
     }
   }
+  if (needs.hole) {
+    b.hole_loss.create(height, width, CV_32F);
+    b.hole_loss.setTo(std::numeric_limits<float>::infinity());
+  }
   // With holes competing too, the skip of SpansThatDiffer stays exact: a later candidate whose
   // 3x3 window of disparities equals its predecessor's has the same loss and loses the tie.
   const bool holes_compete = inputs.options.hole_rule == HoleRule::kReference;
@@ -549,11 +598,16 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
       uint8_t* index = best_index.ptr<uint8_t>(y);
       float* other = needs.runner_up ? b.other_loss.ptr<float>(y) : nullptr;
       int16_t* winner = needs.runner_up ? b.winner_raw.ptr<int16_t>(y) : nullptr;
+      float* hole = needs.hole ? b.hole_loss.ptr<float>(y) : nullptr;
       for (const auto& [begin, end] : spans) {
         PhotometricLossRow(kernels, warped, base, stats, y, begin, end, width, scratch,
                            loss.data());
         kernels.score_row(raw, loss.data(), begin, end, holes_compete, static_cast<uint8_t>(k),
                           best, index, winner, other);
+        // A skipped pixel repeats its predecessor's raw value and loss: the minimum holds.
+        for (int x = begin; hole != nullptr && x < end; ++x) {
+          if (raw[x] <= 0) hole[x] = std::min(hole[x], loss[x]);
+        }
       }
     }
   }
@@ -569,6 +623,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
     hint.signals.loss = cv::Mat::zeros(height, width, CV_32F);
     hint.signals.margin = cv::Mat::zeros(height, width, CV_32F);
     hint.signals.identity_margin = cv::Mat::zeros(height, width, CV_32F);
+    hint.signals.hole_margin = cv::Mat::zeros(height, width, CV_32F);
     hint.signals.agreement = cv::Mat::zeros(height, width, CV_8U);
   }
   size_t filled = 0;
@@ -592,6 +647,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
       row.best = best_loss.ptr<float>(y);
       row.other = needs.runner_up ? b.other_loss.ptr<float>(y) : nullptr;
       row.identity = needs.identity ? b.identity_loss.ptr<float>(y) : nullptr;
+      row.hole = needs.hole ? b.hole_loss.ptr<float>(y) : nullptr;
       row.agreement = b.agreement.data();
       filled -= ConfidenceOfRow(inputs, candidates, needs, y, row, &hint);
     }

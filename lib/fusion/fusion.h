@@ -32,23 +32,33 @@ enum class HoleRule {
 };
 
 // What FusedHint::confidence is made from (see ConfidenceSignals).
-enum class ConfidenceSignal { kLoss, kMargin, kIdentityMargin, kAgreement, kCombined };
+enum class ConfidenceSignal {
+  kLoss,
+  kMargin,
+  kIdentityMargin,
+  kHoleMargin,
+  kAgreement,
+  kCombined,
+  kCombinedHole,  // kCombined, raised where a hole loses (where the reference rule keeps the hint)
+};
 
 // "reference", "never-win", "confidence"; and back (nullopt for another name).
 const char* HoleRuleName(HoleRule rule);
 std::optional<HoleRule> ParseHoleRule(const std::string& name);
-// "loss", "margin", "identity-margin", "agreement", "combined"; and back.
+// "loss", "margin", "identity-margin", "hole-margin", "agreement", "combined", "combined-hole";
+// and back.
 const char* ConfidenceSignalName(ConfidenceSignal signal);
 std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name);
 
-// The threshold of the confidence rule (on the kCombined scale), chosen on the synthetic sample
-// as the highest that keeps as many pixels as the reference rule there (docs/hint-modes.md).
-constexpr int kDefaultMinConfidence = 33;
+// The threshold of the confidence rule (on the kCombinedHole scale), chosen on the synthetic
+// sample as the highest that keeps as many pixels as the reference rule there
+// (docs/hint-modes.md).
+constexpr int kDefaultMinConfidence = 70;
 
 // The choices of a fusion besides its inputs.
 struct FusionOptions {
   HoleRule hole_rule = HoleRule::kReference;
-  ConfidenceSignal confidence_signal = ConfidenceSignal::kCombined;
+  ConfidenceSignal confidence_signal = ConfidenceSignal::kCombinedHole;
   uint8_t min_confidence = 0;            // kConfidence: no hint where the confidence is below this
   bool keep_confidence = false;          // fill FusedHint::confidence
   bool keep_signals = false;             // fill FusedHint::signals (needs keep_confidence)
@@ -66,7 +76,16 @@ struct ConfidenceSignals {
   cv::Mat margin;           // CV_32F lowest loss of a candidate of another disparity (a hole
                             // counting as one) minus the winner's; +inf without one
   cv::Mat identity_margin;  // CV_32F loss of the unwarped other image minus the winner's
+  cv::Mat hole_margin;      // CV_32F lowest loss of a hole candidate (the reference's corner
+                            // colour) minus the winner's; +inf without one; < 0 where the
+                            // reference rule gives no hint
   cv::Mat agreement;        // CV_8U candidates with a disparity within 1 px of the winner's
+};
+
+// One pixel's ConfidenceSignals.
+struct PixelSignals {
+  float loss = 0, margin = 0, identity_margin = 0, hole_margin = 0;
+  int agreement = 0;
 };
 
 struct FusedHint {
@@ -80,10 +99,9 @@ struct FusedHint {
 };
 
 // The confidence 1..255 of a pixel with a hint from its signals, for `candidates` candidates:
-// a fixed monotone map of one signal (kCombined: see fusion.cc), so that a higher value means a
+// a fixed monotone map of one signal (kCombined, kCombinedHole: see fusion.cc), so that a higher value means a
 // hint more likely right. kConfidenceScale says the same in words, for the store.
-uint8_t ConfidenceFromSignals(ConfidenceSignal signal, float loss, float margin,
-                              float identity_margin, int agreement, int candidates);
+uint8_t ConfidenceFromSignals(ConfidenceSignal signal, const PixelSignals& pixel, int candidates);
 // One line: what a confidence value of `signal` means.
 std::string ConfidenceScale(ConfidenceSignal signal);
 

@@ -38,6 +38,10 @@ first_seed="${seeds%% *}"
 # 128 drops 8 % of the synthetic street's reference-rule hints (22 % on thin structures); 33, the
 # threshold of generate --holes confidence, drops 0.5 % and changes nothing (docs/training.md).
 min_confidence="${MIN_HINT_CONFIDENCE:-128}"
+# The confidence the measured runs (docs/training.md) were made with: generate's default before
+# it became combined-hole (threshold 70), and that signal's confidence-rule threshold.
+confidence_options=(--confidence-signal combined)
+confidence_rule_options=(--confidence-signal combined --min-confidence 33)
 parts="${PARTS:-synth real}"
 real_steps="${REAL_STEPS:-600}"
 synth_steps="${SYNTH_STEPS:-1200}"
@@ -76,23 +80,26 @@ synth_test="$work/synth/test"
 if has_stage data; then
   log "hints of the 16 real pairs"
   "$bin" generate --kitti-root "$real_root" --split "$real_split" --out "$work/real_hints.h5" \
-    --size 1024x320 --keep-confidence --quiet > "$work/real_generate.txt"
+    --size 1024x320 --keep-confidence "${confidence_options[@]}" --quiet \
+    > "$work/real_generate.txt"
   log "synthetic streets: $synth_train_frames training frames, $synth_test_frames test frames"
   "$bin" sample --out "$synth_train" --frames "$synth_train_frames" --seed 11 --drive 1 \
     --width "${synth_size%x*}" --height "${synth_size#*x}" > /dev/null
   "$bin" sample --out "$synth_test" --frames "$synth_test_frames" --seed 12 --drive 2 \
     --width "${synth_size%x*}" --height "${synth_size#*x}" > /dev/null
   "$bin" generate --kitti-root "$synth_train" --split "$synth_train/split.txt" \
-    --out "$work/synth_hints.h5" --size "$synth_size" --keep-confidence --quiet \
-    > "$work/synth_generate.txt"
+    --out "$work/synth_hints.h5" --size "$synth_size" --keep-confidence \
+    "${confidence_options[@]}" --quiet > "$work/synth_generate.txt"
   # The test drive's store only names its images for `evaluate` (its hints are not trained on).
   "$bin" generate --kitti-root "$synth_test" --split "$synth_test/split.txt" \
     --out "$work/synth_test_hints.h5" --size "$synth_size" --quiet > "$work/synth_test_generate.txt"
   # The training street's hints under the other hole rules, only to score them.
   for rule in never-win confidence; do
+    rule_options=()
+    [[ "$rule" == confidence ]] && rule_options=("${confidence_rule_options[@]}")
     "$bin" generate --kitti-root "$synth_train" --split "$synth_train/split.txt" \
-      --out "$work/synth_hints_$rule.h5" --size "$synth_size" --holes "$rule" --quiet \
-      > "$work/synth_generate_$rule.txt"
+      --out "$work/synth_hints_$rule.h5" --size "$synth_size" --holes "$rule" \
+      ${rule_options[@]+"${rule_options[@]}"} --quiet > "$work/synth_generate_$rule.txt"
   done
   mkdir -p "$work/synth"
   /usr/bin/python3 "$repo/pipelines/train/hint_accuracy.py" "$synth_train" \

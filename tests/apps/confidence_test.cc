@@ -46,7 +46,7 @@ TEST(Confidence, KeptThroughGenerateReadMergeAndVerify) {
   const HintStoreReader a(single), b(merged);
   ASSERT_TRUE(a.HasConfidence());
   ASSERT_TRUE(b.HasConfidence());
-  EXPECT_EQ(a.attributes().confidence_scale, ConfidenceScale(ConfidenceSignal::kCombined));
+  EXPECT_EQ(a.attributes().confidence_scale, ConfidenceScale(ConfidenceSignal::kCombinedHole));
   ASSERT_EQ(a.size(), 8u);
   for (size_t row = 0; row < a.size(); ++row) {
     const cv::Mat confidence = a.ReadConfidence(row);
@@ -117,9 +117,10 @@ TEST(Confidence, InspectDrawsTheCurvesWhereAnImageHasGroundTruth) {
 }
 
 // The confidence rule on the 22 shared images with LiDAR against the reference rule, with the
-// threshold chosen on the synthetic sample (docs/hint-modes.md). Measured: coverage 0.938 vs
-// 0.934 and about the reference rule's errors (neither clearly better), both far better than
-// never-win's; the confidence orders pixels by their error (the sparsification curve falls).
+// signal and threshold chosen on the synthetic sample only (docs/hint-modes.md): at least the
+// reference rule's coverage (measured 0.9340 vs 0.9339) and lower errors (abs rel 0.0739 vs
+// 0.0760, sq rel 0.697 vs 0.746, delta<1.25 0.9477 vs 0.9453), both far better than never-win's;
+// the confidence orders pixels by their error (the sparsification curve falls).
 TEST(Confidence, ConfidenceRuleAgainstTheReferenceRuleOnLidar) {
   DEPTH_HINTS_REQUIRE_SHARED();
   const fs::path dir = testing::MakeScratchDir("confidence_lidar");
@@ -152,8 +153,9 @@ TEST(Confidence, ConfidenceRuleAgainstTheReferenceRuleOnLidar) {
   EXPECT_GE(confident["coverage"].get<double>(), ref["coverage"].get<double>());
   EXPECT_LT(confident["coverage"].get<double>(), never_win["coverage"].get<double>());
   EXPECT_LT(confident["abs_rel"].get<double>(), never_win["abs_rel"].get<double>());
-  EXPECT_NEAR(confident["abs_rel"].get<double>(), ref["abs_rel"].get<double>(), 0.003);
-  EXPECT_NEAR(confident["a1"].get<double>(), ref["a1"].get<double>(), 0.003);
+  EXPECT_LT(confident["abs_rel"].get<double>(), ref["abs_rel"].get<double>());
+  EXPECT_LT(confident["sq_rel"].get<double>(), ref["sq_rel"].get<double>());
+  EXPECT_GT(confident["a1"].get<double>(), ref["a1"].get<double>());
 
   ASSERT_EQ(testing::RunDepthHints(
                 "evaluate --quiet --json --confidence " + (dir / "never-win.h5").string(), &output),

@@ -301,7 +301,8 @@ TEST(Fusion, PicksTheTrueDisparityOfAShiftedPair) {
 
 // The confidence signals against a brute force over all candidates' losses, for both rules:
 // the winner's loss, the margin to the best candidate of another disparity (holes as one), the
-// unwarped loss and the agreement within 1 px. The span skipping must leave them exact.
+// unwarped loss, the lowest loss of a hole candidate and the agreement within 1 px. The span
+// skipping must leave them exact.
 TEST(Fusion, ConfidenceSignalsEqualABruteForceOverTheCandidates) {
   std::mt19937 rng(17);
   const int w = 40, h = 14;
@@ -325,11 +326,12 @@ TEST(Fusion, ConfidenceSignalsEqualABruteForceOverTheCandidates) {
         }
         EXPECT_GE(hint.confidence.at<uint8_t>(y, x), 1);
         const std::vector<float> losses = plain.Losses(candidates, x, y);
-        float best = std::numeric_limits<float>::infinity(), other = best;
+        float best = std::numeric_limits<float>::infinity(), other = best, hole = best;
         int agreement = 0;
         for (size_t k = 0; k < candidates.size(); ++k) {
           const int16_t raw = candidates[k].disparity.at<int16_t>(y, x);
           agreement += raw > 0 && std::abs(raw - d) <= kDisparityScale;
+          if (raw <= 0) hole = std::min(hole, losses[k]);
           if (rule == HoleRule::kNeverWin && raw <= 0) continue;
           if ((raw > 0 ? raw : 0) == d) {
             best = std::min(best, losses[k]);
@@ -343,10 +345,14 @@ TEST(Fusion, ConfidenceSignalsEqualABruteForceOverTheCandidates) {
         // The unwarped image: what a warp by 0 px gives (the lookup pixel itself).
         const float unwarped = plain.UnwarpedLoss(x, y);
         ASSERT_EQ(hint.signals.identity_margin.at<float>(y, x), unwarped - best);
-        EXPECT_EQ(
-            hint.confidence.at<uint8_t>(y, x),
-            ConfidenceFromSignals(ConfidenceSignal::kCombined, best, other - best, unwarped - best,
-                                  agreement, static_cast<int>(candidates.size())));
+        ASSERT_EQ(hint.signals.hole_margin.at<float>(y, x), hole - best);
+        if (rule == HoleRule::kReference) {
+          EXPECT_GE(hole - best, 0.f);
+        }
+        EXPECT_EQ(hint.confidence.at<uint8_t>(y, x),
+                  ConfidenceFromSignals(inputs.options.confidence_signal,
+                                        {best, other - best, unwarped - best, hole - best, agreement},
+                                        static_cast<int>(candidates.size())));
       }
     }
   }
@@ -384,9 +390,10 @@ TEST(Fusion, ConfidenceRuleDropsTheLeastConfidentPixelsOfTheNeverWinHint) {
 TEST(Fusion, EveryConfidenceSignalRisesWithItsEvidence) {
   for (ConfidenceSignal signal :
        {ConfidenceSignal::kLoss, ConfidenceSignal::kMargin, ConfidenceSignal::kIdentityMargin,
-        ConfidenceSignal::kAgreement, ConfidenceSignal::kCombined}) {
+        ConfidenceSignal::kHoleMargin, ConfidenceSignal::kAgreement, ConfidenceSignal::kCombined,
+        ConfidenceSignal::kCombinedHole}) {
     const auto c = [&](float loss, float margin, float identity, int agreement) {
-      return ConfidenceFromSignals(signal, loss, margin, identity, agreement, 8);
+      return ConfidenceFromSignals(signal, {loss, margin, identity, identity, agreement}, 8);
     };
     const uint8_t low = c(0.3f, 0.f, -0.1f, 1), high = c(0.01f, 0.2f, 0.2f, 8);
     EXPECT_GE(low, 1) << ConfidenceSignalName(signal);
@@ -394,9 +401,15 @@ TEST(Fusion, EveryConfidenceSignalRisesWithItsEvidence) {
     EXPECT_EQ(ParseConfidenceSignal(ConfidenceSignalName(signal)), signal);
     EXPECT_FALSE(ConfidenceScale(signal).empty());
   }
-  // The combined signal orders by agreement first.
-  EXPECT_GT(ConfidenceFromSignals(ConfidenceSignal::kCombined, 0.5f, 0, 0, 3, 8),
-            ConfidenceFromSignals(ConfidenceSignal::kCombined, 0.05f, 0, 0, 2, 8));
+  // The combined signals order by agreement first.
+  EXPECT_GT(ConfidenceFromSignals(ConfidenceSignal::kCombined, {0.5f, 0, 0, 0, 3}, 8),
+            ConfidenceFromSignals(ConfidenceSignal::kCombined, {0.05f, 0, 0, 0, 2}, 8));
+  // combined-hole: a hint the reference rule keeps outranks one it drops at one agreement; two
+  // more agreeing runs outrank that.
+  EXPECT_GT(ConfidenceFromSignals(ConfidenceSignal::kCombinedHole, {0.1f, 0, 0, 0.01f, 3}, 8),
+            ConfidenceFromSignals(ConfidenceSignal::kCombinedHole, {0.1f, 0, 0, -0.01f, 3}, 8));
+  EXPECT_GT(ConfidenceFromSignals(ConfidenceSignal::kCombinedHole, {0.1f, 0, 0, -0.01f, 5}, 8),
+            ConfidenceFromSignals(ConfidenceSignal::kCombinedHole, {0.1f, 0, 0, 0.01f, 3}, 8));
 }
 
 // The scale is 1 + std::lround(254 s), s clamped to [0, 1]: halves (agreement 2 of 5 runs gives
@@ -408,17 +421,17 @@ TEST(Fusion, ConfidenceScaleRoundsAsLround) {
   for (int n = 1; n <= 12; ++n) {
     for (int a = 0; a <= n; ++a) {
       const double s = n > 1 ? (a - 1.0) / (n - 1.0) : 1.0;
-      EXPECT_EQ(ConfidenceFromSignals(ConfidenceSignal::kAgreement, 0, 0, 0, a, n), expected(s))
+      EXPECT_EQ(ConfidenceFromSignals(ConfidenceSignal::kAgreement, {0, 0, 0, 0, a}, n), expected(s))
           << a << " of " << n;
     }
   }
-  EXPECT_EQ(ConfidenceFromSignals(ConfidenceSignal::kAgreement, 0, 0, 0, 2, 5), 65);  // 1 + 64
+  EXPECT_EQ(ConfidenceFromSignals(ConfidenceSignal::kAgreement, {0, 0, 0, 0, 2}, 5), 65);  // 1 + 64
   for (int i = -10; i <= 200000; ++i) {
     const float loss = static_cast<float>(i) * 1e-5f;
-    ASSERT_EQ(ConfidenceFromSignals(ConfidenceSignal::kLoss, loss, 0, 0, 0, 8),
+    ASSERT_EQ(ConfidenceFromSignals(ConfidenceSignal::kLoss, {loss, 0, 0, 0, 0}, 8),
               expected(std::exp(-loss / 0.1)))
         << loss;
-    ASSERT_EQ(ConfidenceFromSignals(ConfidenceSignal::kCombined, loss, 0, 0, 1 + i % 8, 8),
+    ASSERT_EQ(ConfidenceFromSignals(ConfidenceSignal::kCombined, {loss, 0, 0, 0, 1 + i % 8}, 8),
               expected((i % 8 + std::exp(-loss / 0.1)) / 8))
         << loss;
   }
@@ -444,8 +457,9 @@ TEST(Fusion, BestKernelsGiveTheBaselineBits) {
       auto candidates = RandomCandidates(size.width, size.height, 6, rng);
       candidates[3].disparity = candidates[2].disparity.clone();  // spans to skip
       for (HoleRule rule : {HoleRule::kReference, HoleRule::kNeverWin, HoleRule::kConfidence}) {
-        for (ConfidenceSignal signal : {ConfidenceSignal::kCombined, ConfidenceSignal::kMargin,
-                                        ConfidenceSignal::kIdentityMargin}) {
+        for (ConfidenceSignal signal :
+             {ConfidenceSignal::kCombined, ConfidenceSignal::kMargin,
+              ConfidenceSignal::kIdentityMargin, ConfidenceSignal::kCombinedHole}) {
           FusionInputs inputs = MakeInputs(base, lookup, side, rule);
           inputs.options.keep_confidence = true;
           inputs.options.keep_signals = true;
@@ -461,6 +475,7 @@ TEST(Fusion, BestKernelsGiveTheBaselineBits) {
           EXPECT_TRUE(SameBits(a.signals.loss, b.signals.loss));
           EXPECT_TRUE(SameBits(a.signals.margin, b.signals.margin));
           EXPECT_TRUE(SameBits(a.signals.identity_margin, b.signals.identity_margin));
+          EXPECT_TRUE(SameBits(a.signals.hole_margin, b.signals.hole_margin));
           EXPECT_TRUE(SameBits(a.signals.agreement, b.signals.agreement));
           EXPECT_GT(a.coverage, 0.0);
         }
