@@ -99,8 +99,8 @@ struct FusedHint {
 };
 
 // The confidence 1..255 of a pixel with a hint from its signals, for `candidates` candidates:
-// a fixed monotone map of one signal (kCombined, kCombinedHole: see fusion.cc), so that a higher value means a
-// hint more likely right. kConfidenceScale says the same in words, for the store.
+// a fixed monotone map of one signal (kCombined, kCombinedHole: see fusion.cc), so that a higher
+// value means a hint more likely right. kConfidenceScale says the same in words, for the store.
 uint8_t ConfidenceFromSignals(ConfidenceSignal signal, const PixelSignals& pixel, int candidates);
 // One line: what a confidence value of `signal` means.
 std::string ConfidenceScale(ConfidenceSignal signal);

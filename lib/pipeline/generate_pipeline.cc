@@ -250,9 +250,8 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
   for (ImageTask* task : tasks) {
     RecordFailure({task}, files.left, [&] {
       HintTimings timings;
-      const FusedHint hint =
-          MakeHint(pair, task->record.id.side, matcher, camera, options.fusion, workspace,
-                   &timings);
+      const FusedHint hint = MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
+                                      workspace, &timings);
       task->seconds.match = timings.match;
       task->seconds.fuse = timings.fuse;
       const auto encode_start = Clock::now();
@@ -750,39 +749,39 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   };
   try {
     tbb::parallel_pipeline(
-        tokens,
-        tbb::make_filter<void, std::shared_ptr<PairTask>>(
-            tbb::filter_mode::serial_in_order,
-            [&](tbb::flow_control& flow) -> std::shared_ptr<PairTask> {
-              if (next_pair == pairs.size() || stop_signal() != 0) {
-                flow.stop();
-                return nullptr;
-              }
-              auto task = std::make_shared<PairTask>();
-              for (size_t row : pairs[next_pair]) {
-                ImageTask& image = task->images.emplace_back();
-                image.row = row;
-                image.files = job.files[row];
-                image.record = job.rows[row];
-              }
-              ++next_pair;
-              return task;
-            }) &
-            tbb::make_filter<std::shared_ptr<PairTask>, std::shared_ptr<PairTask>>(
-                tbb::filter_mode::parallel,
-                [&](std::shared_ptr<PairTask> task) -> std::shared_ptr<PairTask> {
-                  if (stop_signal() != 0) return nullptr;  // dropped: a re-run makes it
-                  const int images = static_cast<int>(task->images.size());
-                  if (in_flight) *in_flight += images;
-                  ComputePair(options, matcher, job.attributes.camera, &workspaces.local(), *task);
-                  if (in_flight) *in_flight -= images;
-                  return task;
-                }) &
-            tbb::make_filter<std::shared_ptr<PairTask>, void>(
-                tbb::filter_mode::serial_in_order, [&](std::shared_ptr<PairTask> task) {
-                  if (!task) return;
-                  for (ImageTask& image : task->images) write(image);
-                }));
+        tokens, tbb::make_filter<void, std::shared_ptr<PairTask>>(
+                    tbb::filter_mode::serial_in_order,
+                    [&](tbb::flow_control& flow) -> std::shared_ptr<PairTask> {
+                      if (next_pair == pairs.size() || stop_signal() != 0) {
+                        flow.stop();
+                        return nullptr;
+                      }
+                      auto task = std::make_shared<PairTask>();
+                      for (size_t row : pairs[next_pair]) {
+                        ImageTask& image = task->images.emplace_back();
+                        image.row = row;
+                        image.files = job.files[row];
+                        image.record = job.rows[row];
+                      }
+                      ++next_pair;
+                      return task;
+                    }) &
+                    tbb::make_filter<std::shared_ptr<PairTask>, std::shared_ptr<PairTask>>(
+                        tbb::filter_mode::parallel,
+                        [&](std::shared_ptr<PairTask> task) -> std::shared_ptr<PairTask> {
+                          if (stop_signal() != 0) return nullptr;  // dropped: a re-run makes it
+                          const int images = static_cast<int>(task->images.size());
+                          if (in_flight) *in_flight += images;
+                          ComputePair(options, matcher, job.attributes.camera, &workspaces.local(),
+                                      *task);
+                          if (in_flight) *in_flight -= images;
+                          return task;
+                        }) &
+                    tbb::make_filter<std::shared_ptr<PairTask>, void>(
+                        tbb::filter_mode::serial_in_order, [&](std::shared_ptr<PairTask> task) {
+                          if (!task) return;
+                          for (ImageTask& image : task->images) write(image);
+                        }));
     journal.Sync();
     summary.run_seconds = SecondsSince(pipeline_start);
   } catch (const StoreError& failure) {

@@ -47,7 +47,8 @@ std::vector<uint8_t> Deflate(const std::vector<uint8_t>& shuffled,
   z_stream stream{};
   int status = deflateInit2(&stream, level, Z_DEFLATED, 15, 8, strategy(0));
   if (status == Z_MEM_ERROR) throw std::bad_alloc();
-  if (status != Z_OK) throw std::runtime_error("zlib deflateInit2 failed: " + std::to_string(status));
+  if (status != Z_OK)
+    throw std::runtime_error("zlib deflateInit2 failed: " + std::to_string(status));
   // Room for stored blocks (the worst case) and one block end per plane.
   std::vector<uint8_t> compressed(deflateBound(&stream, shuffled.size()) + 64 * planes.size());
   stream.next_out = compressed.data();
@@ -59,12 +60,14 @@ std::vector<uint8_t> Deflate(const std::vector<uint8_t>& shuffled,
     }
     stream.next_in = const_cast<Bytef*>(shuffled.data() + plane * plane_bytes);
     stream.avail_in = static_cast<uInt>(plane_bytes);
-    if (status == Z_OK) status = deflate(&stream, plane + 1 == planes.size() ? Z_FINISH : Z_NO_FLUSH);
+    if (status == Z_OK)
+      status = deflate(&stream, plane + 1 == planes.size() ? Z_FINISH : Z_NO_FLUSH);
   }
   const size_t size = stream.total_out;
   deflateEnd(&stream);
   if (status == Z_MEM_ERROR) throw std::bad_alloc();
-  if (status != Z_STREAM_END) throw std::runtime_error("zlib deflate failed: " + std::to_string(status));
+  if (status != Z_STREAM_END)
+    throw std::runtime_error("zlib deflate failed: " + std::to_string(status));
   compressed.resize(size);
   return compressed;
 }
@@ -131,10 +134,11 @@ EncodedHint EncodeHint(const FusedHint& hint, int deflate_level, StoreCodec code
   }
   EncodedHint encoded;
   encoded.size = hint.disparity.size();
-  encoded.disparity_chunk = codec == StoreCodec::kSzip
-                                ? Szip(hint.disparity)
-                                : Deflate(Shuffle(hint.disparity),
-                                          {PlaneCoding::kMatches, PlaneCoding::kRuns}, deflate_level);
+  encoded.disparity_chunk =
+      codec == StoreCodec::kSzip
+          ? Szip(hint.disparity)
+          : Deflate(Shuffle(hint.disparity), {PlaneCoding::kMatches, PlaneCoding::kRuns},
+                    deflate_level);
   encoded.setting_chunk = Deflate(Shuffle(hint.setting), {PlaneCoding::kRuns}, deflate_level);
   if (!hint.confidence.empty()) {
     encoded.confidence_chunk =

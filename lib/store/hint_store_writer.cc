@@ -25,10 +25,11 @@ void CheckSzipParameters(hid_t dataset, const HintCamera& camera, int bits, cons
               path, what);
   const std::array<unsigned, 4> expected = SzipParameters(camera.width, camera.height, bits);
   if (count != 4 || given != expected) {
-    throw StoreError(fmt::format(
-        "{}: {}: this HDF5 library gives SZIP the parameters {}, the encoder uses {}", path, what,
-        fmt::join(given.begin(), given.begin() + std::min<size_t>(count, 4), " "),
-        fmt::join(expected, " ")));
+    throw StoreError(
+        path,
+        fmt::format("{}: this HDF5 library gives SZIP the parameters {}, the encoder uses {}", what,
+                    fmt::join(given.begin(), given.begin() + std::min<size_t>(count, 4), " "),
+                    fmt::join(expected, " ")));
   }
 }
 
@@ -95,11 +96,11 @@ struct HintStoreWriter::Impl {
   void CheckRow(size_t row, const ImageId& id) const {
     if (row >= ids.size()) {
       throw StoreError(
-          fmt::format("{}: row {} is out of range (the store has {} rows)", path, row, ids.size()));
+          path, fmt::format("row {} is out of range (the store has {} rows)", row, ids.size()));
     }
     if (!(ids[row] == id)) {
-      throw StoreError(fmt::format("{}: row {} holds image {}, not {}", path, row,
-                                   ToString(ids[row]), ToString(id)));
+      throw StoreError(path, fmt::format("row {} holds image {}, not {}", row, ToString(ids[row]),
+                                         ToString(id)));
     }
   }
 
@@ -125,12 +126,13 @@ HintStoreWriter::HintStoreWriter(const std::string& path, const StoreAttributes&
   hdf5::DisableErrorPrinting();
   if (const std::string unavailable = StoreCodecUnavailable(attributes.codec);
       !unavailable.empty()) {
-    throw StoreError(fmt::format("{}: {}", path, unavailable));
+    throw StoreError(path, unavailable);
   }
   if (rows.empty() || attributes.camera.width <= 0 || attributes.camera.height <= 0) {
-    throw StoreError(fmt::format(
-        "{}: cannot create a hint store of {} rows of {}x{} hints: it needs rows and a size", path,
-        rows.size(), attributes.camera.width, attributes.camera.height));
+    throw StoreError(
+        path, fmt::format("cannot create a hint store of {} rows of {}x{} hints: it needs rows and "
+                          "a size",
+                          rows.size(), attributes.camera.width, attributes.camera.height));
   }
   Impl& impl = *impl_;
   impl.path = path;
@@ -184,19 +186,20 @@ void HintStoreWriter::WriteHint(size_t row, const EncodedHint& hint, const Image
   impl.CheckRow(row, record.id);
   const cv::Size store_size(impl.camera.width, impl.camera.height);
   if (hint.size != store_size || hint.disparity_chunk.empty() || hint.setting_chunk.empty()) {
-    throw StoreError(
-        fmt::format("{}: the hint of row {} ({}) is {}x{} with {}+{} chunk bytes; "
-                    "the store holds {}x{} hints",
-                    impl.path, row, ToString(record.id), hint.size.width, hint.size.height,
-                    hint.disparity_chunk.size(), hint.setting_chunk.size(), store_size.width,
-                    store_size.height));
+    throw StoreError(impl.path,
+                     fmt::format("the hint of row {} ({}) is {}x{} with {}+{} chunk bytes; the "
+                                 "store holds {}x{} hints",
+                                 row, ToString(record.id), hint.size.width, hint.size.height,
+                                 hint.disparity_chunk.size(), hint.setting_chunk.size(),
+                                 store_size.width, store_size.height));
   }
   const bool store_has_confidence = impl.confidence.get() != H5I_INVALID_HID;
   if (store_has_confidence == hint.confidence_chunk.empty()) {
-    throw StoreError(fmt::format(
-        "{}: the hint of row {} ({}) {}, but the store {}", impl.path, row, ToString(record.id),
-        hint.confidence_chunk.empty() ? "has no confidence" : "has a confidence",
-        store_has_confidence ? "keeps one" : "keeps none"));
+    throw StoreError(
+        impl.path,
+        fmt::format("the hint of row {} ({}) {}, but the store {}", row, ToString(record.id),
+                    hint.confidence_chunk.empty() ? "has no confidence" : "has a confidence",
+                    store_has_confidence ? "keeps one" : "keeps none"));
   }
   impl.WriteChunk(impl.disparity, row, hint.disparity_chunk);
   impl.WriteChunk(impl.setting, row, hint.setting_chunk);

@@ -349,10 +349,11 @@ TEST(Fusion, ConfidenceSignalsEqualABruteForceOverTheCandidates) {
         if (rule == HoleRule::kReference) {
           EXPECT_GE(hole - best, 0.f);
         }
-        EXPECT_EQ(hint.confidence.at<uint8_t>(y, x),
-                  ConfidenceFromSignals(inputs.options.confidence_signal,
-                                        {best, other - best, unwarped - best, hole - best, agreement},
-                                        static_cast<int>(candidates.size())));
+        EXPECT_EQ(
+            hint.confidence.at<uint8_t>(y, x),
+            ConfidenceFromSignals(inputs.options.confidence_signal,
+                                  {best, other - best, unwarped - best, hole - best, agreement},
+                                  static_cast<int>(candidates.size())));
       }
     }
   }
@@ -421,7 +422,8 @@ TEST(Fusion, ConfidenceScaleRoundsAsLround) {
   for (int n = 1; n <= 12; ++n) {
     for (int a = 0; a <= n; ++a) {
       const double s = n > 1 ? (a - 1.0) / (n - 1.0) : 1.0;
-      EXPECT_EQ(ConfidenceFromSignals(ConfidenceSignal::kAgreement, {0, 0, 0, 0, a}, n), expected(s))
+      EXPECT_EQ(ConfidenceFromSignals(ConfidenceSignal::kAgreement, {0, 0, 0, 0, a}, n),
+                expected(s))
           << a << " of " << n;
     }
   }

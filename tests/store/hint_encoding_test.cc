@@ -109,8 +109,8 @@ TEST(HintEncodingTest, ChunksDecodeThroughHdf5sFiltersAndAreSmallerThanItsOwn) {
                            records);
     for (size_t i = 0; i < hints.size(); ++i) {
       writer.WriteHint(i, EncodeHint(hints[i]), records[i]);
-      for (const auto& [name, image] : {std::pair{"disparity", hints[i].disparity},
-                                        std::pair{"setting", hints[i].setting}}) {
+      for (const auto& [name, image] :
+           {std::pair{"disparity", hints[i].disparity}, std::pair{"setting", hints[i].setting}}) {
         std::ofstream(dir / fmt::format("{}{}.raw", name, i), std::ios::binary)
             .write(reinterpret_cast<const char*>(image.data), image.total() * image.elemSize());
       }
