@@ -393,6 +393,17 @@ __attribute__((noinline)) void CountAgreement(const int16_t* __restrict candidat
   }
 }
 
+// hole[x] = the lower of hole[x] and loss[x] where the candidate has no disparity (raw <= 0), for x
+// in [begin, end); out of line and branch-free so that it vectorises.
+__attribute__((noinline)) void TrackHoleLoss(const int16_t* __restrict raw,
+                                             const float* __restrict loss, int begin, int end,
+                                             float* __restrict hole) {
+  for (int x = begin; x < end; ++x) {
+    const float candidate = loss[x], lowest = hole[x];
+    hole[x] = raw[x] <= 0 && candidate < lowest ? candidate : lowest;
+  }
+}
+
 // Per-row buffers and outputs of the confidence.
 struct ConfidenceRow {
   const float* best = nullptr;
@@ -605,9 +616,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
         kernels.score_row(raw, loss.data(), begin, end, holes_compete, static_cast<uint8_t>(k),
                           best, index, winner, other);
         // A skipped pixel repeats its predecessor's raw value and loss: the minimum holds.
-        for (int x = begin; hole != nullptr && x < end; ++x) {
-          if (raw[x] <= 0) hole[x] = std::min(hole[x], loss[x]);
-        }
+        if (hole != nullptr) TrackHoleLoss(raw, loss.data(), begin, end, hole);
       }
     }
   }
