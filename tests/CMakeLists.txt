@@ -18,7 +18,7 @@ set(system_tests
   InspectTest.ThePicturePageRendersInHeadlessChromium   # chromium
   # /usr/bin/python3 with h5py, numpy, PIL:
   Readers.* PillowReferenceTest.* H5pyCompatTest.* NpyExportTest.WritesWhatNumpySaveWrites
-  HintEncodingTest.ChunksAreTheOnesHdf5WritesThroughItsFilters
+  HintEncodingTest.ChunksDecodeThroughHdf5sFiltersAndAreSmallerThanItsOwn
   HintEncodingTest.SzipChunksRoundTripAndAreHdf5sOwnBytes
   HintStoreTest.ReaderRejectsOtherHdf5FilesAndSchemaVersions
   HintStoreTest.ReadsSchema1StoresWithoutCalibration
