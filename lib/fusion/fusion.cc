@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "fusion/fusion_kernels.h"
 
@@ -259,10 +260,8 @@ const char* ConfidenceSignalName(ConfidenceSignal signal) {
 }
 
 std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name) {
-  for (ConfidenceSignal signal :
-       {ConfidenceSignal::kLoss, ConfidenceSignal::kMargin, ConfidenceSignal::kIdentityMargin,
-        ConfidenceSignal::kHoleMargin, ConfidenceSignal::kAgreement, ConfidenceSignal::kCombined,
-        ConfidenceSignal::kCombinedHole}) {
+  for (size_t k = 0; k < kConfidenceSignalCount; ++k) {
+    const auto signal = static_cast<ConfidenceSignal>(k);
     if (name == ConfidenceSignalName(signal)) return signal;
   }
   return std::nullopt;
@@ -437,6 +436,16 @@ void ConfidenceValues(const ConfidenceRow& row, const int16_t* __restrict dispar
   }
 }
 
+using ConfidenceRowFunction = void (*)(const ConfidenceRow&, const int16_t*, int, int, uint8_t*);
+template <size_t... kSignals>
+constexpr std::array<ConfidenceRowFunction, sizeof...(kSignals)> ConfidenceRowFunctionsOf(
+    std::index_sequence<kSignals...>) {
+  return {&ConfidenceValues<static_cast<ConfidenceSignal>(kSignals)>...};
+}
+// ConfidenceValues of each signal, indexed by its enumerator.
+constexpr auto kConfidenceRowFunctions =
+    ConfidenceRowFunctionsOf(std::make_index_sequence<kConfidenceSignalCount>{});
+
 // The confidence of row y of `hint` (0 where no hint) and, if asked, its signals; under the
 // confidence rule, the pixels below the minimum lose their hint. Returns the hints dropped.
 size_t ConfidenceOfRow(const FusionInputs& inputs, const std::vector<FusionCandidate>& candidates,
@@ -454,29 +463,8 @@ size_t ConfidenceOfRow(const FusionInputs& inputs, const std::vector<FusionCandi
       CountAgreement(candidate.disparity.ptr<int16_t>(y), disparity, width, row.agreement);
     }
   }
-  switch (options.confidence_signal) {
-    case ConfidenceSignal::kLoss:
-      ConfidenceValues<ConfidenceSignal::kLoss>(row, disparity, width, count, confidence);
-      break;
-    case ConfidenceSignal::kMargin:
-      ConfidenceValues<ConfidenceSignal::kMargin>(row, disparity, width, count, confidence);
-      break;
-    case ConfidenceSignal::kIdentityMargin:
-      ConfidenceValues<ConfidenceSignal::kIdentityMargin>(row, disparity, width, count, confidence);
-      break;
-    case ConfidenceSignal::kHoleMargin:
-      ConfidenceValues<ConfidenceSignal::kHoleMargin>(row, disparity, width, count, confidence);
-      break;
-    case ConfidenceSignal::kAgreement:
-      ConfidenceValues<ConfidenceSignal::kAgreement>(row, disparity, width, count, confidence);
-      break;
-    case ConfidenceSignal::kCombined:
-      ConfidenceValues<ConfidenceSignal::kCombined>(row, disparity, width, count, confidence);
-      break;
-    case ConfidenceSignal::kCombinedHole:
-      ConfidenceValues<ConfidenceSignal::kCombinedHole>(row, disparity, width, count, confidence);
-      break;
-  }
+  kConfidenceRowFunctions[static_cast<size_t>(options.confidence_signal)](row, disparity, width,
+                                                                          count, confidence);
   if (options.keep_signals) {
     float* loss = hint->signals.loss.ptr<float>(y);
     float* margin = hint->signals.margin.ptr<float>(y);

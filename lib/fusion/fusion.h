@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -41,6 +42,8 @@ enum class ConfidenceSignal {
   kCombined,
   kCombinedHole,  // kCombined, raised where a hole loses (where the reference rule keeps the hint)
 };
+// How many signals there are (the last enumerator + 1).
+constexpr size_t kConfidenceSignalCount = static_cast<size_t>(ConfidenceSignal::kCombinedHole) + 1;
 
 // "reference", "never-win", "confidence"; and back (nullopt for another name).
 const char* HoleRuleName(HoleRule rule);

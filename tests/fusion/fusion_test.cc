@@ -389,10 +389,8 @@ TEST(Fusion, ConfidenceRuleDropsTheLeastConfidentPixelsOfTheNeverWinHint) {
 }
 
 TEST(Fusion, EveryConfidenceSignalRisesWithItsEvidence) {
-  for (ConfidenceSignal signal :
-       {ConfidenceSignal::kLoss, ConfidenceSignal::kMargin, ConfidenceSignal::kIdentityMargin,
-        ConfidenceSignal::kHoleMargin, ConfidenceSignal::kAgreement, ConfidenceSignal::kCombined,
-        ConfidenceSignal::kCombinedHole}) {
+  for (size_t k = 0; k < kConfidenceSignalCount; ++k) {
+    const auto signal = static_cast<ConfidenceSignal>(k);
     const auto c = [&](float loss, float margin, float identity, int agreement) {
       return ConfidenceFromSignals(signal, {loss, margin, identity, identity, agreement}, 8);
     };
