@@ -19,7 +19,10 @@ struct EncodedHint {
   std::vector<uint8_t> confidence_chunk{};  // the same of the confidence; empty without one
 };
 
-constexpr int kDefaultDeflateLevel = 4;
+// zlib's levels 1-3 (greedy matching) code the disparity's noisy low bytes both smaller and
+// faster than 4-9 (lazy matching) on KITTI hints; 2 is the smallest of the fast ones
+// (docs/store-format.md).
+constexpr int kDefaultDeflateLevel = 2;
 constexpr unsigned kSzipPixelsPerBlock = 8;
 
 // The SZIP filter parameters HDF5 gives a dataset of (1, height, width) chunks of `bits`-bit

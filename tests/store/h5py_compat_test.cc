@@ -1,6 +1,7 @@
 // Plain h5py (Debian's python3-h5py, no plugins) reads a store as documented in hint_store.h.
 #include <fmt/ranges.h>
 
+#include "store/hint_encoding.h"
 #include "store_test_data.h"
 
 namespace depth_hints::testing {
@@ -82,7 +83,7 @@ assert re.fullmatch(r'\d{{4}}-\d\d-\d\dT\d\d:\d\d:\d\dZ', a['created_utc']), a['
 disparity, setting = f['hints/disparity'], f['hints/setting']
 for d, dtype, fill in [(disparity, np.int16, 0), (setting, np.uint8, 255)]:
     assert d.dtype == dtype and d.shape == (len(rows), H, W) and d.chunks == (1, H, W), d
-    assert d.shuffle and d.compression == 'gzip' and d.compression_opts == 4, d
+    assert d.shuffle and d.compression == 'gzip' and d.compression_opts == {deflate_level}, d
     assert d.fillvalue == fill, d.fillvalue
 
 index = f['index']
@@ -127,7 +128,8 @@ print('h5py read', len(rows), 'rows')
       fmt::arg("split_path", PyString(attributes.split_path)),
       fmt::arg("split_sha256", PyString(attributes.split_sha256)),
       fmt::arg("hole_rule", PyString(HoleRuleName(attributes.hole_rule))),
-      fmt::arg("inverse_intrinsics", PyString(attributes.inverse_intrinsics)));
+      fmt::arg("inverse_intrinsics", PyString(attributes.inverse_intrinsics)),
+      fmt::arg("deflate_level", kDefaultDeflateLevel));
   std::string output;
   ASSERT_EQ(RunPython(dir, script, &output), 0) << output;
   EXPECT_NE(output.find("h5py read 15 rows"), std::string::npos) << output;

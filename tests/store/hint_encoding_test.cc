@@ -125,7 +125,8 @@ with h5py.File('hints.h5', 'r') as ours, h5py.File('theirs.h5', 'w') as theirs:
     for name in ('disparity', 'setting'):
         d = ours['hints'][name]
         t = theirs.create_dataset(name, shape=d.shape, dtype=d.dtype, chunks=d.chunks,
-                                  shuffle=True, compression='gzip', compression_opts=4,
+                                  shuffle=True, compression='gzip', compression_opts=)" +
+                                 std::to_string(kDefaultDeflateLevel) + R"(,
                                   fillvalue=d.fillvalue)
         ours_plist, theirs_plist = d.id.get_create_plist(), t.id.get_create_plist()
         assert ours_plist.get_nfilters() == theirs_plist.get_nfilters() == 2

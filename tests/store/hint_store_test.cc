@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "store/hint_encoding.h"
 #include "store/hint_store_reader.h"
 #include "store/hint_store_writer.h"
 #include "store_test_data.h"
@@ -369,11 +370,13 @@ TEST(HintStoreTest, H5dumpReadsTheLayout) {
   ASSERT_EQ(RunShell("h5dump -H -p '" + store.path + "'", &output), 0) << output;
   for (const char* expected :
        {"DATASET \"disparity\"", "DATASET \"setting\"", "H5T_STD_I16LE", "H5T_STD_U8LE",
-        "CHUNKED ( 1, 24, 64 )", "SHUFFLE", "DEFLATE", "LEVEL 4", "FILLVALUE", "VALUE  255",
+        "CHUNKED ( 1, 24, 64 )", "SHUFFLE", "DEFLATE", "FILLVALUE", "VALUE  255",
         "H5D_ALLOC_TIME_INCR", "DATASET \"sequence\"", "ATTRIBUTE \"schema_version\"",
         "ATTRIBUTE \"align_corners\""}) {
     EXPECT_NE(output.find(expected), std::string::npos) << "missing " << expected << "\n" << output;
   }
+  const std::string level = "LEVEL " + std::to_string(kDefaultDeflateLevel);
+  EXPECT_NE(output.find(level), std::string::npos) << "missing " << level << "\n" << output;
 }
 
 // /hints/confidence (generate --keep-confidence): written and read back bit for bit, a minimum

@@ -1,7 +1,8 @@
-// Speed of the C++ reader on real stores, e.g. to compare the codecs (docs/store-format.md): for
-// each store named in DEPTH_HINTS_BENCH_STORES (paths separated by ':'), ReadHint (disparity,
-// setting and any confidence) and ReadDepth (what a trainer reads) of each done row in turn.
-// Without the variable there is nothing to run.
+// Speed of the store's codecs on real hints (docs/store-format.md): for each store named in
+// DEPTH_HINTS_BENCH_STORES (paths separated by ':'), ReadHint (disparity, setting and any
+// confidence) and ReadDepth (what a trainer reads) of each done row in turn, and EncodeHint
+// (what generate spends per image, per deflate level) of its first done row. Without the
+// variable there is nothing to run.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "store/hint_encoding.h"
 #include "store/hint_store_reader.h"
 
 namespace depth_hints {
@@ -51,6 +53,26 @@ int RegisterStores() {
       ReadRows(state, path,
                [](const HintStoreReader& store, size_t row) { return store.ReadDepth(row).data; });
     })->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("EncodeHint/" + path).c_str(), [path](benchmark::State& state) {
+      const HintStoreReader store(path);
+      FusedHint hint;
+      for (size_t row = 0; row < store.size() && hint.disparity.empty(); ++row) {
+        if (store.record(row).status == ImageStatus::kDone) hint = store.ReadHint(row);
+      }
+      if (hint.disparity.empty()) {
+        state.SkipWithError(("no done row in " + path).c_str());
+        return;
+      }
+      const int level = static_cast<int>(state.range(0));
+      size_t bytes = 0;
+      for (auto _ : state) {
+        const EncodedHint encoded = EncodeHint(hint, level, store.attributes().codec);
+        bytes = encoded.disparity_chunk.size() + encoded.setting_chunk.size() +
+                encoded.confidence_chunk.size();
+      }
+      state.SetItemsProcessed(state.iterations());
+      state.counters["bytes"] = static_cast<double>(bytes);
+    })->ArgName("level")->DenseRange(1, 6)->Unit(benchmark::kMillisecond);
     ++count;
   }
   return count;
