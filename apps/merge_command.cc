@@ -3,6 +3,7 @@
 #include <charconv>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "pipeline/shard.h"
@@ -17,6 +18,8 @@ namespace fs = std::filesystem;
 struct MergeArgs {
   std::string out_path;
   std::vector<std::string> shard_paths;
+  std::string codec;  // empty: the shards'
+  std::optional<int> deflate_level;
 };
 
 // The shard stores of --out on disk, checked to be all N of one count; a missing one is named
@@ -80,7 +83,7 @@ std::vector<std::string> DiscoverShards(const std::string& out_path) {
 void AddMergeCommand(CLI::App& app, int* status) {
   auto args = std::make_shared<MergeArgs>();
   CLI::App* command = app.add_subcommand(
-      "merge", "Join the shard stores of a sharded generate run into one store (chunks copied)");
+      "merge", "Join the shard stores of a sharded generate run into one store (chunks copied, or encoded again with --codec / --deflate-level)");
   command
       ->add_option("--out", args->out_path,
                    "the merged store: the --out given to every shard of generate")
@@ -88,13 +91,27 @@ void AddMergeCommand(CLI::App& app, int* status) {
       ->check(InExistingFolder());
   command->add_option("shards", args->shard_paths,
                       "shard stores (default: every <out stem>.shard-K-of-N.h5 beside --out)");
+  command
+      ->add_option("--codec", args->codec,
+                   "compress the merged store with this codec (as generate --codec), decoding "
+                   "and encoding every image again (default: copy the shards' chunks)")
+      ->check(CLI::IsMember({StoreCodecName(StoreCodec::kDeflate),
+                             StoreCodecName(StoreCodec::kSzip)}));
+  command
+      ->add_option("--deflate-level", args->deflate_level,
+                   "deflate level 0..9 of the images encoded again (given alone: every image "
+                   "again, in the shards' codec)")
+      ->check(CLI::Range(0, 9));
   command->callback([args, status] {
     const std::vector<std::string> shards =
         args->shard_paths.empty() ? DiscoverShards(args->out_path) : args->shard_paths;
-    const MergeSummary summary = MergeShardStores(shards, args->out_path);
-    fmt::print("merge: {} shards, {} images: {} done, {} failed -> {} ({:.1f} MB)\n",
+    MergeCoding coding;
+    if (!args->codec.empty()) coding.codec = ParseStoreCodec(args->codec);
+    coding.deflate_level = args->deflate_level;
+    const MergeSummary summary = MergeShardStores(shards, args->out_path, coding);
+    fmt::print("merge: {} shards, {} images: {} done, {} failed -> {} ({:.1f} MB{})\n",
                summary.shards, summary.rows, summary.done, summary.failed, args->out_path,
-               summary.store_bytes / 1e6);
+               summary.store_bytes / 1e6, summary.reencoded ? ", encoded again" : "");
     *status = summary.failed > 0 ? kExitSomeFailed : kExitOk;
   });
 }

@@ -5,10 +5,13 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 
 #include "store/file_commit.h"
 #include "store/hdf5_util.h"
+#include "store/hint_encoding.h"
+#include "store/hint_store_reader.h"
 #include "store/hint_store_writer.h"
 #include "store/store_identity.h"
 #include "store/store_schema.h"
@@ -170,10 +173,20 @@ std::vector<uint8_t> ReadRawChunk(const hdf5::Handle& dataset, size_t row,
   return chunk;
 }
 
+// The stored chunks of done image `local` of `shard`, as they are.
+EncodedHint CopiedChunks(const Shard& shard, size_t local, cv::Size size) {
+  EncodedHint hint{size, ReadRawChunk(shard.disparity, local, shard.path),
+                   ReadRawChunk(shard.setting, local, shard.path), {}};
+  if (shard.confidence.get() != H5I_INVALID_HID) {
+    hint.confidence_chunk = ReadRawChunk(shard.confidence, local, shard.path);
+  }
+  return hint;
+}
+
 }  // namespace
 
 MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
-                              const std::string& out_path) {
+                              const std::string& out_path, const MergeCoding& coding) {
   hdf5::DisableErrorPrinting();
   if (shard_paths.empty()) throw StoreError(out_path, "no shard stores to merge");
   for (const std::string& path : shard_paths) {
@@ -197,27 +210,34 @@ MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
   for (const Shard& shard : shards) {
     rows.insert(rows.end(), shard.records.begin(), shard.records.end());
   }
+  StoreAttributes attributes = shards.front().attributes;
+  const bool reencode = coding.deflate_level.has_value() ||
+                        (coding.codec.has_value() && *coding.codec != attributes.codec);
+  if (coding.codec) attributes.codec = *coding.codec;
+  const int deflate_level = coding.deflate_level.value_or(kDefaultDeflateLevel);
+  if (deflate_level < 0 || deflate_level > 9) {
+    throw StoreError(out_path, fmt::format("deflate level must be 0..9, got {}", deflate_level));
+  }
   const std::string partial_path = out_path + ".partial";
   MergeSummary summary;
   summary.shards = shards.size();
   summary.rows = rows.size();
+  summary.reencoded = reencode;
   try {
-    HintStoreWriter writer(partial_path, shards.front().attributes, rows);
-    const cv::Size size(shards.front().attributes.camera.width,
-                        shards.front().attributes.camera.height);
+    HintStoreWriter writer(partial_path, attributes, rows);
+    const cv::Size size(attributes.camera.width, attributes.camera.height);
     size_t row = 0;
     for (const Shard& shard : shards) {
+      const std::unique_ptr<HintStoreReader> decoder =
+          reencode ? std::make_unique<HintStoreReader>(shard.path) : nullptr;
       for (size_t local = 0; local < shard.records.size(); ++local, ++row) {
         const ImageRecord& record = shard.records[local];
         if (record.status == ImageStatus::kDone) {
-          EncodedHint hint{size,
-                           ReadRawChunk(shard.disparity, local, shard.path),
-                           ReadRawChunk(shard.setting, local, shard.path),
-                           {}};
-          if (shard.confidence.get() != H5I_INVALID_HID) {
-            hint.confidence_chunk = ReadRawChunk(shard.confidence, local, shard.path);
-          }
-          writer.WriteHint(row, hint, record);
+          writer.WriteHint(row,
+                           reencode ? EncodeHint(decoder->ReadHint(local), deflate_level,
+                                                 attributes.codec)
+                                    : CopiedChunks(shard, local, size),
+                           record);
           ++summary.done;
         } else {
           writer.WriteFailure(row, record);

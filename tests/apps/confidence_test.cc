@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 using testing::kSmallJob;
 
-TEST(Confidence, KeptThroughGenerateReadMergeAndVerify) {
+TEST(Confidence, KeptThroughGenerateReadMergeReencodingAndVerify) {
   const fs::path dir = testing::MakeScratchDir("confidence_store");
   ASSERT_TRUE(testing::MakeSampleTree(dir / "kitti", 4));
   const std::string inputs =
@@ -42,8 +42,18 @@ TEST(Confidence, KeptThroughGenerateReadMergeAndVerify) {
             0)
       << output;
   ASSERT_EQ(testing::RunDepthHints("verify " + merged, &output), 0) << output;
+  // Encoded again (another codec): the confidence too.
+  const std::string recoded = (dir / "recoded.h5").string();
+  ASSERT_EQ(testing::RunDepthHints("merge --codec szip --out " + recoded + " " +
+                                       (dir / "merged.shard-0-of-2.h5").string() + " " +
+                                       (dir / "merged.shard-1-of-2.h5").string(),
+                                   &output),
+            0)
+      << output;
+  ASSERT_EQ(testing::RunDepthHints("verify " + recoded, &output), 0) << output;
 
-  const HintStoreReader a(single), b(merged);
+  const HintStoreReader a(single), b(merged), c(recoded);
+  ASSERT_TRUE(c.HasConfidence());
   ASSERT_TRUE(a.HasConfidence());
   ASSERT_TRUE(b.HasConfidence());
   EXPECT_EQ(a.attributes().confidence_scale, ConfidenceScale(ConfidenceSignal::kCombinedHole));
@@ -51,6 +61,7 @@ TEST(Confidence, KeptThroughGenerateReadMergeAndVerify) {
   for (size_t row = 0; row < a.size(); ++row) {
     const cv::Mat confidence = a.ReadConfidence(row);
     EXPECT_EQ(cv::countNonZero(confidence != b.ReadConfidence(row)), 0) << row;
+    EXPECT_EQ(cv::countNonZero(confidence != c.ReadConfidence(row)), 0) << row;
     // 0 exactly where there is no hint, and not one value everywhere.
     EXPECT_EQ(cv::countNonZero((confidence == 0) != (a.ReadDisparity(row) <= 0)), 0) << row;
     double low = 0, high = 0;

@@ -6,10 +6,12 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <tuple>
 #include <vector>
 
 #include "cli_support.h"
 #include "store/hint_store_reader.h"
+#include "store_equality.h"
 #include "test_support.h"
 
 namespace depth_hints {
@@ -234,7 +236,8 @@ TEST(Generate, BothMatchersMakeTheSameHintsAndTheStoreSaysWhich) {
 
 // --codec szip: the store says so, holds the hints of the default codec bit for bit (and is
 // smaller); verify finds it whole, merge keeps the codec of its shards and refuses to mix codecs,
-// and export writes the same .npy files as from the default store.
+// or encodes them again with the codec asked, and export writes the same .npy files as from the
+// default store.
 TEST(Generate, SzipCodecStoresTheSameHintsThroughVerifyMergeAndExport) {
   const fs::path dir = testing::MakeScratchDir("generate_szip");
   ASSERT_TRUE(testing::MakeSampleTree(dir / "kitti", 3));
@@ -292,6 +295,31 @@ TEST(Generate, SzipCodecStoresTheSameHintsThroughVerifyMergeAndExport) {
             1)
       << output;
   EXPECT_NE(output.find("codec is"), std::string::npos) << output;
+
+  // merge --codec / --deflate-level encode every image again: the deflate shards as szip give
+  // the szip store's hints, the szip shards as deflate level 9 the deflate store's.
+  for (const auto& [shards, coding, whole, codec] :
+       {std::tuple{"deflate", " --codec szip", szip, StoreCodec::kSzip},
+        std::tuple{"szip", " --codec deflate --deflate-level 9", deflate, StoreCodec::kDeflate}}) {
+    const std::string recoded = (dir / (std::string(shards) + "_recoded.h5")).string();
+    ASSERT_EQ(testing::RunDepthHints("merge --out " + recoded + coding + " " +
+                                         (dir / (std::string(shards) + ".shard-0-of-2.h5")).string() +
+                                         " " +
+                                         (dir / (std::string(shards) + ".shard-1-of-2.h5")).string(),
+                                     &output),
+              0)
+        << output;
+    EXPECT_NE(output.find("encoded again"), std::string::npos) << output;
+    ASSERT_EQ(testing::RunDepthHints("verify " + recoded, &output), 0) << output;
+    EXPECT_EQ(HintStoreReader(recoded).attributes().codec, codec) << recoded;
+    testing::ExpectSameImages(whole, recoded);
+  }
+  EXPECT_EQ(testing::RunDepthHints("merge --out " + (dir / "bad_level.h5").string() +
+                                       " --deflate-level 10 " +
+                                       (dir / "szip.shard-0-of-2.h5").string(),
+                                   &output),
+            1)
+      << output;
 
   for (const std::string& store : {deflate, szip}) {
     ASSERT_EQ(
