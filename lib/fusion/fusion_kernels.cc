@@ -75,19 +75,19 @@ void BaseStatisticsRow(const Planes& base, int y, int width, float* const mean[3
   }
 }
 
-// Where each pixel of a row samples the lookup image, clamped to it (border padding).
-__attribute__((noinline)) void SampleCoordinatesRow(
-    const WarpGeometry& geometry, const int16_t* __restrict raw, const float* __restrict ray_x,
-    const float* __restrict ray_y, const float* __restrict ray_z, float* __restrict sample_x,
-    float* __restrict sample_y) {
+// Where each pixel x in [begin, end) of a row samples the lookup image, clamped to it (border
+// padding).
+__attribute__((noinline)) void SampleCoordinates(
+    const WarpGeometry& geometry, int begin, int end, const int16_t* __restrict raw,
+    const float* __restrict ray_x, const float* __restrict ray_y, const float* __restrict ray_z,
+    float* __restrict sample_x, float* __restrict sample_y) {
   const float width_m1 = static_cast<float>(geometry.width - 1);
   const float height_m1 = static_cast<float>(geometry.height - 1);
   const float x_scale = width_m1 / 2.f, y_scale = height_m1 / 2.f;
   const float depth_numerator = geometry.depth_numerator;
   float p[12];
   for (int i = 0; i < 12; ++i) p[i] = geometry.projection[i];
-  const int width = geometry.width;
-  for (int x = 0; x < width; ++x) {
+  for (int x = begin; x < end; ++x) {
     const float d = static_cast<float>(raw[x]) / static_cast<float>(kDisparityScale);
     const float depth = depth_numerator / (d + 1e-7f) * static_cast<float>(raw[x] > 0);
     const float cam_x = ray_x[x] * depth, cam_y = ray_y[x] * depth, cam_z = ray_z[x] * depth;
@@ -105,48 +105,84 @@ __attribute__((noinline)) void SampleCoordinatesRow(
   }
 }
 
-// Bilinear samples at (sample_x, sample_y), which lie inside the image. The east and south
-// neighbours are read even where they fall on the border column or row (memory the planes
-// have) and then replaced by 0, as grid_sample's zero weight outside the image does.
-__attribute__((noinline)) void BilinearRow(const Planes& lookup, int width, int height,
-                                           const int16_t* __restrict raw,
-                                           const int16_t* __restrict previous_raw,
-                                           const float* __restrict sample_x,
-                                           const float* __restrict sample_y, float* __restrict out0,
-                                           float* __restrict out1, float* __restrict out2) {
-  float* const out[3] = {out0, out1, out2};
-  const float* const origin[3] = {lookup.origin[0], lookup.origin[1], lookup.origin[2]};
-  const ptrdiff_t stride = lookup.stride;
-  for (int x = 0; x < width; ++x) {
-    if (previous_raw != nullptr && previous_raw[x] == raw[x]) continue;
+// One channel's bilinear sample from the four weights; the east and south neighbours are read
+// even where they fall on the border column or row (memory the planes have) and then replaced
+// by 0, as grid_sample's zero weight outside the image does.
+// east_inside and south_inside are 1 where that neighbour is in the image, else 0: a product, not a
+// select, keeps the loads unconditional (gathers), and as every value is finite and >= 0 its bits
+// are those of the select.
+inline float BilinearSample(const float* __restrict origin, int at, int stride, float east_inside,
+                            float south_inside, float w_nw, float w_ne, float w_sw, float w_se) {
+  const float nw = origin[at], ne = origin[at + 1];
+  const float sw = origin[at + stride], se = origin[at + stride + 1];
+  const float v_ne = ne * east_inside, v_sw = sw * south_inside;
+  const float v_se = (se * east_inside) * south_inside;
+  return __builtin_fmaf(v_se, w_se,
+                        __builtin_fmaf(v_sw, w_sw, __builtin_fmaf(v_ne, w_ne, nw * w_nw)));
+}
+
+// Bilinear samples at (sample_x, sample_y), which lie inside the image, for x in [begin, end).
+// The lookup planes come as restrict pointers so that the compiler may gather from them.
+__attribute__((noinline)) void Bilinear(const float* __restrict origin0,
+                                        const float* __restrict origin1,
+                                        const float* __restrict origin2, int stride, int width,
+                                        int height, int begin, int end,
+                                        const float* __restrict sample_x,
+                                        const float* __restrict sample_y, float* __restrict out0,
+                                        float* __restrict out1, float* __restrict out2) {
+  for (int x = begin; x < end; ++x) {
     const float sx = sample_x[x], sy = sample_y[x];
-    const float x0 = __builtin_floorf(sx), y0 = __builtin_floorf(sy);
-    const float east = sx - x0, west = 1.f - east;
-    const float south = sy - y0, north = 1.f - south;
+    const int ix = static_cast<int>(sx), iy = static_cast<int>(sy);  // floor: both are >= 0
+    const float east = sx - static_cast<float>(ix), west = 1.f - east;
+    const float south = sy - static_cast<float>(iy), north = 1.f - south;
     const float w_nw = north * west, w_ne = north * east;
     const float w_sw = south * west, w_se = south * east;
-    const int ix = static_cast<int>(x0), iy = static_cast<int>(y0);
-    const bool has_east = ix + 1 < width, has_south = iy + 1 < height;
-    const ptrdiff_t at = iy * stride + ix;
-    for (int c = 0; c < 3; ++c) {
-      const float* top = origin[c] + at;
-      const float* bottom = top + stride;
-      const float v_nw = top[0];
-      const float v_ne = has_east ? top[1] : 0.f;
-      const float v_sw = has_south ? bottom[0] : 0.f;
-      const float v_se = has_east && has_south ? bottom[1] : 0.f;
-      out[c][x] = __builtin_fmaf(
-          v_se, w_se, __builtin_fmaf(v_sw, w_sw, __builtin_fmaf(v_ne, w_ne, v_nw * w_nw)));
-    }
+    const float east_inside = ix + 1 < width ? 1.f : 0.f;
+    const float south_inside = iy + 1 < height ? 1.f : 0.f;
+    const int at = iy * stride + ix;
+    const auto sample = [&](const float* origin) {
+      return BilinearSample(origin, at, stride, east_inside, south_inside, w_nw, w_ne, w_sw, w_se);
+    };
+    out0[x] = sample(origin0);
+    out1[x] = sample(origin1);
+    out2[x] = sample(origin2);
   }
 }
+
+// Whether raw and previous differ anywhere in [begin, end).
+__attribute__((noinline)) bool AnyDiffers(const int16_t* __restrict raw,
+                                          const int16_t* __restrict previous, int begin, int end) {
+  int differs = 0;
+  for (int x = begin; x < end; ++x) differs |= raw[x] != previous[x];
+  return differs != 0;
+}
+
+// The warp runs over spans of whole blocks of this many pixels: a block whose disparities all
+// equal the previous candidate's keeps its warp, any other is warped whole (a pixel of the same
+// disparity gets the same value again), so that the loops need no per-pixel branch.
+constexpr int kWarpBlock = 16;
 
 void WarpRow(const WarpGeometry& geometry, const Planes& lookup, const int16_t* raw,
              const int16_t* previous_raw, const float* ray_x, const float* ray_y,
              const float* ray_z, float* sample_x, float* sample_y, float* const out[3]) {
-  SampleCoordinatesRow(geometry, raw, ray_x, ray_y, ray_z, sample_x, sample_y);
-  BilinearRow(lookup, geometry.width, geometry.height, raw, previous_raw, sample_x, sample_y,
-              out[0], out[1], out[2]);
+  const int width = geometry.width;
+  const auto warp_span = [&](int begin, int end) {
+    SampleCoordinates(geometry, begin, end, raw, ray_x, ray_y, ray_z, sample_x, sample_y);
+    Bilinear(lookup.origin[0], lookup.origin[1], lookup.origin[2],
+             static_cast<int>(lookup.stride),  // a hint image's planes: far below 2^31 floats
+             width, geometry.height, begin, end, sample_x, sample_y, out[0], out[1], out[2]);
+  };
+  int span_begin = -1;  // where the span of blocks to warp begins; -1: no span open
+  for (int begin = 0; begin < width; begin += kWarpBlock) {
+    const int end = begin + kWarpBlock < width ? begin + kWarpBlock : width;
+    const bool warp = previous_raw == nullptr || AnyDiffers(raw, previous_raw, begin, end);
+    if (warp && span_begin < 0) span_begin = begin;
+    if (!warp && span_begin >= 0) {
+      warp_span(span_begin, begin);
+      span_begin = -1;
+    }
+  }
+  if (span_begin >= 0) warp_span(span_begin, width);
 }
 
 // One channel of a row: the SSIM term clamp((1 - SSIM)/2, 0, 1) and |y - x|, where x is the

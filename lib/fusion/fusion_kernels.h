@@ -33,8 +33,8 @@ struct Kernels {
                               float* const variance[3]);
   // Row y of the lookup image warped with `raw` (CV_16S disparities, 1/16 px, <= 0 = depth 0)
   // by grid_sample(bilinear, border, align_corners=True), into out[c][x]; with a non-null
-  // `previous_raw` only where raw differs from it. ray_* are the pixel rays invK [x, y, 1];
-  // sample_x and sample_y scratch of `width` floats.
+  // `previous_raw`, `out` holds its warp and only blocks where raw differs are warped again.
+  // ray_* are the pixel rays invK [x, y, 1]; sample_x and sample_y scratch of `width` floats.
   void (*warp_row)(const WarpGeometry& geometry, const Planes& lookup, const int16_t* raw,
                    const int16_t* previous_raw, const float* ray_x, const float* ray_y,
                    const float* ray_z, float* sample_x, float* sample_y, float* const out[3]);

@@ -6,6 +6,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
@@ -221,8 +222,12 @@ void RecordFailure(const std::vector<ImageTask*>& tasks, const std::string& file
   }
 }
 
+// Loads the pair once, then makes its sides in parallel (so that an idle thread takes one at
+// the end of a run), each with the workspace of the thread that makes it.
 void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
-                 const HintCamera& camera, FusionWorkspace* workspace, PairTask& pair_task) {
+                 const HintCamera& camera,
+                 tbb::enumerable_thread_specific<FusionWorkspace>* workspaces,
+                 PairTask& pair_task) {
   std::vector<ImageTask*> tasks;
   for (ImageTask& task : pair_task.images) {
     // A bad split or manifest line has failed already.
@@ -247,11 +252,12 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
     loaded = true;
   });
   if (!loaded) return;
-  for (ImageTask* task : tasks) {
+  tbb::parallel_for(size_t{0}, tasks.size(), [&](size_t side) {
+    ImageTask* task = tasks[side];
     RecordFailure({task}, files.left, [&] {
       HintTimings timings;
       const FusedHint hint = MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
-                                      workspace, &timings);
+                                      &workspaces->local(), &timings);
       task->seconds.match = timings.match;
       task->seconds.fuse = timings.fuse;
       const auto encode_start = Clock::now();
@@ -262,7 +268,7 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
       task->record.coverage = static_cast<float>(hint.coverage);
       task->record.status = ImageStatus::kDone;
     });
-  }
+  });
 }
 
 // What one run makes: the rows of its store and where its files go.
@@ -772,7 +778,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
                           if (stop_signal() != 0) return nullptr;  // dropped: a re-run makes it
                           const int images = static_cast<int>(task->images.size());
                           if (in_flight) *in_flight += images;
-                          ComputePair(options, matcher, job.attributes.camera, &workspaces.local(),
+                          ComputePair(options, matcher, job.attributes.camera, &workspaces,
                                       *task);
                           if (in_flight) *in_flight -= images;
                           return task;
