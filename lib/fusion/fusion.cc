@@ -279,48 +279,127 @@ inline uint8_t Quantise(double value) {
 
 // The monotone maps of each signal to [0, 1] (higher = more likely right); their scales put
 // the signals' typical ranges on KITTI-like images (losses 0..0.3, margins 0..0.1) across it.
-double LossScore(float loss) { return std::exp(-loss / 0.1); }
-double MarginScore(float margin) { return 1.0 - std::exp(-margin / 0.02); }
-double IdentityMarginScore(float margin) { return 1.0 / (1.0 + std::exp(-margin / 0.03)); }
-double HoleMarginScore(float margin) { return 1.0 / (1.0 + std::exp(-margin / 0.02)); }
-double AgreementScore(int agreement, int candidates) {
-  return candidates > 1 ? (agreement - 1.0) / (candidates - 1.0) : 1.0;
-}
+// Each is Score(exp(Exponent(pixel)), pixel) (kAgreement has no exp), so that the fusion takes
+// the exps of a row in one pass and the rest, which then vectorises, in another.
+template <ConfidenceSignal kSignal>
+constexpr bool kUsesExp = kSignal != ConfidenceSignal::kAgreement;
 
-// kCombined's score, raised by kHoleBonus where a hole loses to the winner (the reference rule
-// keeps the hint), scaled back to [0, 1]. The bonus was chosen on the synthetic sample only: it
-// lets a hint the reference rule drops outrank one it keeps when many more runs agree with it.
-constexpr double kHoleBonus = 0.2;
-double CombinedHoleScore(const PixelSignals& pixel, int candidates) {
-  const double combined = (pixel.agreement - 1 + LossScore(pixel.loss)) / std::max(candidates, 1);
-  return (combined + (pixel.hole_margin > 0 ? kHoleBonus : 0.0)) / (1 + kHoleBonus);
-}
-
-// ConfidenceFromSignals, inline for the fusion's per-pixel loop.
-inline uint8_t Confidence(ConfidenceSignal signal, const PixelSignals& pixel, int candidates) {
-  switch (signal) {
-    case ConfidenceSignal::kLoss:
-      return Quantise(LossScore(pixel.loss));
+template <ConfidenceSignal kSignal>
+inline double Exponent(const PixelSignals& pixel) {
+  switch (kSignal) {
     case ConfidenceSignal::kMargin:
-      return Quantise(MarginScore(pixel.margin));
+      return -pixel.margin / 0.02;
     case ConfidenceSignal::kIdentityMargin:
-      return Quantise(IdentityMarginScore(pixel.identity_margin));
+      return -pixel.identity_margin / 0.03;
     case ConfidenceSignal::kHoleMargin:
-      return Quantise(HoleMarginScore(pixel.hole_margin));
+      return -pixel.hole_margin / 0.02;
     case ConfidenceSignal::kAgreement:
-      return Quantise(AgreementScore(pixel.agreement, candidates));
-    case ConfidenceSignal::kCombined:  // the agreement first, the loss within each agreement
-      return Quantise((pixel.agreement - 1 + LossScore(pixel.loss)) / std::max(candidates, 1));
-    case ConfidenceSignal::kCombinedHole:
-      return Quantise(CombinedHoleScore(pixel, candidates));
+      return 0.0;
+    default:  // kLoss, kCombined, kCombinedHole: the winner's loss
+      return -pixel.loss / 0.1;
   }
-  return 1;
 }
+
+// kCombinedHole raises kCombined by kHoleBonus where a hole loses to the winner (the reference
+// rule keeps the hint), scaled back to [0, 1]. The bonus was chosen on the synthetic sample
+// only: it lets a hint the reference rule drops outrank one it keeps when many more runs agree
+// with it.
+constexpr double kHoleBonus = 0.2;
+
+// `exp` is exp(Exponent<kSignal>(pixel)).
+template <ConfidenceSignal kSignal>
+inline double Score(double exp, const PixelSignals& pixel, int candidates) {
+  switch (kSignal) {
+    case ConfidenceSignal::kLoss:
+      return exp;
+    case ConfidenceSignal::kMargin:
+      return 1.0 - exp;
+    case ConfidenceSignal::kIdentityMargin:
+    case ConfidenceSignal::kHoleMargin:
+      return 1.0 / (1.0 + exp);
+    case ConfidenceSignal::kAgreement:
+      return candidates > 1 ? (pixel.agreement - 1.0) / (candidates - 1.0) : 1.0;
+    case ConfidenceSignal::kCombined:  // the agreement first, the loss within each agreement
+      return (pixel.agreement - 1 + exp) / std::max(candidates, 1);
+    case ConfidenceSignal::kCombinedHole: {
+      const double combined = (pixel.agreement - 1 + exp) / std::max(candidates, 1);
+      return (combined + (pixel.hole_margin > 0 ? kHoleBonus : 0.0)) / (1 + kHoleBonus);
+    }
+  }
+  return 0.0;
+}
+
+// Per-row buffers and outputs of the confidence.
+struct ConfidenceRow {
+  const float* best = nullptr;
+  const float* other = nullptr;     // with needs.runner_up
+  const float* identity = nullptr;  // with needs.identity
+  const float* hole = nullptr;      // with needs.hole
+  uint8_t* agreement = nullptr;     // width counts (0 without needs.agreement)
+  double* exps = nullptr;           // scratch of width values
+};
+
+// The signals kSignal reads of pixel x of `row` (the others stay 0).
+template <ConfidenceSignal kSignal>
+inline PixelSignals PixelOf(const ConfidenceRow& row, int x) {
+  PixelSignals pixel;
+  pixel.loss = row.best[x];
+  if (kSignal == ConfidenceSignal::kMargin) pixel.margin = row.other[x] - pixel.loss;
+  if (kSignal == ConfidenceSignal::kIdentityMargin) {
+    pixel.identity_margin = row.identity[x] - pixel.loss;
+  }
+  if (kSignal == ConfidenceSignal::kHoleMargin || kSignal == ConfidenceSignal::kCombinedHole) {
+    pixel.hole_margin = row.hole[x] - pixel.loss;
+  }
+  pixel.agreement = row.agreement[x];
+  return pixel;
+}
+
+// The confidence 1..255 of one pixel with a hint.
+template <ConfidenceSignal kSignal>
+struct PixelConfidence {
+  static uint8_t Function(const PixelSignals& pixel, int candidates) {
+    const double exp = kUsesExp<kSignal> ? std::exp(Exponent<kSignal>(pixel)) : 0.0;
+    return Quantise(Score<kSignal>(exp, pixel, candidates));
+  }
+};
+
+// confidence[x] of one row from its signals, 0 where there is no hint (disparity <= 0): the
+// arithmetic of PixelConfidence, in two passes. Pixels without a hint are computed too and then
+// dropped (their signals may be inf or NaN, which Quantise takes), so that the loops have no
+// branch.
+template <ConfidenceSignal kSignal>
+struct RowConfidence {
+  static void Function(const ConfidenceRow& row, const int16_t* __restrict disparity, int width,
+                       int count, uint8_t* __restrict confidence) {
+    double* __restrict exps = row.exps;
+    if (kUsesExp<kSignal>) {
+      for (int x = 0; x < width; ++x) {
+        exps[x] = std::exp(Exponent<kSignal>(PixelOf<kSignal>(row, x)));
+      }
+    }
+    for (int x = 0; x < width; ++x) {
+      const double exp = kUsesExp<kSignal> ? exps[x] : 0.0;
+      const uint8_t value = Quantise(Score<kSignal>(exp, PixelOf<kSignal>(row, x), count));
+      confidence[x] = disparity[x] > 0 ? value : 0;
+    }
+  }
+};
+
+// Of<signal>::Function of every signal, indexed by its enumerator.
+template <template <ConfidenceSignal> class Of, size_t... kSignals>
+constexpr auto PerSignal(std::index_sequence<kSignals...>) {
+  return std::array{&Of<static_cast<ConfidenceSignal>(kSignals)>::Function...};
+}
+constexpr auto kPixelConfidence =
+    PerSignal<PixelConfidence>(std::make_index_sequence<kConfidenceSignalCount>{});
+constexpr auto kRowConfidence =
+    PerSignal<RowConfidence>(std::make_index_sequence<kConfidenceSignalCount>{});
 
 }  // namespace
 
 uint8_t ConfidenceFromSignals(ConfidenceSignal signal, const PixelSignals& pixel, int candidates) {
-  return Confidence(signal, pixel, candidates);
+  return kPixelConfidence[static_cast<size_t>(signal)](pixel, candidates);
 }
 
 std::string ConfidenceScale(ConfidenceSignal signal) {
@@ -379,78 +458,11 @@ ConfidenceNeeds NeedsOf(const FusionOptions& options) {
   return needs;
 }
 
-// agreement[x] += 1 where the candidate has a disparity within 1 px of the hint's (d > 0); out
-// of line so that it vectorises.
-__attribute__((noinline)) void CountAgreement(const int16_t* __restrict candidate,
-                                              const int16_t* __restrict disparity, int width,
-                                              uint8_t* __restrict agreement) {
-  for (int x = 0; x < width; ++x) {
-    const int16_t value = candidate[x], d = disparity[x];
-    const int difference = value - d;
-    agreement[x] += static_cast<uint8_t>(value > 0 && d > 0 && difference <= kDisparityScale &&
-                                         difference >= -kDisparityScale);
-  }
-}
-
-// hole[x] = the lower of hole[x] and loss[x] where the candidate has no disparity (raw <= 0), for x
-// in [begin, end); out of line and branch-free so that it vectorises.
-__attribute__((noinline)) void TrackHoleLoss(const int16_t* __restrict raw,
-                                             const float* __restrict loss, int begin, int end,
-                                             float* __restrict hole) {
-  for (int x = begin; x < end; ++x) {
-    const float candidate = loss[x], lowest = hole[x];
-    hole[x] = raw[x] <= 0 && candidate < lowest ? candidate : lowest;
-  }
-}
-
-// Per-row buffers and outputs of the confidence.
-struct ConfidenceRow {
-  const float* best = nullptr;
-  const float* other = nullptr;     // with needs.runner_up
-  const float* identity = nullptr;  // with needs.identity
-  const float* hole = nullptr;      // with needs.hole
-  uint8_t* agreement = nullptr;     // width counts (0 without needs.agreement)
-};
-
-// confidence[x] of one row from its signals, 0 where there is no hint; one instantiation per
-// signal so that the per-pixel loop holds no switch.
-template <ConfidenceSignal kSignal>
-void ConfidenceValues(const ConfidenceRow& row, const int16_t* __restrict disparity, int width,
-                      int count, uint8_t* __restrict confidence) {
-  for (int x = 0; x < width; ++x) {
-    if (disparity[x] <= 0) {
-      confidence[x] = 0;
-      continue;
-    }
-    PixelSignals pixel;
-    pixel.loss = row.best[x];
-    if (kSignal == ConfidenceSignal::kMargin) pixel.margin = row.other[x] - pixel.loss;
-    if (kSignal == ConfidenceSignal::kIdentityMargin) {
-      pixel.identity_margin = row.identity[x] - pixel.loss;
-    }
-    if (kSignal == ConfidenceSignal::kHoleMargin || kSignal == ConfidenceSignal::kCombinedHole) {
-      pixel.hole_margin = row.hole[x] - pixel.loss;
-    }
-    pixel.agreement = row.agreement[x];
-    confidence[x] = Confidence(kSignal, pixel, count);
-  }
-}
-
-using ConfidenceRowFunction = void (*)(const ConfidenceRow&, const int16_t*, int, int, uint8_t*);
-template <size_t... kSignals>
-constexpr std::array<ConfidenceRowFunction, sizeof...(kSignals)> ConfidenceRowFunctionsOf(
-    std::index_sequence<kSignals...>) {
-  return {&ConfidenceValues<static_cast<ConfidenceSignal>(kSignals)>...};
-}
-// ConfidenceValues of each signal, indexed by its enumerator.
-constexpr auto kConfidenceRowFunctions =
-    ConfidenceRowFunctionsOf(std::make_index_sequence<kConfidenceSignalCount>{});
-
 // The confidence of row y of `hint` (0 where no hint) and, if asked, its signals; under the
 // confidence rule, the pixels below the minimum lose their hint. Returns the hints dropped.
-size_t ConfidenceOfRow(const FusionInputs& inputs, const std::vector<FusionCandidate>& candidates,
-                       const ConfidenceNeeds& needs, int y, const ConfidenceRow& row,
-                       FusedHint* hint) {
+size_t ConfidenceOfRow(const fusion_kernels::Kernels& kernels, const FusionInputs& inputs,
+                       const std::vector<FusionCandidate>& candidates, const ConfidenceNeeds& needs,
+                       int y, const ConfidenceRow& row, FusedHint* hint) {
   const int width = inputs.camera.width;
   const int count = static_cast<int>(candidates.size());
   const FusionOptions& options = inputs.options;
@@ -460,11 +472,11 @@ size_t ConfidenceOfRow(const FusionInputs& inputs, const std::vector<FusionCandi
   std::fill_n(row.agreement, width, 0);
   if (needs.agreement) {
     for (const FusionCandidate& candidate : candidates) {
-      CountAgreement(candidate.disparity.ptr<int16_t>(y), disparity, width, row.agreement);
+      kernels.agreement_row(candidate.disparity.ptr<int16_t>(y), disparity, width, row.agreement);
     }
   }
-  kConfidenceRowFunctions[static_cast<size_t>(options.confidence_signal)](row, disparity, width,
-                                                                          count, confidence);
+  kRowConfidence[static_cast<size_t>(options.confidence_signal)](row, disparity, width, count,
+                                                                 confidence);
   if (options.keep_signals) {
     float* loss = hint->signals.loss.ptr<float>(y);
     float* margin = hint->signals.margin.ptr<float>(y);
@@ -505,6 +517,7 @@ struct FusionWorkspace::Buffers {
   cv::Mat hole_loss;  // for the hole margin
   std::vector<float> loss, loss_scratch, sample_x, sample_y;
   std::vector<uint8_t> column_differs, agreement;
+  std::vector<double> confidence_exps;
   std::vector<Span> spans;
 };
 
@@ -601,10 +614,9 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
       for (const auto& [begin, end] : spans) {
         PhotometricLossRow(kernels, warped, base, stats, y, begin, end, width, scratch,
                            loss.data());
+        // A skipped pixel repeats its predecessor's raw value and loss: the hole's minimum holds.
         kernels.score_row(raw, loss.data(), begin, end, holes_compete, static_cast<uint8_t>(k),
-                          best, index, winner, other);
-        // A skipped pixel repeats its predecessor's raw value and loss: the minimum holds.
-        if (hole != nullptr) TrackHoleLoss(raw, loss.data(), begin, end, hole);
+                          best, index, winner, other, hole);
       }
     }
   }
@@ -615,6 +627,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
   if (needs.any) {
     hint.confidence.create(height, width, CV_8UC1);
     b.agreement.resize(width);
+    b.confidence_exps.resize(width);
   }
   if (inputs.options.keep_signals) {
     hint.signals.loss = cv::Mat::zeros(height, width, CV_32F);
@@ -646,7 +659,8 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
       row.identity = needs.identity ? b.identity_loss.ptr<float>(y) : nullptr;
       row.hole = needs.hole ? b.hole_loss.ptr<float>(y) : nullptr;
       row.agreement = b.agreement.data();
-      filled -= ConfidenceOfRow(inputs, candidates, needs, y, row, &hint);
+      row.exps = b.confidence_exps.data();
+      filled -= ConfidenceOfRow(kernels, inputs, candidates, needs, y, row, &hint);
     }
   }
   if (!inputs.options.keep_confidence) hint.confidence.release();

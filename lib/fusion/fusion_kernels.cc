@@ -265,14 +265,37 @@ __attribute__((noinline)) void ArgminStep(const int16_t* __restrict raw,
   }
 }
 
+// hole[x] = the lower of hole[x] and loss[x] where the candidate has no disparity (raw <= 0).
+__attribute__((noinline)) void TrackHoleLoss(const int16_t* __restrict raw,
+                                             const float* __restrict loss, int begin, int end,
+                                             float* __restrict hole) {
+  for (int x = begin; x < end; ++x) {
+    const float candidate = loss[x], lowest = hole[x];
+    hole[x] = raw[x] <= 0 && candidate < lowest ? candidate : lowest;
+  }
+}
+
 void ScoreRow(const int16_t* raw, const float* loss, int begin, int end, bool holes_compete,
-              uint8_t candidate, float* best, uint8_t* index, int16_t* winner, float* other) {
+              uint8_t candidate, float* best, uint8_t* index, int16_t* winner, float* other,
+              float* hole) {
   if (winner != nullptr) TrackRunnerUp(raw, loss, best, begin, end, holes_compete, winner, other);
   ArgminStep(raw, loss, begin, end, holes_compete, candidate, best, index);
+  if (hole != nullptr) TrackHoleLoss(raw, loss, begin, end, hole);
+}
+
+__attribute__((noinline)) void AgreementRow(const int16_t* __restrict candidate,
+                                            const int16_t* __restrict disparity, int width,
+                                            uint8_t* __restrict agreement) {
+  for (int x = 0; x < width; ++x) {
+    const int16_t value = candidate[x], d = disparity[x];
+    const int difference = value - d;
+    agreement[x] += static_cast<uint8_t>(value > 0 && d > 0 && difference <= kDisparityScale &&
+                                         difference >= -kDisparityScale);
+  }
 }
 
 }  // namespace
 
-const Kernels kKernels = {&BaseStatisticsRow, &WarpRow, &LossRow, &ScoreRow};
+const Kernels kKernels = {&BaseStatisticsRow, &WarpRow, &LossRow, &ScoreRow, &AgreementRow};
 
 }  // namespace depth_hints::fusion_kernels::DEPTH_HINTS_FUSION_ISA

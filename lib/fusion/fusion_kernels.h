@@ -48,8 +48,13 @@ struct Kernels {
   // compete, else where raw > 0) and loss < best, best = loss and index = candidate. With a
   // non-null `winner`, first the runner-up: other = the lowest loss of a candidate whose raw
   // disparity (holes as 0) differs from the winner's (winner starts at INT16_MIN, other at +inf).
+  // With a non-null `hole`, hole = the lower of it and the loss where raw <= 0.
   void (*score_row)(const int16_t* raw, const float* loss, int begin, int end, bool holes_compete,
-                    uint8_t candidate, float* best, uint8_t* index, int16_t* winner, float* other);
+                    uint8_t candidate, float* best, uint8_t* index, int16_t* winner, float* other,
+                    float* hole);
+  // agreement[x] += 1 where `candidate` has a disparity (> 0) within 1 px of `disparity`'s (> 0).
+  void (*agreement_row)(const int16_t* candidate, const int16_t* disparity, int width,
+                        uint8_t* agreement);
 };
 
 namespace baseline {

@@ -2,13 +2,16 @@
 // on one thread (not a test; built in Release):
 //  - BM_FuseCandidates: random images and noisy candidates (no span is skipped), with as many
 //    candidates as the reference's sweep has distinct runs (8) and fewer;
-//  - BM_FuseSweep: the native sweep's 8 runs of the first shared KITTI pair (the synthetic
-//    per kernel copy and per confidence choice (skipped without ../shared).
+//  - BM_FuseSweep: the native sweep's 8 runs of the first shared KITTI pair, per kernel copy
+//    and per confidence choice (skipped without ../shared);
+//  - BM_ConfidenceOverhead: the same, what a confidence adds, timed alternately with and
+//    without it (the counter overhead_percent).
 // Run: build/tests/fusion_benchmarks [--benchmark_filter=...].
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -105,27 +108,79 @@ struct SweepCase {
 
 enum class Extra { kNone, kConfidence, kSignals };
 
+// The first shared KITTI pair's sweep with these choices; nullptr (and the benchmark skipped)
+// without ../shared.
+const SweepCase& Sweep() {
+  static const SweepCase sweep;
+  return sweep;
+}
+
+const FusionInputs* SweepInputs(benchmark::State& state, KernelIsa kernels, HoleRule rule,
+                                Extra extra, FusionInputs* inputs) {
+  const SweepCase& sweep = Sweep();
+  if (sweep.candidates.empty()) {
+    state.SkipWithError("needs the first shared KITTI pair under ../shared/data/kitti_raw");
+    return nullptr;
+  }
+  *inputs = sweep.inputs;
+  inputs->options.kernels = kernels;
+  inputs->options.hole_rule = rule;
+  inputs->options.min_confidence = kDefaultMinConfidence;
+  inputs->options.keep_confidence = extra != Extra::kNone;
+  inputs->options.keep_signals = extra == Extra::kSignals;
+  return inputs;
+}
+
+const std::vector<FusionCandidate>& SweepCandidates() { return Sweep().candidates; }
+
 void BM_FuseSweep(benchmark::State& state, KernelIsa kernels, HoleRule rule, Extra extra) {
   tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
   cv::setNumThreads(1);
-  static const SweepCase sweep;
-  if (sweep.candidates.empty()) {
-    state.SkipWithError("needs the first shared KITTI pair under ../shared/data/kitti_raw");
-    return;
-  }
-  FusionInputs inputs = sweep.inputs;
-  inputs.options.kernels = kernels;
-  inputs.options.hole_rule = rule;
-  inputs.options.min_confidence = kDefaultMinConfidence;
-  inputs.options.keep_confidence = extra != Extra::kNone;
-  inputs.options.keep_signals = extra == Extra::kSignals;
+  FusionInputs inputs;
+  if (SweepInputs(state, kernels, rule, extra, &inputs) == nullptr) return;
   FusionWorkspace workspace;
   for (auto _ : state) {
-    FusedHint hint = FuseCandidates(inputs, sweep.candidates, &workspace);
+    FusedHint hint = FuseCandidates(inputs, SweepCandidates(), &workspace);
     benchmark::DoNotOptimize(hint.disparity.data);
   }
   state.SetItemsProcessed(state.iterations());
 }
+
+// What a confidence adds to the reference rule's fusion, on a noisy machine: every iteration
+// fuses once without and once with it, alternating, and the counter overhead_percent is
+// 100 (sum with / sum without - 1) over all of them.
+void BM_ConfidenceOverhead(benchmark::State& state, KernelIsa kernels, HoleRule rule, Extra extra) {
+  tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  cv::setNumThreads(1);
+  FusionInputs plain, with;
+  if (SweepInputs(state, kernels, HoleRule::kReference, Extra::kNone, &plain) == nullptr ||
+      SweepInputs(state, kernels, rule, extra, &with) == nullptr) {
+    return;
+  }
+  FusionWorkspace workspace;
+  double plain_seconds = 0, with_seconds = 0;
+  const auto time = [&](const FusionInputs& inputs) {
+    const auto start = std::chrono::steady_clock::now();
+    FusedHint hint = FuseCandidates(inputs, SweepCandidates(), &workspace);
+    benchmark::DoNotOptimize(hint.disparity.data);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  for (auto _ : state) {
+    plain_seconds += time(plain);
+    with_seconds += time(with);
+  }
+  state.counters["overhead_percent"] = 100 * (with_seconds / plain_seconds - 1);
+  state.counters["without_ms"] = 1e3 * plain_seconds / state.iterations();
+}
+BENCHMARK_CAPTURE(BM_ConfidenceOverhead, best_keep_confidence, KernelIsa::kBest,
+                  HoleRule::kReference, Extra::kConfidence)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ConfidenceOverhead, best_confidence_rule, KernelIsa::kBest,
+                  HoleRule::kConfidence, Extra::kNone)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ConfidenceOverhead, baseline_keep_confidence, KernelIsa::kBaseline,
+                  HoleRule::kReference, Extra::kConfidence)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FuseSweep, best_reference, KernelIsa::kBest, HoleRule::kReference,
                   Extra::kNone)
     ->Unit(benchmark::kMillisecond);

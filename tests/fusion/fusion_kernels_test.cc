@@ -160,18 +160,29 @@ TEST(FusionKernels, Avx2CopyGivesTheBaselineBitsOfEveryKernel) {
         }
         for (bool holes_compete : {true, false}) {
           std::vector<float> b[2] = {best_loss, best_loss}, o[2] = {other, other};
+          std::vector<float> h[2] = {other, other};
           std::vector<uint8_t> i[2] = {index, index};
           std::vector<int16_t> w[2] = {winner, winner};
           for (int copy = 0; copy < 2; ++copy) {
             (copy == 0 ? best : baseline)
                 .score_row(raw.data(), loss[1].data(), begin, end, holes_compete, 5, b[copy].data(),
-                           i[copy].data(), w[copy].data(), o[copy].data());
+                           i[copy].data(), w[copy].data(), o[copy].data(), h[copy].data());
           }
           EXPECT_TRUE(SameBits(b[0].data(), b[1].data(), n));
           EXPECT_TRUE(SameBits(o[0].data(), o[1].data(), n));
+          EXPECT_TRUE(SameBits(h[0].data(), h[1].data(), n));
           EXPECT_EQ(i[0], i[1]);
           EXPECT_EQ(w[0], w[1]);
         }
+        // The agreement count of this row's disparities against another candidate's.
+        std::vector<uint8_t> agreement[2] = {index, index};
+        std::vector<int16_t> shifted(raw);
+        for (size_t x = 0; x < n; ++x) shifted[x] = static_cast<int16_t>(raw[x] + (x % 5) * 8 - 16);
+        for (int copy = 0; copy < 2; ++copy) {
+          (copy == 0 ? best : baseline)
+              .agreement_row(shifted.data(), raw.data(), width, agreement[copy].data());
+        }
+        EXPECT_EQ(agreement[0], agreement[1]);
       }
     }
   }
