@@ -518,6 +518,7 @@ struct FusionWorkspace::Buffers {
   std::vector<float> loss, loss_scratch, sample_x, sample_y;
   std::vector<uint8_t> column_differs, agreement;
   std::vector<double> confidence_exps;
+  std::vector<int16_t> zeros;  // the disparity row of "no winner"
   std::vector<Span> spans;
 };
 
@@ -637,20 +638,27 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
     hint.signals.agreement = cv::Mat::zeros(height, width, CV_8U);
   }
   size_t filled = 0;
+  // Per winner index, its candidate's row and setting; a pixel no candidate won (kHoleSetting)
+  // reads a row of zeros. A winning hole (reference rule) is no hint either.
+  b.zeros.assign(width, 0);
+  std::array<const int16_t*, 256> winner_row;
+  winner_row.fill(b.zeros.data());
+  std::array<uint8_t, 256> winner_setting;
+  winner_setting.fill(kHoleSetting);
+  for (size_t k = 0; k < candidates.size(); ++k) winner_setting[k] = candidates[k].setting;
   for (int y = 0; y < height; ++y) {
+    for (size_t k = 0; k < candidates.size(); ++k) {
+      winner_row[k] = candidates[k].disparity.ptr<int16_t>(y);
+    }
     const uint8_t* index = best_index.ptr<uint8_t>(y);
     int16_t* disparity = hint.disparity.ptr<int16_t>(y);
     uint8_t* setting = hint.setting.ptr<uint8_t>(y);
     for (int x = 0; x < width; ++x) {
-      // A winning hole (reference rule) is no hint, as is a pixel no candidate won.
-      if (index[x] == kHoleSetting || candidates[index[x]].disparity.ptr<int16_t>(y)[x] <= 0) {
-        disparity[x] = 0;
-        setting[x] = kHoleSetting;
-      } else {
-        disparity[x] = candidates[index[x]].disparity.ptr<int16_t>(y)[x];
-        setting[x] = candidates[index[x]].setting;
-        ++filled;
-      }
+      const int16_t d = winner_row[index[x]][x];
+      const bool has_hint = d > 0;
+      disparity[x] = has_hint ? d : 0;
+      setting[x] = has_hint ? winner_setting[index[x]] : kHoleSetting;
+      filled += has_hint;
     }
     if (needs.any) {
       ConfidenceRow row;
