@@ -146,8 +146,8 @@ fusion_kernels::WarpGeometry WarpGeometryOf(const HintCamera& camera, Side side)
 // Warps the lookup image into the base view with one candidate's disparity: the reference's
 // backproject -> project -> normalise -> grid_sample(bilinear, border, align_corners=True).
 // `sample_x` and `sample_y` are scratch rows of width floats. With `previous_disparity`,
-// `warped` must hold the warp of that disparity: only pixels whose disparity differs are warped
-// again (the warp depends only on the pixel and its disparity).
+// `warped` must hold the warp of that disparity: only blocks where the disparity differs are
+// warped again (the warp depends only on the pixel and its disparity).
 void Warp(const fusion_kernels::Kernels& kernels, const fusion_kernels::WarpGeometry& geometry,
           const PixelRays& rays, const PaddedPlanes& lookup, const cv::Mat& disparity,
           const cv::Mat* previous_disparity, std::vector<float>& sample_x,
