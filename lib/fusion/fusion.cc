@@ -279,24 +279,25 @@ inline uint8_t Quantise(double value) {
 
 // The monotone maps of each signal to [0, 1] (higher = more likely right); their scales put
 // the signals' typical ranges on KITTI-like images (losses 0..0.3, margins 0..0.1) across it.
-// Each is Score(exp(Exponent(pixel)), pixel) (kAgreement has no exp), so that the fusion takes
-// the exps of a row in one pass and the rest, which then vectorises, in another.
+// Each is Score(exp(Exponent(pixel)), pixel) (kAgreement has no exp), written once for double
+// (the confidence) and float (RowConfidence's fast path).
 template <ConfidenceSignal kSignal>
 constexpr bool kUsesExp = kSignal != ConfidenceSignal::kAgreement;
 
-template <ConfidenceSignal kSignal>
-inline double Exponent(const PixelSignals& pixel) {
+// In double for the confidence itself; in float (Real = float) for RowConfidence's fast path.
+template <ConfidenceSignal kSignal, typename Real = double>
+inline Real Exponent(const PixelSignals& pixel) {
   switch (kSignal) {
     case ConfidenceSignal::kMargin:
-      return -pixel.margin / 0.02;
+      return -pixel.margin / Real(0.02);
     case ConfidenceSignal::kIdentityMargin:
-      return -pixel.identity_margin / 0.03;
+      return -pixel.identity_margin / Real(0.03);
     case ConfidenceSignal::kHoleMargin:
-      return -pixel.hole_margin / 0.02;
+      return -pixel.hole_margin / Real(0.02);
     case ConfidenceSignal::kAgreement:
-      return 0.0;
+      return Real(0);
     default:  // kLoss, kCombined, kCombinedHole: the winner's loss
-      return -pixel.loss / 0.1;
+      return -pixel.loss / Real(0.1);
   }
 }
 
@@ -307,36 +308,62 @@ inline double Exponent(const PixelSignals& pixel) {
 constexpr double kHoleBonus = 0.2;
 
 // `exp` is exp(Exponent<kSignal>(pixel)).
-template <ConfidenceSignal kSignal>
-inline double Score(double exp, const PixelSignals& pixel, int candidates) {
+template <ConfidenceSignal kSignal, typename Real = double>
+inline Real Score(Real exp, const PixelSignals& pixel, int candidates) {
   switch (kSignal) {
     case ConfidenceSignal::kLoss:
       return exp;
     case ConfidenceSignal::kMargin:
-      return 1.0 - exp;
+      return Real(1) - exp;
     case ConfidenceSignal::kIdentityMargin:
     case ConfidenceSignal::kHoleMargin:
-      return 1.0 / (1.0 + exp);
+      return Real(1) / (Real(1) + exp);
     case ConfidenceSignal::kAgreement:
-      return candidates > 1 ? (pixel.agreement - 1.0) / (candidates - 1.0) : 1.0;
+      return candidates > 1 ? (pixel.agreement - Real(1)) / (candidates - Real(1)) : Real(1);
     case ConfidenceSignal::kCombined:  // the agreement first, the loss within each agreement
       return (pixel.agreement - 1 + exp) / std::max(candidates, 1);
     case ConfidenceSignal::kCombinedHole: {
-      const double combined = (pixel.agreement - 1 + exp) / std::max(candidates, 1);
-      return (combined + (pixel.hole_margin > 0 ? kHoleBonus : 0.0)) / (1 + kHoleBonus);
+      const Real combined = (pixel.agreement - 1 + exp) / std::max(candidates, 1);
+      return (combined + (pixel.hole_margin > 0 ? Real(kHoleBonus) : Real(0))) /
+             Real(1 + kHoleBonus);
     }
   }
-  return 0.0;
+  return Real(0);
 }
+
+// exp(x) in float for RowConfidence's fast path, vectorisable: x clamped to [-80, 80] (NaN to
+// -80), x = k ln 2 + r with |r| <= ln 2 / 2 (ln 2 in two parts), exp(r) by Cephes' degree-7
+// polynomial for expf (relative error about 2e-7), times 2^k made from its exponent bits.
+inline float FastExp(float x) {
+  x = x > -80.f ? x : -80.f;
+  x = x < 80.f ? x : 80.f;
+  const float t = x * 1.44269504f;  // x / ln 2
+  const int k = t < 0.f ? -static_cast<int>(0.5f - t) : static_cast<int>(t + 0.5f);
+  const float kf = static_cast<float>(k);
+  const float r = (x - kf * 0.693359375f) + kf * 2.12194440e-4f;
+  float p = 1.9875691500e-4f;
+  p = p * r + 1.3981999507e-3f;
+  p = p * r + 8.3334519073e-3f;
+  p = p * r + 4.1665795894e-2f;
+  p = p * r + 1.6666665459e-1f;
+  p = p * r + 5.0000001201e-1f;
+  p = (p * r) * r + r + 1.f;
+  return p * __builtin_bit_cast(float, (k + 127) << 23);
+}
+
+// How far from a rounding point (x.5 of 254 s) the fast path's 254 s must be for its rounding to
+// be the exact one's: its error is below 2e-4 (exp's 2e-7 and float's rounding of s <= 1.2,
+// times 254), so this leaves a margin of 5x; about 0.2 % of pixels take the exact path.
+constexpr float kFastPathMargin = 1e-3f;
 
 // Per-row buffers and outputs of the confidence.
 struct ConfidenceRow {
   const float* best = nullptr;
-  const float* other = nullptr;     // with needs.runner_up
-  const float* identity = nullptr;  // with needs.identity
-  const float* hole = nullptr;      // with needs.hole
-  uint8_t* agreement = nullptr;     // width counts (0 without needs.agreement)
-  double* exps = nullptr;           // scratch of width values
+  const float* other = nullptr;      // with needs.runner_up
+  const float* identity = nullptr;   // with needs.identity
+  const float* hole = nullptr;       // with needs.hole
+  uint8_t* agreement = nullptr;      // width counts (0 without needs.agreement)
+  uint8_t* near_rounding = nullptr;  // scratch of width flags
 };
 
 // The signals kSignal reads of pixel x of `row` (the others stay 0).
@@ -364,24 +391,39 @@ struct PixelConfidence {
   }
 };
 
-// confidence[x] of one row from its signals, 0 where there is no hint (disparity <= 0): the
-// arithmetic of PixelConfidence, in two passes. Pixels without a hint are computed too and then
-// dropped (their signals may be inf or NaN, which Quantise takes), so that the loops have no
-// branch.
+// confidence[x] of one row from its signals, 0 where there is no hint (disparity <= 0), equal to
+// PixelConfidence's: signals with an exp first take a vectorised float path, and the pixels whose
+// scaled score lies within kFastPathMargin of a rounding point are then made again exactly.
+// Pixels without a hint are computed too and then dropped (their signals may be inf or NaN, which
+// both paths take), so that the loops have no branch.
 template <ConfidenceSignal kSignal>
 struct RowConfidence {
   static void Function(const ConfidenceRow& row, const int16_t* __restrict disparity, int width,
                        int count, uint8_t* __restrict confidence) {
-    double* __restrict exps = row.exps;
-    if (kUsesExp<kSignal>) {
+    if (!kUsesExp<kSignal>) {  // all in double already, no library call: it vectorises
       for (int x = 0; x < width; ++x) {
-        exps[x] = std::exp(Exponent<kSignal>(PixelOf<kSignal>(row, x)));
+        const uint8_t value = Quantise(Score<kSignal>(0.0, PixelOf<kSignal>(row, x), count));
+        confidence[x] = disparity[x] > 0 ? value : 0;
       }
+      return;
+    }
+    uint8_t* __restrict near_rounding = row.near_rounding;
+    const ConfidenceRow rows = row;  // the pointers in locals, so that the loop vectorises
+    for (int x = 0; x < width; ++x) {
+      const PixelSignals pixel = PixelOf<kSignal>(rows, x);
+      const float score =
+          Score<kSignal, float>(FastExp(Exponent<kSignal, float>(pixel)), pixel, count);
+      const float scaled = 254.f * (score > 0.f ? (score < 1.f ? score : 1.f) : 0.f);
+      const int whole = static_cast<int>(scaled);
+      const float above_half = (scaled - static_cast<float>(whole)) - 0.5f;
+      const uint8_t value = static_cast<uint8_t>(1 + whole + (above_half >= 0.f ? 1 : 0));
+      confidence[x] = disparity[x] > 0 ? value : 0;
+      near_rounding[x] = above_half < kFastPathMargin && above_half > -kFastPathMargin;
     }
     for (int x = 0; x < width; ++x) {
-      const double exp = kUsesExp<kSignal> ? exps[x] : 0.0;
-      const uint8_t value = Quantise(Score<kSignal>(exp, PixelOf<kSignal>(row, x), count));
-      confidence[x] = disparity[x] > 0 ? value : 0;
+      if (near_rounding[x] && disparity[x] > 0) {
+        confidence[x] = PixelConfidence<kSignal>::Function(PixelOf<kSignal>(row, x), count);
+      }
     }
   }
 };
@@ -400,6 +442,23 @@ constexpr auto kRowConfidence =
 
 uint8_t ConfidenceFromSignals(ConfidenceSignal signal, const PixelSignals& pixel, int candidates) {
   return kPixelConfidence[static_cast<size_t>(signal)](pixel, candidates);
+}
+
+std::vector<uint8_t> ConfidenceOfRow(ConfidenceSignal signal, const RowLosses& losses,
+                                     const std::vector<uint8_t>& has_hint, int candidates) {
+  const size_t width = has_hint.size();
+  for (size_t size : {losses.loss.size(), losses.other.size(), losses.identity.size(),
+                      losses.hole.size(), losses.agreement.size()}) {
+    if (size != width) throw std::invalid_argument("ConfidenceOfRow: rows of different lengths");
+  }
+  std::vector<uint8_t> agreement = losses.agreement, near_rounding(width), confidence(width);
+  std::vector<int16_t> disparity(width);
+  for (size_t x = 0; x < width; ++x) disparity[x] = has_hint[x] != 0 ? 1 : 0;
+  const ConfidenceRow row{losses.loss.data(), losses.other.data(), losses.identity.data(),
+                          losses.hole.data(), agreement.data(),    near_rounding.data()};
+  kRowConfidence[static_cast<size_t>(signal)](row, disparity.data(), static_cast<int>(width),
+                                              candidates, confidence.data());
+  return confidence;
 }
 
 std::string ConfidenceScale(ConfidenceSignal signal) {
@@ -517,7 +576,7 @@ struct FusionWorkspace::Buffers {
   cv::Mat hole_loss;  // for the hole margin
   std::vector<float> loss, loss_scratch, sample_x, sample_y;
   std::vector<uint8_t> column_differs, agreement;
-  std::vector<double> confidence_exps;
+  std::vector<uint8_t> near_rounding;
   std::vector<int16_t> zeros;  // the disparity row of "no winner"
   std::vector<Span> spans;
 };
@@ -628,7 +687,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
   if (needs.any) {
     hint.confidence.create(height, width, CV_8UC1);
     b.agreement.resize(width);
-    b.confidence_exps.resize(width);
+    b.near_rounding.resize(width);
   }
   if (inputs.options.keep_signals) {
     hint.signals.loss = cv::Mat::zeros(height, width, CV_32F);
@@ -667,7 +726,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
       row.identity = needs.identity ? b.identity_loss.ptr<float>(y) : nullptr;
       row.hole = needs.hole ? b.hole_loss.ptr<float>(y) : nullptr;
       row.agreement = b.agreement.data();
-      row.exps = b.confidence_exps.data();
+      row.near_rounding = b.near_rounding.data();
       filled -= ConfidenceOfRow(kernels, inputs, candidates, needs, y, row, &hint);
     }
   }

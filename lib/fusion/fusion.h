@@ -108,6 +108,18 @@ uint8_t ConfidenceFromSignals(ConfidenceSignal signal, const PixelSignals& pixel
 // One line: what a confidence value of `signal` means.
 std::string ConfidenceScale(ConfidenceSignal signal);
 
+// The losses the fusion tracks per pixel of a row (ConfidenceSignals' margins are their
+// differences to `loss`), and the agreement counts.
+struct RowLosses {
+  std::vector<float> loss, other, identity, hole;
+  std::vector<uint8_t> agreement;
+};
+// The fusion's own row pass of the confidence (a float fast path, made exact near rounding
+// points): 0 where has_hint is 0, else ConfidenceFromSignals of {loss, other - loss,
+// identity - loss, hole - loss, agreement}. All vectors of one length.
+std::vector<uint8_t> ConfidenceOfRow(ConfidenceSignal signal, const RowLosses& row,
+                                     const std::vector<uint8_t>& has_hint, int candidates);
+
 struct FusionInputs {
   cv::Mat base_rgb;         // CV_8UC3 RGB image whose hint is made
   cv::Mat lookup_rgb;       // CV_8UC3 RGB other image of the pair, same size

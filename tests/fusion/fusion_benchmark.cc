@@ -178,6 +178,10 @@ BENCHMARK_CAPTURE(BM_ConfidenceOverhead, best_keep_confidence, KernelIsa::kBest,
 BENCHMARK_CAPTURE(BM_ConfidenceOverhead, best_confidence_rule, KernelIsa::kBest,
                   HoleRule::kConfidence, Extra::kNone)
     ->Unit(benchmark::kMillisecond);
+// For scale: the never-win rule alone, the part of the confidence rule that is not the confidence.
+BENCHMARK_CAPTURE(BM_ConfidenceOverhead, best_never_win, KernelIsa::kBest, HoleRule::kNeverWin,
+                  Extra::kNone)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ConfidenceOverhead, baseline_keep_confidence, KernelIsa::kBaseline,
                   HoleRule::kReference, Extra::kConfidence)
     ->Unit(benchmark::kMillisecond);

@@ -437,6 +437,46 @@ TEST(Fusion, ConfidenceScaleRoundsAsLround) {
   }
 }
 
+// The fusion's row pass (a float fast path, exact near rounding points) gives every pixel
+// ConfidenceFromSignals' value: a million random pixels per signal, many within a few 1e-3 of a
+// rounding point, with inf and NaN losses where there is no hint.
+TEST(Fusion, RowConfidenceEqualsThePixelConfidenceEverywhere) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<float> loss(0.f, 1.2f), margin(-0.3f, 0.6f);
+  std::bernoulli_distribution rare(0.02);
+  constexpr size_t kPixels = 1 << 20;
+  for (int candidates : {1, 3, 8, 12}) {
+    std::uniform_int_distribution<int> agreement(1, candidates);
+    RowLosses row;
+    std::vector<uint8_t> has_hint(kPixels);
+    for (size_t x = 0; x < kPixels; ++x) {
+      const float best = rare(rng) ? 0.f : loss(rng);
+      row.loss.push_back(best);
+      row.other.push_back(rare(rng) ? std::numeric_limits<float>::infinity()
+                                    : best + std::abs(margin(rng)));
+      row.identity.push_back(best + margin(rng));
+      row.hole.push_back(rare(rng) ? std::numeric_limits<float>::infinity() : best + margin(rng));
+      row.agreement.push_back(static_cast<uint8_t>(agreement(rng)));
+      has_hint[x] = !rare(rng);
+      if (!has_hint[x] && rare(rng)) row.loss.back() = std::numeric_limits<float>::quiet_NaN();
+    }
+    for (size_t k = 0; k < kConfidenceSignalCount; ++k) {
+      const auto signal = static_cast<ConfidenceSignal>(k);
+      const std::vector<uint8_t> confidence = ConfidenceOfRow(signal, row, has_hint, candidates);
+      size_t differing = 0;
+      for (size_t x = 0; x < kPixels; ++x) {
+        const float best = row.loss[x];
+        const PixelSignals pixel{best, row.other[x] - best, row.identity[x] - best,
+                                 row.hole[x] - best, row.agreement[x]};
+        const int expected = has_hint[x] ? ConfidenceFromSignals(signal, pixel, candidates) : 0;
+        differing += confidence[x] != expected;
+      }
+      EXPECT_EQ(differing, 0u) << ConfidenceSignalName(signal) << ", " << candidates
+                               << " candidates";
+    }
+  }
+}
+
 bool SameBits(const cv::Mat& a, const cv::Mat& b) {
   return a.size() == b.size() && a.type() == b.type() && a.isContinuous() && b.isContinuous() &&
          std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
