@@ -254,24 +254,18 @@ __attribute__((noinline)) void TrackRunnerUp(const int16_t* __restrict raw,
   }
 }
 
+// With a non-null `hole`, also hole[x] = the lower of hole[x] and loss[x] where raw <= 0 (the
+// test on `hole` is the same for the whole loop: the compiler makes a loop of each case).
 __attribute__((noinline)) void ArgminStep(const int16_t* __restrict raw,
                                           const float* __restrict loss, int begin, int end,
                                           bool holes_compete, uint8_t candidate,
-                                          float* __restrict best, uint8_t* __restrict index) {
+                                          float* __restrict best, uint8_t* __restrict index,
+                                          float* __restrict hole) {
   for (int x = begin; x < end; ++x) {
     const bool wins = (holes_compete || raw[x] > 0) && loss[x] < best[x];
     best[x] = wins ? loss[x] : best[x];
     index[x] = wins ? candidate : index[x];
-  }
-}
-
-// hole[x] = the lower of hole[x] and loss[x] where the candidate has no disparity (raw <= 0).
-__attribute__((noinline)) void TrackHoleLoss(const int16_t* __restrict raw,
-                                             const float* __restrict loss, int begin, int end,
-                                             float* __restrict hole) {
-  for (int x = begin; x < end; ++x) {
-    const float candidate = loss[x], lowest = hole[x];
-    hole[x] = raw[x] <= 0 && candidate < lowest ? candidate : lowest;
+    if (hole != nullptr) hole[x] = raw[x] <= 0 && loss[x] < hole[x] ? loss[x] : hole[x];
   }
 }
 
@@ -279,8 +273,7 @@ void ScoreRow(const int16_t* raw, const float* loss, int begin, int end, bool ho
               uint8_t candidate, float* best, uint8_t* index, int16_t* winner, float* other,
               float* hole) {
   if (winner != nullptr) TrackRunnerUp(raw, loss, best, begin, end, holes_compete, winner, other);
-  ArgminStep(raw, loss, begin, end, holes_compete, candidate, best, index);
-  if (hole != nullptr) TrackHoleLoss(raw, loss, begin, end, hole);
+  ArgminStep(raw, loss, begin, end, holes_compete, candidate, best, index, hole);
 }
 
 __attribute__((noinline)) void AgreementRow(const int16_t* __restrict candidate,
@@ -288,9 +281,10 @@ __attribute__((noinline)) void AgreementRow(const int16_t* __restrict candidate,
                                             uint8_t* __restrict agreement) {
   for (int x = 0; x < width; ++x) {
     const int16_t value = candidate[x], d = disparity[x];
-    const int difference = value - d;
-    agreement[x] += static_cast<uint8_t>(value > 0 && d > 0 && difference <= kDisparityScale &&
-                                         difference >= -kDisparityScale);
+    // In 16 bits, so that it runs 16 lanes at a time: both > 0, so value - d cannot wrap around
+    // to [-16, 16], and |value - d| <= 16 is (value - d + 16) <= 32 as an unsigned.
+    const auto shifted = static_cast<uint16_t>(value - d + kDisparityScale);
+    agreement[x] += static_cast<uint8_t>((value > 0) & (d > 0) & (shifted <= 2 * kDisparityScale));
   }
 }
 
