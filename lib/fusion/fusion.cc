@@ -353,7 +353,7 @@ inline float FastExp(float x) {
 
 // How far from a rounding point (x.5 of 254 s) the fast path's 254 s must be for its rounding to
 // be the exact one's: its error is below 2e-4 (exp's 2e-7 and float's rounding of s <= 1.2,
-// times 254), so this leaves a margin of 5x; about 0.2 % of pixels take the exact path.
+// times 254), so this leaves a margin of 5x.
 constexpr float kFastPathMargin = 1e-3f;
 
 // Per-row buffers and outputs of the confidence.
