@@ -519,9 +519,10 @@ ConfidenceNeeds NeedsOf(const FusionOptions& options) {
 
 // The confidence of row y of `hint` (0 where no hint) and, if asked, its signals; under the
 // confidence rule, the pixels below the minimum lose their hint. Returns the hints dropped.
-size_t ConfidenceOfRow(const fusion_kernels::Kernels& kernels, const FusionInputs& inputs,
-                       const std::vector<FusionCandidate>& candidates, const ConfidenceNeeds& needs,
-                       int y, const ConfidenceRow& row, FusedHint* hint) {
+size_t ConfidenceOfHintRow(const fusion_kernels::Kernels& kernels, const FusionInputs& inputs,
+                           const std::vector<FusionCandidate>& candidates,
+                           const ConfidenceNeeds& needs, int y, const ConfidenceRow& row,
+                           FusedHint* hint) {
   const int width = inputs.camera.width;
   const int count = static_cast<int>(candidates.size());
   const FusionOptions& options = inputs.options;
@@ -727,7 +728,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
       row.hole = needs.hole ? b.hole_loss.ptr<float>(y) : nullptr;
       row.agreement = b.agreement.data();
       row.near_rounding = b.near_rounding.data();
-      filled -= ConfidenceOfRow(kernels, inputs, candidates, needs, y, row, &hint);
+      filled -= ConfidenceOfHintRow(kernels, inputs, candidates, needs, y, row, &hint);
     }
   }
   if (!inputs.options.keep_confidence) hint.confidence.release();
