@@ -83,7 +83,9 @@ std::vector<std::string> DiscoverShards(const std::string& out_path) {
 void AddMergeCommand(CLI::App& app, int* status) {
   auto args = std::make_shared<MergeArgs>();
   CLI::App* command = app.add_subcommand(
-      "merge", "Join the shard stores of a sharded generate run into one store (chunks copied, or encoded again with --codec / --deflate-level)");
+      "merge",
+      "Join the shard stores of a sharded generate run into one store (chunks copied, or "
+      "encoded again with --codec / --deflate-level)");
   command
       ->add_option("--out", args->out_path,
                    "the merged store: the --out given to every shard of generate")
@@ -95,8 +97,8 @@ void AddMergeCommand(CLI::App& app, int* status) {
       ->add_option("--codec", args->codec,
                    "compress the merged store with this codec (as generate --codec), decoding "
                    "and encoding every image again (default: copy the shards' chunks)")
-      ->check(CLI::IsMember({StoreCodecName(StoreCodec::kDeflate),
-                             StoreCodecName(StoreCodec::kSzip)}));
+      ->check(
+          CLI::IsMember({StoreCodecName(StoreCodec::kDeflate), StoreCodecName(StoreCodec::kSzip)}));
   command
       ->add_option("--deflate-level", args->deflate_level,
                    "deflate level 0..9 of the images encoded again (given alone: every image "

@@ -301,11 +301,10 @@ TEST(Generate, SzipCodecStoresTheSameHintsThroughVerifyMergeAndExport) {
   for (const auto& [shards, coding, whole, codec] :
        {std::tuple{"deflate", " --codec szip", szip, StoreCodec::kSzip},
         std::tuple{"szip", " --codec deflate --deflate-level 9", deflate, StoreCodec::kDeflate}}) {
-    const std::string recoded = (dir / (std::string(shards) + "_recoded.h5")).string();
-    ASSERT_EQ(testing::RunDepthHints("merge --out " + recoded + coding + " " +
-                                         (dir / (std::string(shards) + ".shard-0-of-2.h5")).string() +
-                                         " " +
-                                         (dir / (std::string(shards) + ".shard-1-of-2.h5")).string(),
+    const std::string stem = (dir / shards).string();
+    const std::string recoded = stem + "_recoded.h5";
+    ASSERT_EQ(testing::RunDepthHints("merge --out " + recoded + coding + " " + stem +
+                                         ".shard-0-of-2.h5 " + stem + ".shard-1-of-2.h5",
                                      &output),
               0)
         << output;
@@ -314,11 +313,11 @@ TEST(Generate, SzipCodecStoresTheSameHintsThroughVerifyMergeAndExport) {
     EXPECT_EQ(HintStoreReader(recoded).attributes().codec, codec) << recoded;
     testing::ExpectSameImages(whole, recoded);
   }
-  EXPECT_EQ(testing::RunDepthHints("merge --out " + (dir / "bad_level.h5").string() +
-                                       " --deflate-level 10 " +
-                                       (dir / "szip.shard-0-of-2.h5").string(),
-                                   &output),
-            1)
+  EXPECT_EQ(
+      testing::RunDepthHints("merge --out " + (dir / "bad_level.h5").string() +
+                                 " --deflate-level 10 " + (dir / "szip.shard-0-of-2.h5").string(),
+                             &output),
+      1)
       << output;
 
   for (const std::string& store : {deflate, szip}) {
