@@ -254,18 +254,35 @@ __attribute__((noinline)) void TrackRunnerUp(const int16_t* __restrict raw,
   }
 }
 
-// With a non-null `hole`, also hole[x] = the lower of hole[x] and loss[x] where raw <= 0 (the
-// test on `hole` is the same for the whole loop: the compiler makes a loop of each case).
-__attribute__((noinline)) void ArgminStep(const int16_t* __restrict raw,
-                                          const float* __restrict loss, int begin, int end,
-                                          bool holes_compete, uint8_t candidate,
-                                          float* __restrict best, uint8_t* __restrict index,
-                                          float* __restrict hole) {
+// The argmin step for one choice of whether holes compete and whether the lowest hole loss is
+// tracked (hole[x] = the lower of hole[x] and loss[x] where raw <= 0). Every operand is loaded
+// unconditionally, so that each case is one plain vector loop.
+template <bool kHolesCompete, bool kTrackHole>
+__attribute__((noinline)) void ArgminStepOf(const int16_t* __restrict raw,
+                                            const float* __restrict loss, int begin, int end,
+                                            uint8_t candidate, float* __restrict best,
+                                            uint8_t* __restrict index, float* __restrict hole) {
   for (int x = begin; x < end; ++x) {
-    const bool wins = (holes_compete || raw[x] > 0) && loss[x] < best[x];
-    best[x] = wins ? loss[x] : best[x];
+    const float value = loss[x], lowest = best[x];
+    const bool is_hole = raw[x] <= 0;
+    const bool wins = (kHolesCompete | !is_hole) & (value < lowest);
+    best[x] = wins ? value : lowest;
     index[x] = wins ? candidate : index[x];
-    if (hole != nullptr) hole[x] = raw[x] <= 0 && loss[x] < hole[x] ? loss[x] : hole[x];
+    if constexpr (kTrackHole) {
+      const float lowest_hole = hole[x];
+      hole[x] = is_hole & (value < lowest_hole) ? value : lowest_hole;
+    }
+  }
+}
+
+void ArgminStep(const int16_t* raw, const float* loss, int begin, int end, bool holes_compete,
+                uint8_t candidate, float* best, uint8_t* index, float* hole) {
+  if (hole != nullptr) {
+    (holes_compete ? ArgminStepOf<true, true> : ArgminStepOf<false, true>)(
+        raw, loss, begin, end, candidate, best, index, hole);
+  } else {
+    (holes_compete ? ArgminStepOf<true, false> : ArgminStepOf<false, false>)(
+        raw, loss, begin, end, candidate, best, index, hole);
   }
 }
 
