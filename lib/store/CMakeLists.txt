@@ -5,11 +5,13 @@ find_path(SZIP_INCLUDE_DIR szlib.h REQUIRED)
 add_library(dh_store STATIC
   file_commit.cc
   hdf5_util.cc
+  hint_consistency.cc
   hint_encoding.cc
   hint_journal.cc
   hint_store_reader.cc
   hint_store_writer.cc
   npy_export.cc
+  split_comparison.cc
   store_identity.cc
   store_merge.cc
   store_schema.cc

@@ -8,14 +8,14 @@
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
-#include <unordered_map>
-#include <unordered_set>
 
 #include "dataset/input_text.h"
 #include "dataset/split_list.h"
 #include "image/image_io.h"
 #include "store/hdf5_util.h"
+#include "store/hint_consistency.h"
 #include "store/hint_store.h"
+#include "store/split_comparison.h"
 #include "store/store_schema.h"
 #include "store/store_shard.h"
 
@@ -80,11 +80,6 @@ std::string RowName(const RawIndex& index, size_t row) {
   if (index.frame[row] < 0) return index.sequence[row];
   return fmt::format("{} {} {}", index.sequence[row], index.frame[row],
                      index.side[row] == '\0' ? '?' : index.side[row]);
-}
-
-// A split line as generate names its row (see ImageRecord).
-std::string SplitLineName(const SplitLine& line) {
-  return line.id ? ToString(*line.id) : line.text;
 }
 
 class Verifier {
@@ -357,54 +352,17 @@ class Verifier {
     return image;
   }
 
-  // The hint against itself and its index entry: a setting exactly where there is a disparity,
-  // known settings, disparities within the winning setting's range, the index coverage.
+  // The hint against itself (CheckHintConsistency) and its index entry's coverage.
   void CheckHint(size_t row, const std::string& name, float index_coverage,
                  const cv::Mat& disparity, const cv::Mat& setting, const SweepConfig& sweep) {
-    std::vector<int> raw_limit;  // SGBM's raw output stays below (min + num) * 16
-    for (const SweepSetting& s : sweep.settings) {
-      raw_limit.push_back((sweep.common.min_disparity + s.num_disparities) * kDisparityScale);
+    const HintConsistency consistency = CheckHintConsistency(disparity, setting, sweep);
+    for (const std::string& problem : consistency.problems) {
+      Add(StoreHealth::kDamaged, name, fmt::format("row {}: {}", row, problem));
     }
-    size_t hints = 0, negative = 0, hole_with_setting = 0, hint_without_setting = 0,
-           unknown_setting = 0, beyond_range = 0;
-    for (int y = 0; y < disparity.rows; ++y) {
-      const int16_t* d = disparity.ptr<int16_t>(y);
-      const uint8_t* s = setting.ptr<uint8_t>(y);
-      for (int x = 0; x < disparity.cols; ++x) {
-        if (d[x] < 0) {
-          ++negative;
-        } else if (d[x] == 0) {
-          hole_with_setting += s[x] != kHoleSetting;
-        } else {
-          ++hints;
-          if (s[x] == kHoleSetting) {
-            ++hint_without_setting;
-          } else if (s[x] >= raw_limit.size()) {
-            ++unknown_setting;
-          } else {
-            beyond_range += d[x] >= raw_limit[s[x]];
-          }
-        }
-      }
-    }
-    const auto report = [&](size_t count, const std::string& what) {
-      if (count > 0) {
-        Add(StoreHealth::kDamaged, name, fmt::format("row {}: {} pixels {}", row, count, what));
-      }
-    };
-    report(negative, "have a negative disparity");
-    report(hole_with_setting,
-           fmt::format("have no disparity but a setting other than {}", kHoleSetting));
-    report(hint_without_setting,
-           fmt::format("have a disparity but the hole setting {}", kHoleSetting));
-    report(unknown_setting,
-           fmt::format("name a setting the sweep of {} does not have", sweep.settings.size()));
-    report(beyond_range, "have a disparity beyond the range of their winning setting");
-    const double coverage = static_cast<double>(hints) / static_cast<double>(disparity.total());
-    if (!(std::abs(coverage - index_coverage) <= kCoverageTolerance)) {
+    if (!(std::abs(consistency.coverage - index_coverage) <= kCoverageTolerance)) {
       Add(StoreHealth::kDamaged, name,
           fmt::format("row {}: the index says coverage {:.6f}, the stored hint covers {:.6f}", row,
-                      index_coverage, coverage));
+                      index_coverage, consistency.coverage));
     }
   }
 
@@ -417,49 +375,18 @@ class Verifier {
                       "{} vs {}",
                       split.path, attributes.split_path, split.sha256, attributes.split_sha256));
     }
-    const size_t rows = index.status.size();
-    size_t first_line = 0, line_count = split.lines.size();
-    if (shard) {
-      if (shard->split_rows != split.lines.size()) {
-        Add(StoreHealth::kSplitMismatch, "",
-            fmt::format("the store is shard {} of {} of a split of {} lines; {} has {}",
-                        shard->index, shard->count, shard->split_rows, split.path,
-                        split.lines.size()));
-      }
-      first_line = std::min(shard->first_row, split.lines.size());
-      line_count = std::min(rows, split.lines.size() - first_line);
+    if (shard && shard->split_rows != split.lines.size()) {
+      Add(StoreHealth::kSplitMismatch, "",
+          fmt::format("the store is shard {} of {} of a split of {} lines; {} has {}", shard->index,
+                      shard->count, shard->split_rows, split.path, split.lines.size()));
     }
-    std::unordered_map<std::string, size_t> row_of_name;
-    for (size_t row = 0; row < rows; ++row) row_of_name.emplace(RowName(index, row), row);
-    std::unordered_set<std::string> line_names;
-    std::vector<StoreFinding> differences;
-    for (size_t row = 0; row < line_count; ++row) {
-      const SplitLine& line = split.lines[first_line + row];
-      const std::string name = SplitLineName(line);
-      line_names.insert(name);
-      if (row < rows && RowName(index, row) == name) continue;
-      const auto found = row_of_name.find(name);
-      differences.push_back(
-          {StoreHealth::kSplitMismatch, name,
-           found == row_of_name.end()
-               ? fmt::format("line {} of {} is not in the store", line.line_number, split.path)
-               : fmt::format("line {} of {} is row {} of the store, not row {}: the order differs",
-                             line.line_number, split.path, found->second, row)});
-    }
-    for (size_t row = 0; row < rows; ++row) {
-      const std::string name = RowName(index, row);
-      if (line_names.count(name) == 0) {
-        differences.push_back({StoreHealth::kSplitMismatch, name,
-                               fmt::format("row {} is not {} of {}", row,
-                                           shard ? fmt::format("in lines {}..{}", first_line + 1,
-                                                               first_line + line_count)
-                                                 : std::string("a line"),
-                                           split.path)});
-      }
-    }
+    std::vector<std::string> row_names;
+    for (size_t row = 0; row < index.status.size(); ++row) row_names.push_back(RowName(index, row));
+    const std::vector<SplitDifference> differences = SplitDifferences(split, row_names, shard);
     const size_t listed = std::min(differences.size(), kListedSplitDifferences);
-    result_.findings.insert(result_.findings.end(), differences.begin(),
-                            differences.begin() + static_cast<std::ptrdiff_t>(listed));
+    for (size_t k = 0; k < listed; ++k) {
+      Add(StoreHealth::kSplitMismatch, differences[k].image, differences[k].message);
+    }
     if (differences.size() > listed) {
       Add(StoreHealth::kSplitMismatch, "",
           fmt::format("... and {} more differences from {}", differences.size() - listed,
