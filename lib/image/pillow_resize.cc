@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "image/resample_kernels.h"
 
 // Pillow's arithmetic, which this file reproduces step by step (libImaging/Resample.c):
 // weights are computed in double, normalised to sum 1, rounded half away from zero to
@@ -14,10 +17,22 @@
 // The horizontal pass writes 8-bit values, which the vertical pass reads.
 
 namespace depth_hints {
+
+namespace resample_kernels {
+
+const Kernels& KernelsFor(KernelIsa isa) {
+#if DEPTH_HINTS_HAS_AVX2_KERNELS
+  if (UsesAvx2Kernels(isa)) return avx2::kKernels;
+#endif
+  (void)isa;
+  return baseline::kKernels;
+}
+
+}  // namespace resample_kernels
+
 namespace {
 
-constexpr int kPrecisionBits = 32 - 8 - 2;
-constexpr int32_t kRoundingHalf = 1 << (kPrecisionBits - 1);
+using resample_kernels::kPrecisionBits;
 constexpr double kLanczosSupport = 3.0;
 constexpr double kPi = 3.14159265358979323846;  // M_PI, as Pillow uses
 
@@ -75,41 +90,20 @@ FilterTable MakeLanczosTable(int in_size, int out_size) {
   return table;
 }
 
-// out[i] = clip((half + sum over t < taps of src[t * src_stride + i] * weights[t]) >> bits),
-// for i < lanes, vectorised across lanes in blocks whose accumulators stay in registers.
-void WeightedSum(const uint8_t* src, ptrdiff_t src_stride, const int32_t* weights, int taps,
-                 int lanes, uint8_t* out) {
-  constexpr int kBlock = 96;
-  const auto block = [&](int i0, int n) {
-    int32_t acc[kBlock];
-    for (int i = 0; i < n; ++i) acc[i] = kRoundingHalf;
-    for (int t = 0; t < taps; ++t) {
-      const uint8_t* row = src + t * src_stride + i0;
-      const int32_t k = weights[t];
-      for (int i = 0; i < n; ++i) acc[i] += row[i] * k;
-    }
-    for (int i = 0; i < n; ++i) {
-      out[i0 + i] = static_cast<uint8_t>(std::clamp(acc[i] >> kPrecisionBits, 0, 255));
-    }
-  };
-  int i0 = 0;
-  for (; i0 + kBlock <= lanes; i0 += kBlock) block(i0, kBlock);
-  if (i0 < lanes) block(i0, lanes - i0);
-}
-
 // Resamples along y: dst row i is made from src rows table.first[i] - src_first_row onwards.
-void ResampleColumns(const cv::Mat& src, int src_first_row, const FilterTable& table,
-                     cv::Mat& dst) {
+void ResampleColumns(const resample_kernels::Kernels& kernels, const cv::Mat& src,
+                     int src_first_row, const FilterTable& table, cv::Mat& dst) {
   for (int y = 0; y < dst.rows; ++y) {
-    WeightedSum(src.ptr<uint8_t>(table.first[y] - src_first_row), src.step[0],
-                &table.weights[static_cast<size_t>(y) * table.stride], table.count[y], 3 * dst.cols,
-                dst.ptr<uint8_t>(y));
+    kernels.weighted_sum(src.ptr<uint8_t>(table.first[y] - src_first_row), src.step[0],
+                         &table.weights[static_cast<size_t>(y) * table.stride], table.count[y],
+                         3 * dst.cols, dst.ptr<uint8_t>(y));
   }
 }
 
 // Resamples along x to table.first.size() columns. Strips of rows are transposed so that the
 // strip's pixel columns are contiguous and ResampleColumns vectorises across the strip.
-cv::Mat ResampleRows(const cv::Mat& src, const FilterTable& table) {
+cv::Mat ResampleRows(const resample_kernels::Kernels& kernels, const cv::Mat& src,
+                     const FilterTable& table) {
   constexpr int kStripRows = 32;
   const int out_width = static_cast<int>(table.first.size());
   cv::Mat out(src.rows, out_width, CV_8UC3);
@@ -119,15 +113,33 @@ cv::Mat ResampleRows(const cv::Mat& src, const FilterTable& table) {
     const int rows = std::min(kStripRows, src.rows - r0);
     cv::transpose(src.rowRange(r0, r0 + rows), columns);
     cv::Mat resized = resized_columns.colRange(0, rows);
-    ResampleColumns(columns, 0, table, resized);
+    ResampleColumns(kernels, columns, 0, table, resized);
     cv::transpose(resized, out.rowRange(r0, r0 + rows));
   }
   return out;
 }
 
+// The table of in_size -> out_size, made once per thread for the sizes it last used (a job's
+// images mostly share one size; the table's sines cost a fifth of a resize).
+std::shared_ptr<const FilterTable> LanczosTable(int in_size, int out_size) {
+  constexpr size_t kKept = 4;
+  struct Entry {
+    int in_size, out_size;
+    std::shared_ptr<const FilterTable> table;
+  };
+  thread_local std::vector<Entry> recent;
+  for (const Entry& entry : recent) {
+    if (entry.in_size == in_size && entry.out_size == out_size) return entry.table;
+  }
+  if (recent.size() == kKept) recent.erase(recent.begin());
+  recent.push_back({in_size, out_size,
+                    std::make_shared<const FilterTable>(MakeLanczosTable(in_size, out_size))});
+  return recent.back().table;
+}
+
 }  // namespace
 
-cv::Mat PillowLanczosResize(const cv::Mat& rgb, cv::Size size) {
+cv::Mat PillowLanczosResize(const cv::Mat& rgb, cv::Size size, KernelIsa isa) {
   if (rgb.empty() || rgb.type() != CV_8UC3) {
     throw std::invalid_argument("PillowLanczosResize: the image must be non-empty CV_8UC3");
   }
@@ -139,15 +151,19 @@ cv::Mat PillowLanczosResize(const cv::Mat& rgb, cv::Size size) {
 
   // Like Pillow, a dimension that does not change is not resampled, and the horizontal pass
   // covers only the rows the vertical pass reads.
-  const FilterTable vertical = MakeLanczosTable(rgb.rows, size.height);
+  const resample_kernels::Kernels& kernels = resample_kernels::KernelsFor(isa);
+  const std::shared_ptr<const FilterTable> vertical_table = LanczosTable(rgb.rows, size.height);
+  const FilterTable& vertical = *vertical_table;
   const int row_begin = vertical.first.front();
   const int row_end = vertical.first.back() + vertical.count.back();
   cv::Mat rows = rgb.rowRange(row_begin, row_end);
-  if (size.width != rgb.cols) rows = ResampleRows(rows, MakeLanczosTable(rgb.cols, size.width));
+  if (size.width != rgb.cols) {
+    rows = ResampleRows(kernels, rows, *LanczosTable(rgb.cols, size.width));
+  }
   if (size.height == rgb.rows) return rows;
 
   cv::Mat out(size, CV_8UC3);
-  ResampleColumns(rows, row_begin, vertical, out);
+  ResampleColumns(kernels, rows, row_begin, vertical, out);
   return out;
 }
 

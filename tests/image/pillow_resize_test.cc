@@ -3,6 +3,8 @@
 #include "image/pillow_resize.h"
 
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "test_support.h"
 
@@ -46,6 +48,35 @@ TEST(PillowLanczosResizeTest, ConstantImageStaysConstant) {
   for (const cv::Size size : {cv::Size(11, 5), cv::Size(120, 90)}) {
     const cv::Mat out = PillowLanczosResize(image, size);
     EXPECT_EQ(cv::norm(out, cv::Mat(size, CV_8UC3, cv::Scalar(0, 128, 255)), cv::NORM_INF), 0);
+  }
+}
+
+// The AVX2 copy of the inner sum against the baseline copy, byte for byte; a checkerboard of 0
+// and 255 drives the sums past 0..255, where both must clip alike.
+TEST(PillowLanczosResizeTest, BestCopyGivesTheBaselineBytes) {
+  if (!UsesAvx2Kernels(KernelIsa::kBest)) {
+    GTEST_SKIP() << "this CPU (or DEPTH_HINTS_KERNEL_ISA=baseline, or the build) gives no AVX2 "
+                    "copy to compare";
+  }
+  cv::Mat checkerboard(75, 124, CV_8UC3);
+  for (int y = 0; y < checkerboard.rows; ++y) {
+    for (int x = 0; x < checkerboard.cols; ++x) {
+      checkerboard.at<cv::Vec3b>(y, x) =
+          (x + y) % 2 == 0 ? cv::Vec3b(0, 255, 0) : cv::Vec3b(255, 0, 255);
+    }
+  }
+  const std::vector<std::pair<cv::Mat, cv::Size>> cases = {
+      {RandomImage({1242, 375}, 4), {1024, 320}},
+      {RandomImage({1242, 375}, 5), {640, 192}},
+      {RandomImage({97, 61}, 6), {250, 33}},
+      {RandomImage({5, 3}, 7), {1, 1}},
+      {RandomImage({1, 200}, 8), {3, 97}},
+      {checkerboard, {301, 29}},
+      {checkerboard, {47, 180}}};
+  for (const auto& [image, size] : cases) {
+    const cv::Mat best = PillowLanczosResize(image, size, KernelIsa::kBest);
+    const cv::Mat baseline = PillowLanczosResize(image, size, KernelIsa::kBaseline);
+    EXPECT_EQ(cv::norm(best, baseline, cv::NORM_INF), 0) << image.size() << " -> " << size;
   }
 }
 
