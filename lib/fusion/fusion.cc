@@ -66,19 +66,12 @@ class PaddedPlanes {
 };
 
 // RGB uint8 -> three planes of value / 255 (ToTensor).
-void ToUnitPlanes(const cv::Mat& rgb, PaddedPlanes* planes) {
-  static const std::array<float, 256> unit = [] {  // value / 255.f, the same bits, looked up
-    std::array<float, 256> table{};
-    for (int v = 0; v < 256; ++v) table[v] = static_cast<float>(v) / 255.f;
-    return table;
-  }();
+void ToUnitPlanes(const fusion_kernels::Kernels& kernels, const cv::Mat& rgb,
+                  PaddedPlanes* planes) {
   planes->Resize(rgb.cols, rgb.rows);
   for (int y = 0; y < rgb.rows; ++y) {
-    const uint8_t* pixel = rgb.ptr<uint8_t>(y);
-    for (int c = 0; c < 3; ++c) {
-      float* row = planes->Row(c, y);
-      for (int x = 0; x < rgb.cols; ++x) row[x] = unit[pixel[3 * x + c]];
-    }
+    float* const out[3] = {planes->Row(0, y), planes->Row(1, y), planes->Row(2, y)};
+    kernels.unit_row(rgb.ptr<uint8_t>(y), rgb.cols, out);
   }
   planes->ReflectBorder();
 }
@@ -612,8 +605,8 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
   const fusion_kernels::Kernels& kernels = fusion_kernels::KernelsFor(inputs.options.kernels);
   FusionWorkspace::Buffers& b = *workspace->buffers_;
   const PaddedPlanes& base = b.base;
-  ToUnitPlanes(inputs.base_rgb, &b.base);
-  ToUnitPlanes(inputs.lookup_rgb, &b.lookup);
+  ToUnitPlanes(kernels, inputs.base_rgb, &b.base);
+  ToUnitPlanes(kernels, inputs.lookup_rgb, &b.lookup);
   ComputeBaseStatistics(kernels, base, width, height, &b.stats);
   const BaseStatistics& stats = b.stats;
   UpdatePixelRays(inputs.inverse_intrinsics, width, height, &b.rays);

@@ -23,6 +23,20 @@ inline const float* Row(const Planes& planes, int channel, int y) {
   return planes.origin[channel] + y * planes.stride;
 }
 
+__attribute__((noinline)) void UnitRow(const uint8_t* __restrict rgb, int width,
+                                       float* __restrict red, float* __restrict green,
+                                       float* __restrict blue) {
+  for (int x = 0; x < width; ++x) {
+    red[x] = static_cast<float>(rgb[3 * x]) / 255.f;
+    green[x] = static_cast<float>(rgb[3 * x + 1]) / 255.f;
+    blue[x] = static_cast<float>(rgb[3 * x + 2]) / 255.f;
+  }
+}
+
+void UnitRowOfPlanes(const uint8_t* rgb, int width, float* const out[3]) {
+  UnitRow(rgb, width, out[0], out[1], out[2]);
+}
+
 // Mean of the 3x3 window at (x, y), summed in row-major order as AvgPool2d does.
 inline float BoxMean(const float* above, const float* centre, const float* below, int x) {
   float sum = 0.f;
@@ -307,6 +321,6 @@ __attribute__((noinline)) void AgreementRow(const int16_t* __restrict candidate,
 
 }  // namespace
 
-const Kernels kKernels = {&BaseStatisticsRow, &WarpRow, &LossRow, &ScoreRow, &AgreementRow};
+const Kernels kKernels = {&UnitRowOfPlanes, &BaseStatisticsRow, &WarpRow, &LossRow, &ScoreRow, &AgreementRow};
 
 }  // namespace depth_hints::fusion_kernels::DEPTH_HINTS_FUSION_ISA

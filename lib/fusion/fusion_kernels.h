@@ -1,4 +1,4 @@
-// The fusion's per-row arithmetic (fusion.h): base statistics, warp, DSSIM + L1 loss, argmin.
+// The fusion's per-row arithmetic (fusion.h): the image as floats, base statistics, warp, DSSIM + L1 loss, argmin.
 // Compiled twice, for the x86-64 baseline and for AVX2 + FMA; both copies give the same bits.
 // Only plain pointers and numbers cross this interface (see fusion_kernels.cc).
 #pragma once
@@ -27,6 +27,8 @@ struct WarpGeometry {
 };
 
 struct Kernels {
+  // Row of an 8-bit RGB image as three float planes of value / 255 (ToTensor).
+  void (*unit_row)(const uint8_t* rgb, int width, float* const out[3]);
   // Row y of the base image's 3x3 mean and variance box(y*y) - mean^2 (reflect-101 border
   // already in `base`), per channel.
   void (*base_statistics_row)(const Planes& base, int y, int width, float* const mean[3],
