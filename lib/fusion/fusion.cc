@@ -571,7 +571,6 @@ struct FusionWorkspace::Buffers {
   std::vector<float> loss, loss_scratch, sample_x, sample_y;
   std::vector<uint8_t> column_differs, agreement;
   std::vector<uint8_t> near_rounding;
-  std::vector<int16_t> zeros;  // the disparity row of "no winner"
   std::vector<Span> spans;
 };
 
@@ -691,28 +690,19 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
     hint.signals.agreement = cv::Mat::zeros(height, width, CV_8U);
   }
   size_t filled = 0;
-  // Per winner index, its candidate's row and setting; a pixel no candidate won (kHoleSetting)
-  // reads a row of zeros. A winning hole (reference rule) is no hint either.
-  b.zeros.assign(width, 0);
-  std::array<const int16_t*, 256> winner_row;
-  winner_row.fill(b.zeros.data());
-  std::array<uint8_t, 256> winner_setting;
-  winner_setting.fill(kHoleSetting);
-  for (size_t k = 0; k < candidates.size(); ++k) winner_setting[k] = candidates[k].setting;
+  // Per candidate, its row of disparities and its setting.
+  std::vector<const int16_t*> rows(candidates.size());
+  std::vector<uint8_t> settings(candidates.size());
+  for (size_t k = 0; k < candidates.size(); ++k) settings[k] = candidates[k].setting;
+  const int count = static_cast<int>(candidates.size());
   for (int y = 0; y < height; ++y) {
     for (size_t k = 0; k < candidates.size(); ++k) {
-      winner_row[k] = candidates[k].disparity.ptr<int16_t>(y);
+      rows[k] = candidates[k].disparity.ptr<int16_t>(y);
     }
-    const uint8_t* index = best_index.ptr<uint8_t>(y);
-    int16_t* disparity = hint.disparity.ptr<int16_t>(y);
-    uint8_t* setting = hint.setting.ptr<uint8_t>(y);
-    for (int x = 0; x < width; ++x) {
-      const int16_t d = winner_row[index[x]][x];
-      const bool has_hint = d > 0;
-      disparity[x] = has_hint ? d : 0;
-      setting[x] = has_hint ? winner_setting[index[x]] : kHoleSetting;
-      filled += has_hint;
-    }
+    // A pixel no candidate won (kHoleSetting) or that a hole won (reference rule) gets no hint.
+    filled += kernels.hint_row(rows.data(), settings.data(), count, best_index.ptr<uint8_t>(y),
+                               width, kHoleSetting, hint.disparity.ptr<int16_t>(y),
+                               hint.setting.ptr<uint8_t>(y));
     if (needs.any) {
       ConfidenceRow row;
       row.best = best_loss.ptr<float>(y);

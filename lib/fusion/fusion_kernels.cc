@@ -292,11 +292,13 @@ __attribute__((noinline)) void ArgminStepOf(const int16_t* __restrict raw,
 void ArgminStep(const int16_t* raw, const float* loss, int begin, int end, bool holes_compete,
                 uint8_t candidate, float* best, uint8_t* index, float* hole) {
   if (hole != nullptr) {
-    (holes_compete ? ArgminStepOf<true, true> : ArgminStepOf<false, true>)(
-        raw, loss, begin, end, candidate, best, index, hole);
+    (holes_compete ? ArgminStepOf<true, true> : ArgminStepOf<false, true>)(raw, loss, begin, end,
+                                                                           candidate, best, index,
+                                                                           hole);
   } else {
-    (holes_compete ? ArgminStepOf<true, false> : ArgminStepOf<false, false>)(
-        raw, loss, begin, end, candidate, best, index, hole);
+    (holes_compete ? ArgminStepOf<true, false> : ArgminStepOf<false, false>)(raw, loss, begin, end,
+                                                                             candidate, best, index,
+                                                                             hole);
   }
 }
 
@@ -305,6 +307,46 @@ void ScoreRow(const int16_t* raw, const float* loss, int begin, int end, bool ho
               float* hole) {
   if (winner != nullptr) TrackRunnerUp(raw, loss, best, begin, end, holes_compete, winner, other);
   ArgminStep(raw, loss, begin, end, holes_compete, candidate, best, index, hole);
+}
+
+// One candidate's part of HintRow: where it won, its disparity and setting.
+__attribute__((noinline)) void TakeWinner(const int16_t* __restrict row, uint8_t setting_value,
+                                          uint8_t candidate, const uint8_t* __restrict index,
+                                          int width, int16_t* __restrict disparity,
+                                          uint8_t* __restrict setting) {
+  for (int x = 0; x < width; ++x) {
+    const bool won = index[x] == candidate;
+    const int16_t value = row[x], kept = disparity[x];
+    const uint8_t kept_setting = setting[x];
+    disparity[x] = won ? value : kept;
+    setting[x] = won ? setting_value : kept_setting;
+  }
+}
+
+// Holes (raw <= 0) and pixels no candidate won become "no hint"; returns the pixels with one.
+__attribute__((noinline)) int KeepHints(int width, uint8_t no_hint_setting,
+                                        int16_t* __restrict disparity,
+                                        uint8_t* __restrict setting) {
+  int hints = 0;
+  for (int x = 0; x < width; ++x) {
+    const int16_t value = disparity[x];
+    const uint8_t kept_setting = setting[x];
+    const bool has_hint = value > 0;
+    disparity[x] = has_hint ? value : static_cast<int16_t>(0);
+    setting[x] = has_hint ? kept_setting : no_hint_setting;
+    hints += has_hint ? 1 : 0;
+  }
+  return hints;
+}
+
+int HintRow(const int16_t* const* rows, const uint8_t* settings, int candidates,
+            const uint8_t* index, int width, uint8_t no_hint_setting, int16_t* disparity,
+            uint8_t* setting) {
+  for (int x = 0; x < width; ++x) disparity[x] = 0;
+  for (int k = 0; k < candidates; ++k) {
+    TakeWinner(rows[k], settings[k], static_cast<uint8_t>(k), index, width, disparity, setting);
+  }
+  return KeepHints(width, no_hint_setting, disparity, setting);
 }
 
 __attribute__((noinline)) void AgreementRow(const int16_t* __restrict candidate,
@@ -321,6 +363,7 @@ __attribute__((noinline)) void AgreementRow(const int16_t* __restrict candidate,
 
 }  // namespace
 
-const Kernels kKernels = {&UnitRowOfPlanes, &BaseStatisticsRow, &WarpRow, &LossRow, &ScoreRow, &AgreementRow};
+const Kernels kKernels = {&UnitRowOfPlanes, &BaseStatisticsRow, &WarpRow,     &LossRow,
+                          &ScoreRow,        &HintRow,           &AgreementRow};
 
 }  // namespace depth_hints::fusion_kernels::DEPTH_HINTS_FUSION_ISA

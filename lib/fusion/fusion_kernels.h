@@ -1,6 +1,6 @@
-// The fusion's per-row arithmetic (fusion.h): the image as floats, base statistics, warp, DSSIM + L1 loss, argmin.
-// Compiled twice, for the x86-64 baseline and for AVX2 + FMA; both copies give the same bits.
-// Only plain pointers and numbers cross this interface (see fusion_kernels.cc).
+// The fusion's per-row arithmetic (fusion.h): the image as floats, base statistics, warp, DSSIM +
+// L1 loss, argmin. Compiled twice, for the x86-64 baseline and for AVX2 + FMA; both copies give the
+// same bits. Only plain pointers and numbers cross this interface (see fusion_kernels.cc).
 #pragma once
 
 #include <cstddef>
@@ -54,6 +54,13 @@ struct Kernels {
   void (*score_row)(const int16_t* raw, const float* loss, int begin, int end, bool holes_compete,
                     uint8_t candidate, float* best, uint8_t* index, int16_t* winner, float* other,
                     float* hole);
+  // Row of the hint from the argmin's winners: where candidate index[x] (< candidates) has a
+  // disparity > 0 in its row rows[index[x]], disparity[x] = it and setting[x] =
+  // settings[index[x]]; elsewhere (also where index[x] >= candidates) 0 and `no_hint_setting`.
+  // Returns how many pixels have a hint.
+  int (*hint_row)(const int16_t* const* rows, const uint8_t* settings, int candidates,
+                  const uint8_t* index, int width, uint8_t no_hint_setting, int16_t* disparity,
+                  uint8_t* setting);
   // agreement[x] += 1 where `candidate` has a disparity (> 0) within 1 px of `disparity`'s (> 0).
   void (*agreement_row)(const int16_t* candidate, const int16_t* disparity, int width,
                         uint8_t* agreement);

@@ -158,15 +158,17 @@ TEST(FusionKernels, Avx2CopyGivesTheBaselineBitsOfEveryKernel) {
           index[x] = static_cast<uint8_t>(x % 7);
           winner[x] = coin(rng) ? raw[x] : std::numeric_limits<int16_t>::min();
         }
-        for (bool holes_compete : {true, false}) {
+        for (const auto& [holes_compete, tracked] :
+             {std::pair{true, true}, {false, true}, {true, false}, {false, false}}) {
           std::vector<float> b[2] = {best_loss, best_loss}, o[2] = {other, other};
           std::vector<float> h[2] = {other, other};
           std::vector<uint8_t> i[2] = {index, index};
           std::vector<int16_t> w[2] = {winner, winner};
-          for (int copy = 0; copy < 2; ++copy) {
+          for (int copy = 0; copy < 2; ++copy) {  // without runner-up and hole loss, or with both
             (copy == 0 ? best : baseline)
                 .score_row(raw.data(), loss[1].data(), begin, end, holes_compete, 5, b[copy].data(),
-                           i[copy].data(), w[copy].data(), o[copy].data(), h[copy].data());
+                           i[copy].data(), tracked ? w[copy].data() : nullptr,
+                           tracked ? o[copy].data() : nullptr, tracked ? h[copy].data() : nullptr);
           }
           EXPECT_TRUE(SameBits(b[0].data(), b[1].data(), n));
           EXPECT_TRUE(SameBits(o[0].data(), o[1].data(), n));
@@ -183,6 +185,35 @@ TEST(FusionKernels, Avx2CopyGivesTheBaselineBitsOfEveryKernel) {
               .agreement_row(shifted.data(), raw.data(), width, agreement[copy].data());
         }
         EXPECT_EQ(agreement[0], agreement[1]);
+
+        // The hint's row from the winners (index 7 and 255: no candidate won), and the image as
+        // floats.
+        const int16_t* const rows[3] = {raw.data(), shifted.data(), previous.data()};
+        const uint8_t settings[3] = {4, 0, 9};
+        std::vector<uint8_t> winners(n);
+        for (size_t x = 0; x < n; ++x) winners[x] = x % 11 == 0 ? 255 : static_cast<uint8_t>(x % 4);
+        std::vector<int16_t> disparity[2] = {raw, raw};
+        std::vector<uint8_t> setting[2] = {index, index};
+        int hints[2] = {};
+        for (int copy = 0; copy < 2; ++copy) {
+          hints[copy] = (copy == 0 ? best : baseline)
+                            .hint_row(rows, settings, 3, winners.data(), width, 255,
+                                      disparity[copy].data(), setting[copy].data());
+        }
+        EXPECT_EQ(disparity[0], disparity[1]);
+        EXPECT_EQ(setting[0], setting[1]);
+        EXPECT_EQ(hints[0], hints[1]);
+        std::vector<uint8_t> rgb(3 * n);
+        for (size_t k = 0; k < rgb.size(); ++k) rgb[k] = static_cast<uint8_t>(rng());
+        std::vector<float> unit[2][3];
+        for (int copy = 0; copy < 2; ++copy) {
+          for (auto& plane : unit[copy]) plane.assign(n, -1.f);
+          float* const out[3] = {unit[copy][0].data(), unit[copy][1].data(), unit[copy][2].data()};
+          (copy == 0 ? best : baseline).unit_row(rgb.data(), width, out);
+        }
+        for (int c = 0; c < 3; ++c) {
+          EXPECT_TRUE(SameBits(unit[0][c].data(), unit[1][c].data(), n)) << "unit channel " << c;
+        }
       }
     }
   }
