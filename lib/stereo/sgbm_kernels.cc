@@ -2,10 +2,12 @@
 // names the namespace (baseline or avx2) and the build adds -mavx2 for the second copy.
 //
 // The same integer operations run on every path (16-lane int16 GCC vectors, which the compiler
-// maps to two SSE2 or one AVX2 register), so the output bits cannot depend on the path. This
-// file must not instantiate a template or an inline function that other files also use: the
-// linker could then pick its AVX2 copy for baseline code. It therefore uses only plain loops,
-// its own internal helpers and compiler builtins (no standard-library templates).
+// maps to two SSE2 or one AVX2 register), so the output bits cannot depend on the path; only the
+// horizontal minimum of lanes that are never negative and the any-lane test of a mask use
+// SSE4.1 / AVX instructions on the AVX2 path, which give the same values. This file must not
+// instantiate a template or an inline function that other files also use: the linker could then
+// pick its AVX2 copy for baseline code. It therefore uses only plain loops, its own internal
+// helpers and compiler builtins (no standard-library templates).
 //
 // Per image row, for all settings at once:
 //  1. the Birchfield-Tomasi cost of every pixel and disparity below the largest disparity count
@@ -17,6 +19,10 @@
 //     upper and upper-right paths and, at each pixel, picks the disparity, checks uniqueness,
 //     refines it to 1/16 px and records the right view's best match for the left-right check.
 #include "stereo/sgbm_kernels.h"
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 namespace depth_hints::sgbm_kernels::DEPTH_HINTS_SGBM_ISA {
 namespace {
@@ -75,7 +81,8 @@ inline V Equal(V a, V b) {
 }
 #endif
 inline V Select(V mask, V a, V b) { return (a & mask) | (b & ~mask); }
-// Reduced in 8-lane halves: shuffles of 16-byte vectors are single SSE2 instructions.
+// The least lane. Reduced in 8-lane halves: shuffles of 16-byte vectors are single SSE2
+// instructions.
 inline int HMin(V v) {
   V8 m, high;
   __builtin_memcpy(&m, &v, sizeof m);
@@ -89,6 +96,26 @@ inline int HMin(V v) {
   m = m < s ? m : s;
   return m[0];
 }
+#if defined(__AVX2__)
+// HMin of a vector whose lanes are all >= 0, where they order as unsigned values too: SSE4.1's
+// unsigned minimum of the halves and its horizontal minimum of 8 lanes (phminposuw).
+inline int HMinNonNegative(V v) {
+  __m256i whole;
+  __builtin_memcpy(&whole, &v, sizeof whole);
+  const __m128i halves =
+      _mm_min_epu16(_mm256_castsi256_si128(whole), _mm256_extracti128_si256(whole, 1));
+  return _mm_extract_epi16(_mm_minpos_epu16(halves), 0);
+}
+// Whether any lane of a mask (-1 / 0 lanes) is set.
+inline bool AnyLane(V mask) {
+  __m256i whole;
+  __builtin_memcpy(&whole, &mask, sizeof whole);
+  return !_mm256_testz_si256(whole, whole);
+}
+#else
+inline int HMinNonNegative(V v) { return HMin(v); }
+inline bool AnyLane(V mask) { return HMin(mask) < 0; }
+#endif
 inline int MinInt(int a, int b) { return a < b ? a : b; }
 inline int MaxInt(int a, int b) { return a > b ? a : b; }
 inline size_t RoundUp(size_t n) { return (n + kLanes - 1) / kLanes * kLanes; }
@@ -103,7 +130,7 @@ struct Layout {
   static constexpr int kMaxSettings = 64;
   size_t vertical[kMaxSettings] = {}, box[kMaxSettings] = {};  // of the first setting with its hw
   size_t paths[kMaxSettings] = {}, path_mins[kMaxSettings] = {}, sums[kMaxSettings] = {};
-  size_t edge[kMaxSettings] = {}, left_path[kMaxSettings] = {}, right_path[kMaxSettings] = {};
+  size_t edge[kMaxSettings] = {}, left_path[kMaxSettings] = {};
   size_t pixel_sum[kMaxSettings] = {};
   int box_owner[kMaxSettings] = {};
 };
@@ -162,10 +189,11 @@ Layout MakeLayout(const KernelInput& in) {
     const size_t slots = static_cast<size_t>(w1) + 2;
     l.paths[s] = take(PathBlock(2 * slots * 3, st.num_disparities));
     l.path_mins[s] = take(2 * slots * 3);
-    l.sums[s] = take(static_cast<size_t>(w1) * d);
+    // The right-to-left path of every pixel of the row, padded as a path block: the pass reads
+    // each pixel's neighbour's from it, the left-to-right pass its sum.
+    l.sums[s] = take(PathBlock(static_cast<size_t>(w1), st.num_disparities));
     l.edge[s] = take(static_cast<size_t>(st.half_window) * d);
     l.left_path[s] = take(PathBlock(2, st.num_disparities));
-    l.right_path[s] = take(PathBlock(2, st.num_disparities));
     l.pixel_sum[s] = take(d);
   }
   l.total = at + kLanes;  // room to align the base pointer
@@ -290,7 +318,7 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
   const int16_t* prev_min = path_mins + (y & 1) * row_mins;
   int16_t* cur_min = path_mins + ((y + 1) & 1) * row_mins;
   const int16_t* zero_path = ws + l.zero_path + kPad;
-  int16_t* sums = ws + l.sums[s];
+  int16_t* sums = ws + l.sums[s] + kPad;
   int16_t* pixel_sum = ws + l.pixel_sum[s];
   int16_t* disp2 = ws + l.disp2;
   int16_t* disp2_cost = ws + l.disp2_cost;
@@ -301,9 +329,8 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
     const int16_t* p = zero_path;
     int m = 0;
     for (int i = w1 - 1; i >= 0; --i) {
-      int16_t* out = ws + l.right_path[s] + (i & 1) * stride + kPad;
+      int16_t* out = sums + static_cast<size_t>(i) * stride;
       const int16_t* c = cost_of(i);
-      int16_t* srow = sums + static_cast<size_t>(i) * nd;
       const V mv = Splat(m), limit = Splat(m + p2);
       V low = Splat(kMaxCost);
       for (int j = 0; j < nv; ++j) {
@@ -311,10 +338,9 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
         const V best = Min(Min(Load(p + d), Min(Load(p + d - 1), Load(p + d + 1)) + p1v), limit);
         const V lr = Load(c + d) + (best - mv);
         Store(out + d, lr);
-        Store(srow + d, lr);
         low = Min(low, lr);
       }
-      m = HMin(low);
+      m = HMinNonNegative(low);
       p = out;
     }
   }
@@ -344,13 +370,14 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
     int16_t* o2 = cur + (slot * 3 + 1) * stride;
     int16_t* o3 = cur + (slot * 3 + 2) * stride;
     const int16_t* c = cost_of(i);
-    const int16_t* srow = sums + static_cast<size_t>(i) * nd;
+    const int16_t* srow = sums + static_cast<size_t>(i) * stride;
     const V m0v = Splat(m0), m1v = Splat(m1), m2v = Splat(m2), m3v = Splat(m3);
     const V lim0 = Splat(m0 + p2), lim1 = Splat(m1 + p2), lim2 = Splat(m2 + p2),
             lim3 = Splat(m3 + p2);
     V low0 = Splat(kMaxCost), low1 = low0, low2 = low0, low3 = low0, low_sum = low0;
     V first = Splat(0);  // per lane, the first disparity of its least sum
-    for (int j = 0; j < nv; ++j) {
+    V lane_disparity = iota;
+    for (int j = 0; j < nv; ++j, lane_disparity += Splat(kLanes)) {
       const int d = j * kLanes;
       const V cv = Load(c + d);
       const V l0 =
@@ -374,18 +401,20 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
       low3 = Min(low3, l3);
       const V total = Load(srow + d) + l0 + l1 + l2 + l3;
       Store(pixel_sum + d, total);
-      first = Select(Less(total, low_sum), iota + Splat(d), first);
+      first = Select(Less(total, low_sum), lane_disparity, first);
       low_sum = Min(low_sum, total);
     }
-    m0 = HMin(low0);
-    cur_min[slot * 3 + 0] = static_cast<int16_t>(HMin(low1));
-    cur_min[slot * 3 + 1] = static_cast<int16_t>(HMin(low2));
-    cur_min[slot * 3 + 2] = static_cast<int16_t>(HMin(low3));
+    // Path values and their sums are >= 0 (a cost plus a path's excess over its minimum).
+    m0 = HMinNonNegative(low0);
+    cur_min[slot * 3 + 0] = static_cast<int16_t>(HMinNonNegative(low1));
+    cur_min[slot * 3 + 1] = static_cast<int16_t>(HMinNonNegative(low2));
+    cur_min[slot * 3 + 2] = static_cast<int16_t>(HMinNonNegative(low3));
     p0 = o0;
 
     // The first disparity of least cost.
-    const int min_sum = HMin(low_sum);
-    const int best = HMin(Select(Equal(low_sum, Splat(min_sum)), first, Splat(kMaxCost)));
+    const int min_sum = HMinNonNegative(low_sum);
+    const int best =
+        HMinNonNegative(Select(Equal(low_sum, Splat(min_sum)), first, Splat(kMaxCost)));
     // Unique when no disparity further than 1 from it has S * (100 - ratio) < min * 100,
     // i.e. S <= floor((min * 100 - 1) / (100 - ratio)).
     const int scaled = min_sum * 100 - 1;
@@ -393,11 +422,11 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
     const int threshold = scaled < 0 ? -1 : MinInt(scaled / ratio_base, kMaxCost - 1);
     const V limit = Splat(threshold + 1), below = Splat(best - 1), above = Splat(best + 1);
     V rival = Splat(0);
-    for (int j = 0; j < nv; ++j) {
-      const V at = iota + Splat(j * kLanes);
+    V at = iota;
+    for (int j = 0; j < nv; ++j, at += Splat(kLanes)) {
       rival |= Less(Load(pixel_sum + j * kLanes), limit) & (Less(at, below) | Less(above, at));
     }
-    if (HMin(rival) < 0) continue;
+    if (AnyLane(rival)) continue;
 
     const int x = nd + i;
     const int x2 = x - best;
@@ -458,7 +487,7 @@ void MatchSettings(const KernelInput& in, int16_t* workspace) {
     init_paths(ws + l.paths[s], 2 * slots * 3, nd);
     for (size_t k = 0; k < 2 * slots * 3; ++k) ws[l.path_mins[s] + k] = 0;
     init_paths(ws + l.left_path[s], 2, nd);
-    init_paths(ws + l.right_path[s], 2, nd);
+    init_paths(ws + l.sums[s], static_cast<size_t>(w1), nd);
   }
 
   uint8_t* left_planes = reinterpret_cast<uint8_t*>(ws + l.left_planes);
