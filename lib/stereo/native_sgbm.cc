@@ -47,8 +47,9 @@ bool NativeSweep::Handles(int run, cv::Size size, int type) const {
       5 * (max_cost + p.p2) < 32767 && max_cost + 2 * p.p2 + p.p1 < 32767 && p.ftzero <= 127;
   const int width1 = size.width - s.num_disparities;
   return type == CV_8UC3 && c.min_disparity == 0 && s.num_disparities > 0 &&
-         s.num_disparities % 16 == 0 && p.uniqueness_ratio < 100 && no_saturation &&
-         size.height > 0 && (width1 <= 0 || width1 > half_window);
+         half_window <= sgbm_kernels::kMaxHalfWindow && s.num_disparities % 16 == 0 &&
+         p.uniqueness_ratio < 100 && no_saturation && size.height > 0 &&
+         (width1 <= 0 || width1 > half_window);
 }
 
 void NativeSweep::MatchInto(const cv::Mat& left_rgb, const cv::Mat& right_rgb, Side side,

@@ -125,7 +125,7 @@ struct Layout {
   int width = 0, height = 0, max_d = 0, min_d = 0, max_hw = 0, ring_rows = 0;
   size_t plane_stride = 0;  // bytes per prefiltered plane
   size_t left_planes = 0, right_planes = 0, right_low = 0, right_high = 0;
-  size_t cost_ring = 0, disp2 = 0, disp2_cost = 0, zero_path = 0, total = 0;
+  size_t cost_ring = 0, disp2 = 0, disp2_cost = 0, zero_path = 0, needed = 0, total = 0;
   // Per setting (index < num_settings; at most 64 settings).
   static constexpr int kMaxSettings = 64;
   size_t vertical[kMaxSettings] = {}, box[kMaxSettings] = {};  // of the first setting with its hw
@@ -169,6 +169,7 @@ Layout MakeLayout(const KernelInput& in) {
   l.cost_ring = take(cost_row * static_cast<size_t>(l.ring_rows));
   l.disp2 = take(w);
   l.disp2_cost = take(w);
+  l.needed = take(w);
   l.zero_path = take(PathBlock(1, l.max_d));
   for (int s = 0; s < in.num_settings; ++s) {
     const KernelSetting& st = in.settings[s];
@@ -244,10 +245,11 @@ inline void HalfNeighbourRange(const uint8_t* plane, int x, int width, int* low,
   *high = MaxInt(MaxInt(left, right), v);
 }
 
-// The pixel cost of row y for columns x >= min_d and disparities below NeededDisparities(x).
-void PixelCostRow(const KernelInput& in, const Layout& l, uint8_t* left_planes,
-                  uint8_t* right_planes, uint8_t* right_low, uint8_t* right_high, int y,
-                  int16_t* cost) {
+// The pixel cost of row y for columns x >= min_d and disparities below needed[x]
+// (NeededDisparities).
+void PixelCostRow(const KernelInput& in, const Layout& l, const int16_t* needed,
+                  uint8_t* left_planes, uint8_t* right_planes, uint8_t* right_low,
+                  uint8_t* right_high, int y, int16_t* cost) {
   const int w = in.width;
   const size_t stride = l.plane_stride;
   Prefilter(in.left, in.left_step, w, in.height, y, in.params.ftzero, left_planes, stride, false);
@@ -263,7 +265,7 @@ void PixelCostRow(const KernelInput& in, const Layout& l, uint8_t* left_planes,
   }
   const V zero = Splat(0);
   for (int x = l.min_d; x < w; ++x) {
-    const int need = NeededDisparities(in, x);
+    const int need = needed[x];
     int u[6], u_low[6], u_high[6];
     for (int c = 0; c < 6; ++c) {
       u[c] = left_planes[c * stride + x];
@@ -479,6 +481,8 @@ void MatchSettings(const KernelInput& in, int16_t* workspace) {
     }
   };
   if (l.max_d > 0) init_paths(ws + l.zero_path, 1, l.max_d);
+  int16_t* needed = ws + l.needed;
+  for (int x = 0; x < w; ++x) needed[x] = static_cast<int16_t>(NeededDisparities(in, x));
   for (int s = 0; s < in.num_settings; ++s) {
     const int w1 = Width1(in, s);
     if (w1 <= 0) continue;
@@ -502,7 +506,7 @@ void MatchSettings(const KernelInput& in, int16_t* workspace) {
   for (int y = 0; y < h; ++y) {
     if (l.max_d > 0) {
       for (; next_cost_row <= MinInt(h - 1, y + l.max_hw); ++next_cost_row) {
-        PixelCostRow(in, l, left_planes, right_planes, right_low, right_high, next_cost_row,
+        PixelCostRow(in, l, needed, left_planes, right_planes, right_low, right_high, next_cost_row,
                      ring_row(next_cost_row));
       }
     }
@@ -512,24 +516,28 @@ void MatchSettings(const KernelInput& in, int16_t* workspace) {
       if (Width1(in, s) <= 0 || hw == 0 || l.box_owner[s] != s) continue;
       int16_t* vertical = ws + l.vertical[s];
       int16_t* box = ws + l.box[s];
+      const int taps = 2 * hw + 1;
+      const int16_t* window[2 * kMaxHalfWindow + 1];  // the rows, then the columns, summed
+      for (int k = 0; k < taps; ++k) window[k] = ring_row(clamp_row(y + k - hw));
       for (int x = l.min_d; x < w; ++x) {
-        const int need = NeededDisparities(in, x);
+        const int need = needed[x];
         const size_t at = static_cast<size_t>(x) * l.max_d;
         for (int d = 0; d < need; d += kLanes) {
           V sum = Splat(0);
-          for (int k = -hw; k <= hw; ++k) sum += Load(ring_row(clamp_row(y + k)) + at + d);
+          for (int k = 0; k < taps; ++k) sum += Load(window[k] + at + d);
           Store(vertical + at + d, sum);
         }
       }
       for (int x = l.min_d + hw; x < w; ++x) {
-        const int need = NeededDisparities(in, x - hw);
-        const size_t at = static_cast<size_t>(x) * l.max_d;
+        const int need = needed[x - hw];
+        for (int k = 0; k < taps; ++k) {
+          window[k] = vertical + static_cast<size_t>(MinInt(x + k - hw, w - 1)) * l.max_d;
+        }
+        int16_t* out = box + static_cast<size_t>(x) * l.max_d;
         for (int d = 0; d < need; d += kLanes) {
           V sum = Splat(0);
-          for (int k = -hw; k <= hw; ++k) {
-            sum += Load(vertical + static_cast<size_t>(MinInt(x + k, w - 1)) * l.max_d + d);
-          }
-          Store(box + at + d, sum);
+          for (int k = 0; k < taps; ++k) sum += Load(window[k] + d);
+          Store(out + d, sum);
         }
       }
     }

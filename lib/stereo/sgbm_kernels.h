@@ -17,9 +17,12 @@ struct KernelParams {
   int ftzero = 0;            // max(preFilterCap, 15) | 1, at most 127
 };
 
+// The largest half window the kernels take (a block size of 11, the most a sweep may give).
+constexpr int kMaxHalfWindow = 5;
+
 // One distinct run: its disparity count (a multiple of 16, below the width minus half_window)
-// and half window; raw receives the disparities before median and speckle filtering
-// (width*height int16, rows packed).
+// and half window (at most kMaxHalfWindow); raw receives the disparities before median and speckle
+// filtering (width*height int16, rows packed).
 struct KernelSetting {
   int num_disparities = 0;
   int half_window = 0;
