@@ -48,6 +48,27 @@ inline V LoadBytes(const uint8_t* p) {
   __builtin_memcpy(&b, p, sizeof b);
   return __builtin_convertvector(b, V);
 }
+typedef uint8_t Bytes32 __attribute__((vector_size(32)));
+inline Bytes32 LoadBytes32(const uint8_t* p) {
+  Bytes32 b;
+  __builtin_memcpy(&b, p, sizeof b);
+  return b;
+}
+inline Bytes32 SplatBytes(int x) { return Bytes32{} + static_cast<uint8_t>(x); }
+inline Bytes32 MaxBytes(Bytes32 a, Bytes32 b) { return a > b ? a : b; }
+inline Bytes32 MinBytes(Bytes32 a, Bytes32 b) { return a < b ? a : b; }
+// max(a - b, 0) of bytes (psubusb).
+inline Bytes32 SaturatingSub(Bytes32 a, Bytes32 b) { return a - MinBytes(a, b); }
+// Bytes 0-15 and 16-31 as int16 lanes.
+inline V WidenLow(Bytes32 b) {
+  return __builtin_convertvector(
+      __builtin_shufflevector(b, b, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15), V);
+}
+inline V WidenHigh(Bytes32 b) {
+  return __builtin_convertvector(
+      __builtin_shufflevector(b, b, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31),
+      V);
+}
 inline V Splat(int x) {
   const int16_t s = static_cast<int16_t>(x);
   return V{s, s, s, s, s, s, s, s, s, s, s, s, s, s, s, s};
@@ -274,20 +295,30 @@ void PixelCostRow(const KernelInput& in, const Layout& l, const int16_t* needed,
     // Right column x - d sits at flipped index w - 1 - x + d.
     const size_t base = static_cast<size_t>(w - 1 - x);
     int16_t* out = cost + static_cast<size_t>(x) * l.max_d;
-    for (int d = 0; d < need; d += kLanes) {
-      V sum = zero;
+    // 32 disparities at a time in bytes (every difference below is 0..255; the planes have room
+    // to read 16 past the last), kept as the first 16 where fewer are needed.
+    for (int d = 0; d < need; d += 2 * kLanes) {
+      Bytes32 intensity = {};  // the sum of the intensity planes' costs >> 2, at most 3 * 63
+      V sobel[2] = {zero, zero};
       for (int c = 0; c < 6; ++c) {
         const size_t at = c * stride + base + d;
-        const V v = LoadBytes(right_planes + at);
-        const V v_low = LoadBytes(right_low + at);
-        const V v_high = LoadBytes(right_high + at);
-        const V uu = Splat(u[c]);
-        const V c0 = Max(Max(uu - v_high, v_low - uu), zero);
-        const V c1 = Max(Max(v - Splat(u_high[c]), Splat(u_low[c]) - v), zero);
-        const V diff = Min(c0, c1);
-        sum += c < 3 ? diff : diff >> 2;
+        const Bytes32 v = LoadBytes32(right_planes + at);
+        const Bytes32 v_low = LoadBytes32(right_low + at);
+        const Bytes32 v_high = LoadBytes32(right_high + at);
+        const Bytes32 uu = SplatBytes(u[c]);
+        const Bytes32 c0 = MaxBytes(SaturatingSub(uu, v_high), SaturatingSub(v_low, uu));
+        const Bytes32 c1 = MaxBytes(SaturatingSub(v, SplatBytes(u_high[c])),
+                                    SaturatingSub(SplatBytes(u_low[c]), v));
+        const Bytes32 diff = MinBytes(c0, c1);
+        if (c < 3) {
+          sobel[0] += WidenLow(diff);
+          sobel[1] += WidenHigh(diff);
+        } else {
+          intensity += diff >> 2;
+        }
       }
-      Store(out + d, sum);
+      Store(out + d, sobel[0] + WidenLow(intensity));
+      if (d + kLanes < need) Store(out + d + kLanes, sobel[1] + WidenHigh(intensity));
     }
   }
 }
