@@ -409,6 +409,7 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
             lim3 = Splat(m3 + p2);
     V low0 = Splat(kMaxCost), low1 = low0, low2 = low0, low3 = low0, low_sum = low0;
     V first = Splat(0);  // per lane, the first disparity of its least sum
+    V runner_up = low0;  // per lane, the least sum of its other disparities
     V lane_disparity = iota;
     for (int j = 0; j < nv; ++j, lane_disparity += Splat(kLanes)) {
       const int d = j * kLanes;
@@ -434,7 +435,9 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
       low3 = Min(low3, l3);
       const V total = Load(srow + d) + l0 + l1 + l2 + l3;
       Store(pixel_sum + d, total);
-      first = Select(Less(total, low_sum), lane_disparity, first);
+      const V lower = Less(total, low_sum);
+      runner_up = Select(lower, low_sum, Min(runner_up, total));
+      first = Select(lower, lane_disparity, first);
       low_sum = Min(low_sum, total);
     }
     // Path values and their sums are >= 0 (a cost plus a path's excess over its minimum).
@@ -453,13 +456,11 @@ void SgmRow(const KernelInput& in, const Layout& l, int16_t* ws, int s, int y,
     const int scaled = min_sum * 100 - 1;
     // (S stays below 32767, so capping the threshold there changes nothing.)
     const int threshold = scaled < 0 ? -1 : MinInt(scaled / ratio_base, kMaxCost - 1);
-    const V limit = Splat(threshold + 1), below = Splat(best - 1), above = Splat(best + 1);
-    V rival = Splat(0);
-    V at = iota;
-    for (int j = 0; j < nv; ++j, at += Splat(kLanes)) {
-      rival |= Less(Load(pixel_sum + j * kLanes), limit) & (Less(at, below) | Less(above, at));
-    }
-    if (AnyLane(rival)) continue;
+    // Of best - 1, best and best + 1 a lane holds at most one; its least sum away from them is
+    // its runner-up where that one is its first least disparity, else its least sum.
+    const V near_best =
+        Equal(first, Splat(best - 1)) | Equal(first, Splat(best)) | Equal(first, Splat(best + 1));
+    if (AnyLane(Less(Select(near_best, runner_up, low_sum), Splat(threshold + 1)))) continue;
 
     const int x = nd + i;
     const int x2 = x - best;
