@@ -145,7 +145,8 @@ inline size_t RoundUp(size_t n) { return (n + kLanes - 1) / kLanes * kLanes; }
 struct Layout {
   int width = 0, height = 0, max_d = 0, min_d = 0, max_hw = 0, ring_rows = 0;
   size_t plane_stride = 0;  // bytes per prefiltered plane
-  size_t left_planes = 0, right_planes = 0, right_low = 0, right_high = 0;
+  size_t left_planes = 0, right_planes = 0, left_low = 0, left_high = 0, right_low = 0,
+         right_high = 0;
   size_t cost_ring = 0, disp2 = 0, disp2_cost = 0, zero_path = 0, needed = 0, total = 0;
   // Per setting (index < num_settings; at most 64 settings).
   static constexpr int kMaxSettings = 64;
@@ -184,6 +185,8 @@ Layout MakeLayout(const KernelInput& in) {
   const size_t plane_elements = (6 * l.plane_stride + 1) / 2;
   l.left_planes = take(plane_elements);
   l.right_planes = take(plane_elements);
+  l.left_low = take(plane_elements);
+  l.left_high = take(plane_elements);
   l.right_low = take(plane_elements);
   l.right_high = take(plane_elements);
   const size_t cost_row = w * static_cast<size_t>(l.max_d);
@@ -257,40 +260,63 @@ void Prefilter(const uint8_t* image, size_t step, int width, int height, int y, 
   }
 }
 
-// Per plane value, the min and max over it and its half-way points to both neighbours.
-inline void HalfNeighbourRange(const uint8_t* plane, int x, int width, int* low, int* high) {
+// Per plane value, the min and max over it and its half-way points to both neighbours (at the
+// borders, itself).
+inline void HalfNeighbourRange(const uint8_t* plane, int x, int width, uint8_t* low,
+                               uint8_t* high) {
   const int v = plane[x];
   const int left = x > 0 ? (v + plane[x - 1]) / 2 : v;
   const int right = x < width - 1 ? (v + plane[x + 1]) / 2 : v;
-  *low = MinInt(MinInt(left, right), v);
-  *high = MaxInt(MaxInt(left, right), v);
+  *low = static_cast<uint8_t>(MinInt(MinInt(left, right), v));
+  *high = static_cast<uint8_t>(MaxInt(MaxInt(left, right), v));
 }
+
+// HalfNeighbourRange of every value of a plane row; the interior without branches, so that it
+// vectorises.
+void NeighbourRanges(const uint8_t* __restrict plane, int width, uint8_t* __restrict low,
+                     uint8_t* __restrict high) {
+  for (int x = 1; x < width - 1; ++x) {
+    const int v = plane[x];
+    const int left = (v + plane[x - 1]) >> 1, right = (v + plane[x + 1]) >> 1;
+    low[x] = static_cast<uint8_t>(MinInt(MinInt(left, right), v));
+    high[x] = static_cast<uint8_t>(MaxInt(MaxInt(left, right), v));
+  }
+  HalfNeighbourRange(plane, 0, width, &low[0], &high[0]);
+  HalfNeighbourRange(plane, width - 1, width, &low[width - 1], &high[width - 1]);
+}
+
+// Where PixelCostRow keeps the prefiltered planes of one row of each image (6 planes each,
+// Layout::plane_stride apart) and their half-neighbour ranges.
+struct RowPlanes {
+  uint8_t* left;
+  uint8_t* right;
+  uint8_t* left_low;
+  uint8_t* left_high;
+  uint8_t* right_low;
+  uint8_t* right_high;
+};
 
 // The pixel cost of row y for columns x >= min_d and disparities below needed[x]
 // (NeededDisparities).
 void PixelCostRow(const KernelInput& in, const Layout& l, const int16_t* needed,
-                  uint8_t* left_planes, uint8_t* right_planes, uint8_t* right_low,
-                  uint8_t* right_high, int y, int16_t* cost) {
+                  const RowPlanes& planes, int y, int16_t* cost) {
   const int w = in.width;
   const size_t stride = l.plane_stride;
-  Prefilter(in.left, in.left_step, w, in.height, y, in.params.ftzero, left_planes, stride, false);
-  Prefilter(in.right, in.right_step, w, in.height, y, in.params.ftzero, right_planes, stride, true);
+  Prefilter(in.left, in.left_step, w, in.height, y, in.params.ftzero, planes.left, stride, false);
+  Prefilter(in.right, in.right_step, w, in.height, y, in.params.ftzero, planes.right, stride, true);
   for (int c = 0; c < 6; ++c) {
-    const uint8_t* plane = right_planes + c * stride;
-    for (int x = 0; x < w; ++x) {
-      int low, high;
-      HalfNeighbourRange(plane, x, w, &low, &high);
-      right_low[c * stride + x] = static_cast<uint8_t>(low);
-      right_high[c * stride + x] = static_cast<uint8_t>(high);
-    }
+    const size_t at = c * stride;
+    NeighbourRanges(planes.left + at, w, planes.left_low + at, planes.left_high + at);
+    NeighbourRanges(planes.right + at, w, planes.right_low + at, planes.right_high + at);
   }
   const V zero = Splat(0);
   for (int x = l.min_d; x < w; ++x) {
     const int need = needed[x];
     int u[6], u_low[6], u_high[6];
     for (int c = 0; c < 6; ++c) {
-      u[c] = left_planes[c * stride + x];
-      HalfNeighbourRange(left_planes + c * stride, x, w, &u_low[c], &u_high[c]);
+      u[c] = planes.left[c * stride + x];
+      u_low[c] = planes.left_low[c * stride + x];
+      u_high[c] = planes.left_high[c * stride + x];
     }
     // Right column x - d sits at flipped index w - 1 - x + d.
     const size_t base = static_cast<size_t>(w - 1 - x);
@@ -302,9 +328,9 @@ void PixelCostRow(const KernelInput& in, const Layout& l, const int16_t* needed,
       V sobel[2] = {zero, zero};
       for (int c = 0; c < 6; ++c) {
         const size_t at = c * stride + base + d;
-        const Bytes32 v = LoadBytes32(right_planes + at);
-        const Bytes32 v_low = LoadBytes32(right_low + at);
-        const Bytes32 v_high = LoadBytes32(right_high + at);
+        const Bytes32 v = LoadBytes32(planes.right + at);
+        const Bytes32 v_low = LoadBytes32(planes.right_low + at);
+        const Bytes32 v_high = LoadBytes32(planes.right_high + at);
         const Bytes32 uu = SplatBytes(u[c]);
         const Bytes32 c0 = MaxBytes(SaturatingSub(uu, v_high), SaturatingSub(v_low, uu));
         const Bytes32 c1 = MaxBytes(SaturatingSub(v, SplatBytes(u_high[c])),
@@ -526,10 +552,10 @@ void MatchSettings(const KernelInput& in, int16_t* workspace) {
     init_paths(ws + l.sums[s], static_cast<size_t>(w1), nd);
   }
 
-  uint8_t* left_planes = reinterpret_cast<uint8_t*>(ws + l.left_planes);
-  uint8_t* right_planes = reinterpret_cast<uint8_t*>(ws + l.right_planes);
-  uint8_t* right_low = reinterpret_cast<uint8_t*>(ws + l.right_low);
-  uint8_t* right_high = reinterpret_cast<uint8_t*>(ws + l.right_high);
+  const auto bytes_at = [ws](size_t offset) { return reinterpret_cast<uint8_t*>(ws + offset); };
+  const RowPlanes planes = {bytes_at(l.left_planes), bytes_at(l.right_planes),
+                            bytes_at(l.left_low),    bytes_at(l.left_high),
+                            bytes_at(l.right_low),   bytes_at(l.right_high)};
   const size_t cost_row = static_cast<size_t>(w) * l.max_d;
   auto ring_row = [&](int row) { return ws + l.cost_ring + (row % l.ring_rows) * cost_row; };
   auto clamp_row = [&](int row) { return MinInt(MaxInt(row, 0), h - 1); };
@@ -538,8 +564,7 @@ void MatchSettings(const KernelInput& in, int16_t* workspace) {
   for (int y = 0; y < h; ++y) {
     if (l.max_d > 0) {
       for (; next_cost_row <= MinInt(h - 1, y + l.max_hw); ++next_cost_row) {
-        PixelCostRow(in, l, needed, left_planes, right_planes, right_low, right_high, next_cost_row,
-                     ring_row(next_cost_row));
+        PixelCostRow(in, l, needed, planes, next_cost_row, ring_row(next_cost_row));
       }
     }
     // Box sums, once per half window.
