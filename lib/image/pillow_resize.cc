@@ -21,11 +21,7 @@ namespace depth_hints {
 namespace resample_kernels {
 
 const Kernels& KernelsFor(KernelIsa isa) {
-#if DEPTH_HINTS_HAS_AVX2_KERNELS
-  if (UsesAvx2Kernels(isa)) return avx2::kKernels;
-#endif
-  (void)isa;
-  return baseline::kKernels;
+  return KernelCopy(isa, baseline::kKernels, DEPTH_HINTS_AVX2_COPY(avx2::kKernels));
 }
 
 }  // namespace resample_kernels

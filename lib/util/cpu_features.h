@@ -16,4 +16,16 @@ bool UsesAvx2Kernels(KernelIsa isa);
 // The copies kBest runs on this machine: "avx2" or "baseline".
 const char* BestKernelIsaName();
 
+// Of the two copies of a table of kernel functions, the one `isa` runs here; `avx2` is null in
+// a build without AVX2 copies (pass DEPTH_HINTS_AVX2_COPY(avx2::kKernels)).
+template <typename Kernels>
+const Kernels& KernelCopy(KernelIsa isa, const Kernels& baseline, const Kernels* avx2) {
+  return avx2 != nullptr && UsesAvx2Kernels(isa) ? *avx2 : baseline;
+}
+#if DEPTH_HINTS_HAS_AVX2_KERNELS
+#define DEPTH_HINTS_AVX2_COPY(table) (&(table))
+#else
+#define DEPTH_HINTS_AVX2_COPY(table) (nullptr)
+#endif
+
 }  // namespace depth_hints
