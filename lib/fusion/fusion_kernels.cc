@@ -342,7 +342,10 @@ __attribute__((noinline)) int KeepHints(int width, uint8_t no_hint_setting,
 int HintRow(const int16_t* const* rows, const uint8_t* settings, int candidates,
             const uint8_t* index, int width, uint8_t no_hint_setting, int16_t* disparity,
             uint8_t* setting) {
-  for (int x = 0; x < width; ++x) disparity[x] = 0;
+  for (int x = 0; x < width; ++x) {
+    disparity[x] = 0;
+    setting[x] = no_hint_setting;
+  }
   for (int k = 0; k < candidates; ++k) {
     TakeWinner(rows[k], settings[k], static_cast<uint8_t>(k), index, width, disparity, setting);
   }
