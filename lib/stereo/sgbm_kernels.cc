@@ -29,7 +29,6 @@ namespace {
 
 typedef int16_t V __attribute__((vector_size(32)));
 typedef int16_t V8 __attribute__((vector_size(16)));
-typedef uint8_t Bytes16 __attribute__((vector_size(16)));
 constexpr int kLanes = 16;
 constexpr int kMaxCost = 32767;
 constexpr int kInvalid = -16;  // (minDisparity - 1) * 16
@@ -43,11 +42,6 @@ inline V Load(const int16_t* p) {
   return v;
 }
 inline void Store(int16_t* p, V v) { __builtin_memcpy(p, &v, sizeof v); }
-inline V LoadBytes(const uint8_t* p) {
-  Bytes16 b;
-  __builtin_memcpy(&b, p, sizeof b);
-  return __builtin_convertvector(b, V);
-}
 typedef uint8_t Bytes32 __attribute__((vector_size(32)));
 inline Bytes32 LoadBytes32(const uint8_t* p) {
   Bytes32 b;
@@ -74,7 +68,6 @@ inline V Splat(int x) {
   return V{s, s, s, s, s, s, s, s, s, s, s, s, s, s, s, s};
 }
 inline V Min(V a, V b) { return a < b ? a : b; }  // pminsw / vpminsw on every path
-inline V Max(V a, V b) { return a > b ? a : b; }
 // Lane masks (-1 / 0). Without AVX2, GCC would compare a 32-byte vector lane by lane in scalar
 // code, so the baseline compares two 16-byte halves (the same result).
 #if defined(__AVX2__)
