@@ -7,6 +7,7 @@ target_compile_options(sgbm_kernels_baseline PRIVATE -Wno-psabi)
 
 add_library(dh_stereo STATIC
   native_sgbm.cc
+  speckle_filter.cc
   sgbm_sweep.cc
   sweep_config.cc
   ${stereo_kernel_objects}

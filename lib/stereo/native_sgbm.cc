@@ -1,11 +1,11 @@
 #include "stereo/native_sgbm.h"
 
 #include <algorithm>
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <utility>
 
 #include "stereo/sgbm_kernels.h"
+#include "stereo/speckle_filter.h"
 
 namespace depth_hints {
 namespace {
@@ -110,13 +110,13 @@ void NativeSweep::MatchInto(const cv::Mat& left_rgb, const cv::Mat& right_rgb, S
 
   // compute()'s post-processing: a 3x3 median, then the speckle filter.
   const SgbmCommonParams& c = config_.common;
-  cv::Mat speckle_buffer;
+  SpeckleWorkspace speckle_workspace;
   for (size_t k = 0; k < handled.size(); ++k) {
     cv::Mat disparity;
     cv::medianBlur(raw[k], disparity, 3);
     if (c.speckle_window_size > 0) {
-      cv::filterSpeckles(disparity, (c.min_disparity - 1) * 16, c.speckle_window_size,
-                         16 * c.speckle_range, speckle_buffer);
+      FilterSpeckles(disparity, static_cast<int16_t>((c.min_disparity - 1) * 16),
+                     c.speckle_window_size, 16 * c.speckle_range, &speckle_workspace);
     }
     if (side == Side::kRight) cv::flip(disparity, disparity, 1);
     (*runs)[handled[k]] = disparity;
