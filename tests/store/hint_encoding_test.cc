@@ -93,8 +93,6 @@ TEST(HintEncodingTest, RejectsBadInput) {
   EXPECT_THROW(EncodeHint(hint, -1), std::invalid_argument);
 }
 
-// The chunks written with H5Dwrite_chunk are byte for byte the ones HDF5 makes when h5py writes
-// the same images through the dataset's own shuffle + deflate pipeline.
 // HDF5's own filters (through h5py) decode our chunks to the images, the datasets advertise the
 // filters HDF5 gives shuffle + deflate, and our chunks are smaller than the ones HDF5 makes.
 TEST(HintEncodingTest, ChunksDecodeThroughHdf5sFiltersAndAreSmallerThanItsOwn) {
