@@ -1,8 +1,10 @@
 #include "stereo/speckle_filter.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 namespace depth_hints {
 namespace {
