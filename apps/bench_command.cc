@@ -26,8 +26,7 @@ void AddBenchCommand(CLI::App& app, int* status) {
   command->add_option("--max-images", o.max_images, "first N images of the split (0: all)")
       ->capture_default_str();
   command->add_option("--images", o.max_images)->group("");  // its name before 0.3
-  command->add_option("--size", args->size, "hint resolution WIDTHxHEIGHT")
-      ->capture_default_str();
+  command->add_option("--size", args->size, "hint resolution WIDTHxHEIGHT")->capture_default_str();
   command->add_option("--matcher", args->matcher, "the matcher of the pipeline run (b)")
       ->check(CLI::IsMember({"native", "opencv"}))
       ->capture_default_str();
@@ -49,9 +48,16 @@ void AddBenchCommand(CLI::App& app, int* status) {
     fmt::print("  (b) whole pipeline, {:6} matcher   {:7.3f} images/s   (b)/(a) {:5.2f}\n",
                args->matcher, r.pipeline_images_per_second,
                r.pipeline_images_per_second / r.sgbm_images_per_second);
-    fmt::print("  (c) bare native sweep, {:8} {:7.3f} images/s   (c)/(a) {:5.2f}\n",
-               r.native_kernels + " kernels", r.native_images_per_second,
-               r.native_images_per_second / r.sgbm_images_per_second);
+    fmt::print(
+        "  (c) bare native sweep, {:8} {:7.3f} images/s   (c)/(a) {:5.2f}   (b)/(c) {:5.2f}\n",
+        r.native_kernels + " kernels", r.native_images_per_second,
+        r.native_images_per_second / r.sgbm_images_per_second,
+        r.pipeline_images_per_second / r.native_images_per_second);
+    const StageSeconds& t = r.pipeline_stage_ms;
+    fmt::print(
+        "  (b) per image, summed over threads: read {:.1f} ms, match {:.1f}, fuse {:.1f}, "
+        "encode {:.1f}, write {:.1f}\n",
+        t.read, t.match, t.fuse, t.encode, t.write);
     fmt::print(
         "  one thread, per image: OpenCV SGBM {:.0f} ms, native {:.0f} ms ({:.2f}x), "
         "fusion {:.0f} ms\n",

@@ -107,7 +107,13 @@ BenchmarkResult RunBenchmark(const BenchmarkOptions& options) {
       throw std::runtime_error(fmt::format("{} benchmark images failed, first: {}",
                                            summary.images_failed, summary.failures.front().reason));
     }
-    best_pipeline = std::min(best_pipeline, summary.wall_seconds);
+    if (summary.wall_seconds < best_pipeline) {
+      best_pipeline = summary.wall_seconds;
+      const double ms = 1e3 / static_cast<double>(summary.images_done);
+      const StageSeconds& t = summary.stage_seconds;
+      result.pipeline_stage_ms = {t.read * ms, t.match * ms, t.fuse * ms, t.encode * ms,
+                                  t.write * ms};
+    }
     result.store_kb_per_image = summary.store_bytes / 1e3 / summary.images_done;
   }
   result.sgbm_images_per_second = images.size() / best_sgbm;
