@@ -53,11 +53,11 @@ void AddBenchCommand(CLI::App& app, int* status) {
         r.native_kernels + " kernels", r.native_images_per_second,
         r.native_images_per_second / r.sgbm_images_per_second,
         r.pipeline_images_per_second / r.native_images_per_second);
-    const StageSeconds& t = r.pipeline_stage_ms;
+    const StageSeconds& t = r.pipeline_stage_per_image;
     fmt::print(
         "  (b) per image, summed over threads: read {:.1f} ms, match {:.1f}, fuse {:.1f}, "
         "encode {:.1f}, write {:.1f}\n",
-        t.read, t.match, t.fuse, t.encode, t.write);
+        1e3 * t.read, 1e3 * t.match, 1e3 * t.fuse, 1e3 * t.encode, 1e3 * t.write);
     fmt::print(
         "  one thread, per image: OpenCV SGBM {:.0f} ms, native {:.0f} ms ({:.2f}x), "
         "fusion {:.0f} ms\n",

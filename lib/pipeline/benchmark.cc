@@ -109,10 +109,11 @@ BenchmarkResult RunBenchmark(const BenchmarkOptions& options) {
     }
     if (summary.wall_seconds < best_pipeline) {
       best_pipeline = summary.wall_seconds;
-      const double ms = 1e3 / static_cast<double>(summary.images_done);
+      const double per_image = 1.0 / static_cast<double>(summary.images_done);
       const StageSeconds& t = summary.stage_seconds;
-      result.pipeline_stage_ms = {t.read * ms, t.match * ms, t.fuse * ms, t.encode * ms,
-                                  t.write * ms};
+      result.pipeline_stage_per_image = {t.read * per_image, t.match * per_image,
+                                         t.fuse * per_image, t.encode * per_image,
+                                         t.write * per_image};
     }
     result.store_kb_per_image = summary.store_bytes / 1e3 / summary.images_done;
   }

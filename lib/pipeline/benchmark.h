@@ -30,7 +30,7 @@ struct BenchmarkResult {
   int threads = 0;
   double sgbm_images_per_second = 0;      // (a)
   double pipeline_images_per_second = 0;  // (b), reading, matching, fusing, writing
-  StageSeconds pipeline_stage_ms;         // (b)'s fastest run: ms per image, summed over threads
+  StageSeconds pipeline_stage_per_image;  // (b)'s fastest run, summed over threads
   double native_images_per_second = 0;    // (c)
   std::string native_kernels;             // "avx2" or "baseline"
   double fuse_ms_per_image = 0;           // fusion alone, one thread
