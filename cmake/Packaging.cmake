@@ -1,5 +1,5 @@
 # Install rules and the Debian package (docs/install.md). Two components: depth-hints (the
-# tool, the Python store reader's source and the Slurm scripts) and, with the trainer,
+# tool, the Python store reader's source, the Slurm scripts and the Kubernetes Jobs) and, with the trainer,
 # depth-hints-train (the LibTorch binary, which depth-hints runs from beside itself).
 include(GNUInstallDirs)
 
@@ -12,8 +12,10 @@ set(depth_hints_share ${CMAKE_INSTALL_DATADIR}/depth-hints)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/pipelines/python/ DESTINATION ${depth_hints_share}/python
   COMPONENT depth-hints
   PATTERN __pycache__ EXCLUDE PATTERN *.egg-info EXCLUDE PATTERN build EXCLUDE)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/pipelines/slurm/ DESTINATION ${depth_hints_share}/slurm
-  COMPONENT depth-hints USE_SOURCE_PERMISSIONS)
+foreach(scheduler slurm kubernetes)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/pipelines/${scheduler}/
+    DESTINATION ${depth_hints_share}/${scheduler} COMPONENT depth-hints USE_SOURCE_PERMISSIONS)
+endforeach()
 
 set(CPACK_PACKAGE_NAME depth-hints)
 set(CPACK_PACKAGE_VENDOR "depth-hints")
@@ -39,7 +41,8 @@ set(CPACK_DEBIAN_DEPTH-HINTS_DESCRIPTION
  depth-hints turns rectified stereo pairs (KITTI raw, KITTI 2015, Middlebury 2014 or a CSV
  manifest) into the Depth Hints of Watson et al. (ICCV 2019) in one HDF5 store, and checks,
  shards, merges, inspects and evaluates such stores. The Python store reader's source is in
- /usr/share/depth-hints/python, the Slurm scripts in /usr/share/depth-hints/slurm.")
+ /usr/share/depth-hints/python, the Slurm scripts and Kubernetes Jobs in
+ /usr/share/depth-hints/slurm and /usr/share/depth-hints/kubernetes.")
 set(CPACK_DEBIAN_DEPTH-HINTS_PACKAGE_SUGGESTS "python3-h5py, python3-numpy, slurm-client")
 set(CPACK_DEBIAN_DEPTH-HINTS-TRAIN_PACKAGE_NAME depth-hints-train)
 set(CPACK_DEBIAN_DEPTH-HINTS-TRAIN_DESCRIPTION

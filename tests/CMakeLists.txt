@@ -186,3 +186,11 @@ add_test(NAME system.qemu_baseline
     ${CMAKE_CURRENT_BINARY_DIR}/qemu_baseline)
 set_tests_properties(system.qemu_baseline PROPERTIES
   LABELS system SKIP_RETURN_CODE 77 TIMEOUT 1800)
+
+# pipelines/kubernetes: the manifests' command lines run once per completion index on the
+# synthetic sample; the merged store's hints must equal one run's.
+add_test(NAME Kubernetes.IndexedJobAndMergeMakeTheHintsOfOneRun
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/kubernetes_jobs_test.sh $<TARGET_FILE:depth-hints>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/kubernetes_jobs)
+set_tests_properties(Kubernetes.IndexedJobAndMergeMakeTheHintsOfOneRun PROPERTIES
+  LABELS integration TIMEOUT 300)

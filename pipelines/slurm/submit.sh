@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Submits a sharded depth-hints run to Slurm: an array job (one shard per task) and a merge job
 # that starts once every task has succeeded. Change the settings below, then run ./submit.sh.
-# Re-running it after a failure or a time limit only redoes what is unfinished: complete shard
-# stores are kept, interrupted shards resume from their journals.
+# A task stopped by its time limit requeues itself (up to MAX_REQUEUES times) and resumes, so the
+# merge runs with no one watching. Re-running submit.sh after a failure only redoes what is
+# unfinished: complete shard stores are kept, interrupted shards resume from their journals.
 set -euo pipefail
 
 # ---- settings ------------------------------------------------------------------------------
@@ -13,6 +14,8 @@ OUT=${OUT:-/scratch/$USER/hints/eigen_full.h5}       # merged store; shards are 
 SHARDS=${SHARDS:-64}                                 # array tasks (~735 images each for 46,976)
 CPUS=${CPUS:-8}                                      # cores per task
 TIME=${TIME:-02:00:00}                               # time limit per task
+MAX_REQUEUES=${MAX_REQUEUES:-3}                      # requeues of a task stopped by its limit
+ARRAY_THROTTLE=${ARRAY_THROTTLE:-}                   # at most this many tasks at once (empty: no cap)
 PARTITION=${PARTITION:-}                             # empty: the cluster's default
 EXTRA_GENERATE_ARGS=${EXTRA_GENERATE_ARGS:-}         # e.g. "--size 1024x320"
 EXTRA_SBATCH_ARGS=${EXTRA_SBATCH_ARGS:-}             # e.g. "--account=myproject"
@@ -23,12 +26,13 @@ logs="$(dirname "$OUT")/logs"
 mkdir -p "$logs"
 partition=()
 [[ -n "$PARTITION" ]] && partition=(--partition="$PARTITION")
-export DEPTH_HINTS KITTI_ROOT SPLIT OUT EXTRA_GENERATE_ARGS
+export DEPTH_HINTS KITTI_ROOT SPLIT OUT EXTRA_GENERATE_ARGS MAX_REQUEUES
 
 # shellcheck disable=SC2086  # EXTRA_SBATCH_ARGS is a list of options
 array_job=$(sbatch --parsable "${partition[@]}" $EXTRA_SBATCH_ARGS \
-  --job-name=depth-hints --array="0-$((SHARDS - 1))" --cpus-per-task="$CPUS" --time="$TIME" \
-  --signal=USR1@120 --output="$logs/generate_%A_%a.log" --export=ALL \
+  --job-name=depth-hints --array="0-$((SHARDS - 1))${ARRAY_THROTTLE:+%$ARRAY_THROTTLE}" \
+  --cpus-per-task="$CPUS" --time="$TIME" --signal=USR1@120 --requeue \
+  --output="$logs/generate_%A_%a.log" --open-mode=append --export=ALL \
   "$here/generate_shard.sbatch")
 # shellcheck disable=SC2086
 merge_job=$(sbatch --parsable "${partition[@]}" $EXTRA_SBATCH_ARGS \

@@ -51,6 +51,9 @@ chmod 600 "$dir/munge/munge.key"
   --pid-file="$dir/munged.pid" --log-file="$dir/munged.log" --seed-file="$dir/munge/seed" \
   --force || fail "munged did not start"
 
+# Tasks and steps are bound to cores (task/affinity), as on most clusters, so a step that gets
+# fewer CPUs than its task shows it in its affinity mask. A requeued job may start again
+# cred_expire + about 15 s after it stopped (Slurm's default cred_expire is 120 s).
 # Ports not Slurm's defaults, chosen from the directory name, to not meet another cluster.
 port=$((20000 + $(cksum <<<"$dir" | cut -d' ' -f1) % 20000))
 host=$(hostname -s)
@@ -62,7 +65,7 @@ SlurmdPort=$((port + 1))
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
-AuthInfo=socket=$dir/munge/munge.socket
+AuthInfo=socket=$dir/munge/munge.socket,cred_expire=10
 CredType=cred/munge
 StateSaveLocation=$dir/state
 SlurmdSpoolDir=$dir/spool
@@ -71,7 +74,8 @@ SlurmdPidFile=$dir/slurmd.pid
 SlurmctldLogFile=$dir/slurmctld.log
 SlurmdLogFile=$dir/slurmd.log
 ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
+TaskPlugin=task/affinity
+TaskPluginParam=Cores
 SelectType=select/cons_tres
 SelectTypeParameters=CR_CPU
 SchedulerType=sched/backfill
