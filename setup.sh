@@ -26,6 +26,7 @@ test_packages=(
   chromium                                            # renders the inspect HTML page
   clang libfuzzer-14-dev                              # tests/fuzz
   file                                                # cpack's runtime dependency scan
+  imagemagick                                         # JPEG copies made as monodepth2 makes them
 )
 
 install_packages() {

@@ -64,18 +64,23 @@ TEST(PillowReferenceTest, KittiPngAndJpegDecodeAndResizeToTrainingSize) {
     std::ofstream list(dir / "inputs.txt");
     for (const auto& path : inputs) list << path.string() << "\n";
   }
-  // For image i: i_png.png (the PNG resized), i.jpg (a JPEG copy), i_jpg_decoded.png and
-  // i_jpg.png (the JPEG as Pillow decodes it, and resized).
+  // For image i: i_png.png (the PNG resized), and for each JPEG copy, i_jpg.jpg (Pillow's, quality
+  // 92) and i_monodepth2.jpg (ImageMagick's, made with monodepth2's conversion command),
+  // <copy>_decoded.png and <copy>.png (the JPEG as Pillow decodes it, and resized).
   ASSERT_NO_FATAL_FAILURE(RunPython(dir, R"(
+import subprocess
 from PIL import Image
 paths = open('inputs.txt').read().split()
 for i, path in enumerate(paths):
     im = Image.open(path).convert('RGB')
     im.resize((1024, 320), Image.LANCZOS).save(f'{i}_png.png', compress_level=1)
-    im.save(f'{i}.jpg', quality=92)
-    jpg = Image.open(f'{i}.jpg').convert('RGB')
-    jpg.save(f'{i}_jpg_decoded.png', compress_level=1)
-    jpg.resize((1024, 320), Image.LANCZOS).save(f'{i}_jpg.png', compress_level=1)
+    im.save(f'{i}_jpg.jpg', quality=92)
+    subprocess.run(['/usr/bin/convert', path, '-quality', '92', '-sampling-factor',
+                    '2x2,1x1,1x1', f'{i}_monodepth2.jpg'], check=True)
+    for copy in (f'{i}_jpg', f'{i}_monodepth2'):
+        jpg = Image.open(copy + '.jpg').convert('RGB')
+        jpg.save(copy + '_decoded.png', compress_level=1)
+        jpg.resize((1024, 320), Image.LANCZOS).save(copy + '.png', compress_level=1)
 )"));
 
   const cv::Size training_size(1024, 320);
@@ -87,13 +92,16 @@ for i, path in enumerate(paths):
     ExpectSameBytes(PillowLanczosResize(png, training_size),
                     ReadRgbImage(prefix.string() + "_png.png"), name + " resized");
 
-    const cv::Mat jpg = ReadRgbImage(prefix.string() + ".jpg");
-    ExpectSameBytes(jpg, ReadRgbImage(prefix.string() + "_jpg_decoded.png"),
-                    name + " as JPEG, decoded");
-    ExpectSameBytes(PillowLanczosResize(jpg, training_size),
-                    ReadRgbImage(prefix.string() + "_jpg.png"), name + " as JPEG, resized");
+    for (const std::string copy : {"_jpg", "_monodepth2"}) {
+      const std::string jpeg = prefix.string() + copy;
+      const cv::Mat jpg = ReadRgbImage(jpeg + ".jpg");
+      ExpectSameBytes(jpg, ReadRgbImage(jpeg + "_decoded.png"), jpeg + ".jpg decoded");
+      ExpectSameBytes(PillowLanczosResize(jpg, training_size), ReadRgbImage(jpeg + ".png"),
+                      jpeg + ".jpg resized");
+    }
   }
-  std::cout << "compared " << inputs.size() << " KITTI images, as PNG and as JPEG\n";
+  std::cout << "compared " << inputs.size()
+            << " KITTI images as PNG and as JPEG (Pillow's and monodepth2's conversion)\n";
   if (!HasFailure()) fs::remove_all(dir);
 }
 
