@@ -51,19 +51,30 @@ std::vector<std::string> CommandNames(CLI::App& app) {
   return names;
 }
 
+// For a first word that is no command (a typo of one, say): the message naming the commands and
+// the likely intended one; nullopt for an option or a command.
+std::optional<std::string> UnknownCommandMessage(CLI::App& app, int argc, char** argv) {
+  const std::string program = std::filesystem::path(argv[0]).filename().string();
+  const std::vector<std::string> commands = CommandNames(app);
+  const std::string first = argc > 1 ? argv[1] : "";
+  if (first.empty() || first[0] == '-' ||
+      std::find(commands.begin(), commands.end(), first) != commands.end()) {
+    return std::nullopt;
+  }
+  const std::optional<std::string> nearest = NearestName(first, commands);
+  return fmt::format("unknown command '{}'{}; the commands are: {} ('{} --help' says more)", first,
+                     nearest ? fmt::format(" (did you mean '{}'?)", *nearest) : "",
+                     fmt::join(commands, ", "), program);
+}
+
 // One message for a command line CLI11 refused: what is wrong, the likely intended name for a
 // misspelt command or option, and where the help is.
 std::string UsageErrorMessage(CLI::App& app, int argc, char** argv, const CLI::ParseError& error) {
   const std::string program = std::filesystem::path(argv[0]).filename().string();
-  const std::vector<std::string> commands = CommandNames(app);
-  const std::string first = argc > 1 ? argv[1] : "";
-  if (!first.empty() && first[0] != '-' &&
-      std::find(commands.begin(), commands.end(), first) == commands.end()) {
-    const std::optional<std::string> nearest = NearestName(first, commands);
-    return fmt::format("unknown command '{}'{}; the commands are: {} ('{} --help' says more)",
-                       first, nearest ? fmt::format(" (did you mean '{}'?)", *nearest) : "",
-                       fmt::join(commands, ", "), program);
+  if (std::optional<std::string> unknown = UnknownCommandMessage(app, argc, argv)) {
+    return *unknown;
   }
+  const std::string first = argc > 1 ? argv[1] : "";
   CLI::App* command = first.empty() ? nullptr : app.get_subcommand(first);
   std::string message = error.what();
   if (command != nullptr) {
@@ -107,6 +118,11 @@ std::optional<std::string> NearestName(const std::string& word,
 
 int RunCommandLine(CLI::App& app, int argc, char** argv, const int& status) {
   const std::string program = std::filesystem::path(argv[0]).filename().string();
+  // Before CLI11 parses: it would answer `genrate --help` with the top-level help and status 0.
+  if (std::optional<std::string> unknown = UnknownCommandMessage(app, argc, argv)) {
+    fmt::print(stderr, "{}: error: {}\n", program, *unknown);
+    return kExitError;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

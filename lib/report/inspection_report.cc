@@ -266,9 +266,10 @@ std::vector<std::string> InspectionHeader(const StoreInspection& inspection) {
   const StoreAttributes& attributes = inspection.attributes;
   const GroupStatistics& all = inspection.all;
   return {fmt::format("hint store {}", inspection.path),
-          fmt::format("{} images ({} done, {} failed, {} pending) in {} sequences, hints {}x{}",
+          fmt::format("{} images ({} done, {} failed, {} pending) in {} sequence{}, hints {}x{}",
                       all.images, all.done, all.failed, all.pending, inspection.sequences.size(),
-                      attributes.camera.width, attributes.camera.height),
+                      inspection.sequences.size() == 1 ? "" : "s", attributes.camera.width,
+                      attributes.camera.height),
           fmt::format("sweep of {} settings: {}", attributes.sweep.settings.size(),
                       FormatSweepSettings(attributes.sweep.settings)),
           fmt::format("made by depth-hints {} from {} (split {})", attributes.tool_version,

@@ -36,6 +36,10 @@ TEST(CommandLine, AMisspeltCommandGetsTheNearestOne) {
   EXPECT_EQ(far.status, 1);
   EXPECT_OUTPUT_HAS(far, "unknown command 'frobnicate'; the commands are: generate");
   EXPECT_EQ(far.output.find("did you mean"), std::string::npos) << far.output;
+  // Asking for help does not hide the typo (CLI11 alone prints the top-level help, status 0).
+  const Outcome help = DepthHints("genrate --help");
+  EXPECT_EQ(help.status, 1);
+  EXPECT_OUTPUT_HAS(help, "unknown command 'genrate' (did you mean 'generate'?)");
 }
 
 TEST(CommandLine, AMisspeltOptionGetsTheNearestOne) {

@@ -93,7 +93,7 @@ TEST_F(InspectTest, JsonAgreesWithTheStoreReadDirectly) {
 TEST_F(InspectTest, TextAndCsvShowTheSameStore) {
   ASSERT_EQ(Inspect(""), 0) << output_;
   for (const char* expected :
-       {"10 images (8 done, 2 failed, 0 pending) in 1 sequences, hints 256x80",
+       {"10 images (8 done, 2 failed, 0 pending) in 1 sequence, hints 256x80",
         "sweep of 3 settings: 1x32,3x32,3x48", "Images and coverage", "Holes and distributions",
         "Sweep settings", "Lowest coverage", "Most holes outside the blind band",
         "Failed images"}) {
