@@ -163,7 +163,11 @@ StereoManifest KittiRawManifest(const std::string& root, const SplitList& split,
       const FoundImage found = FindKittiImageFile(root, id.sequence, id.frame, camera, extension);
       const std::string stem = KittiImageStem(root, id.sequence, id.frame, camera);
       if (!found.path && error.empty()) {
-        error = found.error;
+        // A row of one side needs both: the other one is named as such, not as the row's image.
+        error = camera == id.side
+                    ? found.error
+                    : fmt::format("the other view of the pair ({} camera) is needed: {}",
+                                  camera == Side::kLeft ? "left" : "right", found.error);
         for (const char* suffix : {".png", ".jpg"}) {  // a link to nothing, or a loop
           std::error_code link_error;
           if (fs::is_symlink(fs::symlink_status(stem + suffix, link_error))) {

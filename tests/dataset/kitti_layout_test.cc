@@ -71,9 +71,10 @@ TEST(KittiRawManifest, FromASplitList) {
             "2011_09_26/2011_09_26_drive_0001_sync 0 r\n"
             "not a split line at all\n"
             "2011_09_26/2011_09_26_drive_0001_sync 999999 l\n"
-            "2011_09_26/2011_09_26_drive_0001_sync 0000000000 l\n");
+            "2011_09_26/2011_09_26_drive_0001_sync 0000000000 l\n"
+            "2011_09_26/2011_09_26_drive_0001_sync 999999 r\n");
   const StereoManifest manifest = KittiRawManifest(root.string(), ReadSplitList(split_path));
-  ASSERT_EQ(manifest.lines.size(), 4u);
+  ASSERT_EQ(manifest.lines.size(), 5u);
   EXPECT_EQ(manifest.sha256, ReadSplitList(split_path).sha256);
 
   const ManifestPair& right = *manifest.lines[0].pair;
@@ -91,12 +92,20 @@ TEST(KittiRawManifest, FromASplitList) {
   EXPECT_DOUBLE_EQ(right.calibration->doffs, 0.0);
 
   const std::vector<std::string> errors = Errors(manifest);
-  ASSERT_EQ(errors.size(), 2u);
+  ASSERT_EQ(errors.size(), 3u);
   EXPECT_EQ(errors[0].rfind(split_path + ": malformed split line 2", 0), 0u) << errors[0];
   EXPECT_EQ(errors[1].rfind(split_path + ":3: ", 0), 0u) << errors[1];
   EXPECT_NE(errors[1].find("missing image "), std::string::npos) << errors[1];
   EXPECT_NE(errors[1].find("image_02/data/0000999999.png (nor .jpg)"), std::string::npos)
       << errors[1];
+  EXPECT_EQ(errors[1].find("other view"), std::string::npos) << errors[1];
+  // An r line whose left file is missing says that it is the pair's other view that is missing.
+  EXPECT_EQ(errors[2].rfind(split_path + ":5: ", 0), 0u) << errors[2];
+  EXPECT_NE(errors[2].find("the other view of the pair (left camera) is needed: missing image "),
+            std::string::npos)
+      << errors[2];
+  EXPECT_NE(errors[2].find("image_02/data/0000999999.png (nor .jpg)"), std::string::npos)
+      << errors[2];
   ASSERT_TRUE(manifest.lines[2].pair) << "the split line names its image";
   EXPECT_EQ(manifest.lines[2].pair->frame, 999999);
   EXPECT_EQ(manifest.lines[2].pair->only_side, Side::kLeft);
