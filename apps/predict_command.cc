@@ -39,9 +39,11 @@ void PredictOne(const DepthPredictor& predictor, const PredictArgs& args, const 
   std::filesystem::create_directories(std::filesystem::path(job.out_stem).parent_path());
   WriteNpyDepth(job.out_stem + ".npy", depth);
   const cv::Mat inverse_depth = disparity / args.scale;
-  const cv::Mat picture = HintPicture(
-      fmt::format("{} (predicted by {})", job.input, args.checkpoint), rgb, inverse_depth,
-      "predicted inverse depth", fmt::format("1/m (depth = {} / disparity)", args.scale));
+  const HintPictureStyle style{AutomaticScale(inverse_depth, MapUnits::kInverseDepth),
+                               fmt::format("1/m (depth = {} / disparity)", args.scale)};
+  const cv::Mat picture =
+      HintPicture(fmt::format("{} (predicted by {})", job.input, args.checkpoint), rgb,
+                  {{"predicted inverse depth", inverse_depth}}, style);
   WritePng(job.out_stem + ".png", picture);
 }
 

@@ -8,6 +8,7 @@ add_library(dh_eval STATIC
   disparity_ground_truth.cc
   disparity_metrics.cc
   hint_depth.cc
+  hint_error_map.cc
   lidar_ground_truth.cc
   report_fields.cc
   sparsification.cc

@@ -1,6 +1,7 @@
 add_library(dh_report STATIC
   bar_chart.cc
   base_image.cc
+  colour_scale.cc
   drawing.cc
   hint_picture.cc
   inspection_pictures.cc

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <vector>
@@ -36,16 +37,18 @@ cv::Mat Caption(int width, const std::string& text, int height = kCaptionHeight,
   return strip;
 }
 
-// A colour scale from 0 to `top` `units`, with ticks (rounded to whole numbers when `whole`), as a
-// strip of `width`: `colour` turns a CV_32F ramp of values into BGR.
+// A colour bar from `low` to `high` `units`, with ticks (rounded to whole numbers when `whole`),
+// as a strip of `width`: `colour` turns a CV_32F ramp of values into BGR.
 template <typename ColourMap>
-cv::Mat ColourScale(int width, float top, const std::string& units, const ColourMap& colour,
-                    bool whole = false) {
+cv::Mat ScaleStrip(int width, float low, float high, const std::string& units,
+                   const ColourMap& colour, bool whole = false) {
   constexpr int kHeight = 44, kBar = 14, kMargin = 8;
   cv::Mat strip(kHeight, width, CV_8UC3, kSheetBackground);
   const int bar_width = width - 2 * kMargin;
   cv::Mat ramp(1, bar_width, CV_32F);
-  for (int x = 0; x < bar_width; ++x) ramp.at<float>(0, x) = top * (x + 0.5f) / bar_width;
+  for (int x = 0; x < bar_width; ++x) {
+    ramp.at<float>(0, x) = low + (high - low) * (x + 0.5f) / bar_width;
+  }
   cv::Mat coloured = colour(ramp);
   cv::resize(coloured, coloured, {bar_width, kBar}, 0, 0, cv::INTER_NEAREST);
   coloured.copyTo(strip(cv::Rect(kMargin, 4, bar_width, kBar)));
@@ -53,7 +56,8 @@ cv::Mat ColourScale(int width, float top, const std::string& units, const Colour
   for (int i = 0; i <= kTicks; ++i) {
     const int x = kMargin + (bar_width - 1) * i / kTicks;
     cv::line(strip, {x, 4 + kBar}, {x, 4 + kBar + 4}, drawing::kInk, 1);
-    const float value = whole ? std::round(top * i / kTicks) : top * i / kTicks;
+    const float exact = low + (high - low) * i / kTicks;
+    const float value = whole ? std::round(exact) : exact;
     const std::string label = fmt::format("{:.3g}{}", value, i == kTicks ? " " + units : "");
     const int label_width = drawing::TextSize(label, 0.45).width;
     const int left = std::clamp(x - label_width / 2, 0, width - label_width);
@@ -62,16 +66,16 @@ cv::Mat ColourScale(int width, float top, const std::string& units, const Colour
   return strip;
 }
 
-// The disparity colour scale from 0 to `top` `units`.
-cv::Mat DisparityScale(int width, float top, const std::string& units) {
-  return ColourScale(width, top, units,
-                     [top](const cv::Mat& ramp) { return ColourMapDisparity(ramp, top); });
+// The colour bar of `scale`, in `units`.
+cv::Mat ScaleStrip(int width, const ColourScale& scale, const std::string& units) {
+  return ScaleStrip(width, scale.low, scale.high, units,
+                    [&scale](const cv::Mat& ramp) { return scale.Colour(ramp); });
 }
 
 // The confidence colour scale, 1..255.
 cv::Mat ConfidenceScaleStrip(int width) {
-  return ColourScale(
-      width, 255.f, "",
+  return ScaleStrip(
+      width, 0.f, 255.f, "",
       [](const cv::Mat& ramp) {
         cv::Mat levels;
         cv::max(ramp, 1.f, levels);
@@ -132,62 +136,84 @@ cv::Mat Enlarged(const cv::Mat& image, int factor) {
   return enlarged;
 }
 
+// The truth's points over a darkened grey copy of `input` (already enlarged by `factor`): each
+// point coloured by its error on `scale` (an error of exactly 0 as the scale's bottom), white
+// where the truth has no hint.
+cv::Mat DrawTruthOverlay(const cv::Mat& input, const cv::Mat& error, const ColourScale& scale,
+                         int factor) {
+  cv::Mat grey, canvas;
+  cv::cvtColor(input, grey, cv::COLOR_BGR2GRAY);
+  grey.convertTo(grey, CV_8U, 0.45);
+  cv::cvtColor(grey, canvas, cv::COLOR_GRAY2BGR);
+  cv::Mat shown = error.clone();  // an error of 0 is a value, not "none"
+  shown.forEach<float>([](float& value, const int*) {
+    if (!std::isnan(value)) value = std::max(value, std::numeric_limits<float>::min());
+  });
+  const cv::Mat colours = scale.Colour(shown);
+  const int radius = std::max(1, factor / 2);
+  for (int y = 0; y < error.rows; ++y) {
+    const float* row = error.ptr<float>(y);
+    for (int x = 0; x < error.cols; ++x) {
+      if (std::isnan(row[x])) continue;
+      const cv::Vec3b c = colours.at<cv::Vec3b>(y, x);
+      const cv::Scalar colour = row[x] < 0 ? cv::Scalar(255, 255, 255) : cv::Scalar(c[0], c[1], c[2]);
+      cv::circle(canvas, {x * factor + factor / 2, y * factor + factor / 2}, radius, colour,
+                 cv::FILLED);
+    }
+  }
+  return canvas;
+}
+
 }  // namespace
 
 float DisparityScaleTop(const cv::Mat& disparity) {
-  cv::Mat values;
-  disparity.convertTo(values, CV_32F);
-  std::vector<float> positive;
-  positive.reserve(values.total());
-  for (int y = 0; y < values.rows; ++y) {
-    const float* row = values.ptr<float>(y);
-    for (int x = 0; x < values.cols; ++x) {
-      if (row[x] > 0) positive.push_back(row[x]);
-    }
-  }
-  if (positive.empty()) return 1.f;
-  const size_t rank = positive.size() * 99 / 100;
-  std::nth_element(positive.begin(), positive.begin() + rank, positive.end());
-  return std::max(positive[rank], 1e-6f);
+  return AutomaticScale(disparity, MapUnits::kDisparity).high;
 }
 
 cv::Mat ColourMapDisparity(const cv::Mat& disparity, float top) {
-  cv::Mat values;
-  disparity.convertTo(values, CV_32F);
-  const cv::Mat valid = values > 0;
-  cv::Mat scaled;
-  values.convertTo(scaled, CV_8U, 255.0 / top);
-  cv::Mat coloured;
-  cv::applyColorMap(scaled, coloured, cv::COLORMAP_MAGMA);
-  coloured.setTo(cv::Scalar::all(0), ~valid);
-  return coloured;
+  return ColourScale{MapUnits::kDisparity, 0.f, top}.Colour(disparity);
 }
 
 cv::Mat ColourMapDisparity(const cv::Mat& disparity) {
   return ColourMapDisparity(disparity, DisparityScaleTop(disparity));
 }
 
-cv::Mat HintPicture(const std::string& title, const cv::Mat& input_rgb, const cv::Mat& map,
-                    const std::string& what, const std::string& units) {
-  const cv::Size size = map.size();
+cv::Mat HintPicture(const std::string& title, const cv::Mat& input_rgb,
+                    const std::vector<PicturePanel>& panels, const HintPictureStyle& style,
+                    const TruthOverlay* overlay) {
+  if (panels.empty()) throw std::invalid_argument("HintPicture needs a panel");
+  const cv::Size size = panels.front().values.size();
+  for (const PicturePanel& panel : panels) {
+    if (panel.values.size() != size) {
+      throw std::invalid_argument("HintPicture's panels differ in size");
+    }
+  }
+  if (overlay != nullptr && (overlay->error.size() != size || overlay->error.type() != CV_32FC1)) {
+    throw std::invalid_argument("HintPicture's overlay must be CV_32FC1 of the panels' size");
+  }
   const int factor = std::max(1, (kMinSheetWidth + size.width - 1) / size.width);
   const int width = size.width * factor;
   cv::Mat input_panel;
   cv::cvtColor(input_rgb, input_panel, cv::COLOR_RGB2BGR);
   cv::resize(input_panel, input_panel, {width, size.height * factor}, 0, 0, cv::INTER_AREA);
-  cv::Mat values;
-  map.convertTo(values, CV_32F);
-  const double coverage = static_cast<double>(cv::countNonZero(values > 0)) / size.area();
-  const float top = DisparityScaleTop(values);
-  std::vector<cv::Mat> parts = {
-      Caption(width, title, 34, 0.7, 2),
-      Caption(width, fmt::format("coverage {:.1f} % (share of pixels with a value), {}x{}",
-                                 100 * coverage, size.width, size.height)),
-      input_panel,
-      Caption(width,
-              fmt::format("{} in {} (near is bright), black where there is none", what, units)),
-      Enlarged(ColourMapDisparity(values, top), factor),
-      DisparityScale(width, top, units)};
+  std::vector<cv::Mat> parts;
+  if (style.title) parts.push_back(Caption(width, title, 34, 0.7, 2));
+  parts.push_back(input_panel);
+  for (const PicturePanel& panel : panels) {
+    cv::Mat values;
+    panel.values.convertTo(values, CV_32F);
+    const double coverage = static_cast<double>(cv::countNonZero(values > 0)) / size.area();
+    parts.push_back(Caption(width, fmt::format("{} (near is bright, black: none), coverage {:.1f} %",
+                                               panel.caption, 100 * coverage)));
+    parts.push_back(Enlarged(style.scale.Colour(values), factor));
+  }
+  parts.push_back(ScaleStrip(width, style.scale, style.unit_label));
+  if (overlay != nullptr) {
+    const ColourScale error_scale{MapUnits::kDisparity, 0.f, overlay->top, "turbo"};
+    parts.push_back(Caption(width, overlay->caption + " (white: truth without a hint)"));
+    parts.push_back(DrawTruthOverlay(input_panel, overlay->error, error_scale, factor));
+    parts.push_back(ScaleStrip(width, error_scale, overlay->units));
+  }
   cv::Mat picture;
   cv::vconcat(parts, picture);
   return picture;
@@ -260,7 +286,7 @@ cv::Mat HintSheet(const std::string& title, const std::string& subtitle, const c
       input_panel,
       Caption(width, "hint: disparity in px (near is bright), black where there is no hint"),
       Enlarged(ColourMapDisparity(disparity_px, top), factor),
-      DisparityScale(width, top, "px"),
+      ScaleStrip(width, ColourScale{MapUnits::kDisparity, 0.f, top}, "px"),
       Caption(width, "winning sweep setting (block size x disparities), black where no hint"),
       Enlarged(ColourMapSettings(hint.setting, setting_names.size()), factor),
       SettingLegend(width, setting_names)};

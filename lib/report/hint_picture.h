@@ -8,6 +8,7 @@
 
 #include "fusion/fusion.h"
 #include "report/bar_chart.h"
+#include "report/colour_scale.h"
 
 namespace depth_hints {
 
@@ -21,12 +22,34 @@ cv::Mat ColourMapDisparity(const cv::Mat& disparity, float top);
 // The same scaled to the map's own DisparityScaleTop.
 cv::Mat ColourMapDisparity(const cv::Mat& disparity);
 
-// One hint (or predicted inverse depth) for people, as a BGR picture at least 768 px wide ready
-// for cv::imwrite: `title`, the coverage (share of pixels > 0), the RGB input image, and `map`
-// colour-mapped (near is bright, black where <= 0), captioned "`what` in `units`", with a
-// colour bar labelled in `units`.
-cv::Mat HintPicture(const std::string& title, const cv::Mat& input_rgb, const cv::Mat& map,
-                    const std::string& what, const std::string& units);
+// One map of a picture: what it is (a caption; its coverage is added) and its values in the
+// picture's units, <= 0 where there is none.
+struct PicturePanel {
+  std::string caption;
+  cv::Mat values;
+};
+
+// A hint's error at the points of a ground truth, drawn over the input image.
+struct TruthOverlay {
+  std::string caption;  // what the truth and the error are
+  cv::Mat error;        // CV_32FC1 at the panels' size: NaN without truth, < 0 truth without hint
+  float top = 1.f;      // the error at the top of its colour bar
+  std::string units;    // of the error
+};
+
+struct HintPictureStyle {
+  ColourScale scale;       // for every panel, so that they compare
+  std::string unit_label;  // written at the end of the colour bar, e.g. "px at 1024x320", "m"
+  bool title = true;       // false: no title line (a figure whose caption says it)
+};
+
+// A picture for people, BGR, at least 768 px wide, ready for cv::imwrite: the title (unless
+// style.title is false), the RGB input image, each panel with its caption and coverage, one
+// colour bar for all panels, and the overlay with its own colour bar when there is one. Throws
+// std::invalid_argument when there is no panel or the panels or the overlay differ in size.
+cv::Mat HintPicture(const std::string& title, const cv::Mat& input_rgb,
+                    const std::vector<PicturePanel>& panels, const HintPictureStyle& style,
+                    const TruthOverlay* overlay = nullptr);
 
 // The BGR colour that shows sweep setting `setting` of `settings` in setting maps and charts;
 // distinct colours for up to 19 settings, samples of a continuous map beyond.

@@ -2,12 +2,15 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <cmath>
 #include <iterator>
+#include <set>
 #include <opencv2/imgcodecs.hpp>
 
 #include "dataset/kitti_layout.h"
 #include "image/image_io.h"
 #include "report/bar_chart.h"
+#include "report/colour_scale.h"
 #include "report/hint_picture.h"
 #include "report/inspection_pictures.h"
 #include "report_test_store.h"
@@ -150,6 +153,95 @@ TEST(HintPicture, DisparityColoursSaturateAtTheTopOfTheScale) {
   cv::Mat many(1, 200, CV_32F);
   for (int x = 0; x < 200; ++x) many.at<float>(0, x) = static_cast<float>(x);
   EXPECT_FLOAT_EQ(DisparityScaleTop(many), 198.f);  // rank 197 of the 199 positive values
+}
+
+// The brightness (sum of B, G, R) of pixel x of row 0.
+int Brightness(const cv::Mat& bgr, int x) {
+  const cv::Vec3b pixel = bgr.at<cv::Vec3b>(0, x);
+  return pixel[0] + pixel[1] + pixel[2];
+}
+
+TEST(ColourScale, NearIsBrightInEveryUnitAndValuesOutsideTheRangeSaturate) {
+  const cv::Mat values = (cv::Mat_<float>(1, 6) << 0.f, 2.f, 4.f, 6.f, 100.f, NAN);
+  for (const MapUnitsInfo& info : MapUnitsList()) {
+    const cv::Mat coloured = ColourScale{info.units, 2.f, 6.f, "magma"}.Colour(values);
+    EXPECT_EQ(coloured.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0)) << info.name << ": 0 is none";
+    EXPECT_EQ(coloured.at<cv::Vec3b>(0, 5), cv::Vec3b(0, 0, 0)) << info.name << ": NaN is none";
+    EXPECT_EQ(coloured.at<cv::Vec3b>(0, 3), coloured.at<cv::Vec3b>(0, 4)) << info.name;
+    if (info.units == MapUnits::kDepth) {  // a small depth is near
+      EXPECT_GT(Brightness(coloured, 1), Brightness(coloured, 2)) << info.name;
+      EXPECT_GT(Brightness(coloured, 2), Brightness(coloured, 3)) << info.name;
+    } else {
+      EXPECT_LT(Brightness(coloured, 1), Brightness(coloured, 2)) << info.name;
+      EXPECT_LT(Brightness(coloured, 2), Brightness(coloured, 3)) << info.name;
+    }
+    EXPECT_EQ(FindMapUnits(info.name), info.units);
+  }
+  EXPECT_FALSE(FindMapUnits("metres"));
+  // Each named map colours differently; gray is grey.
+  std::set<std::vector<uchar>> seen;
+  for (const std::string& name : ColourMapNames()) {
+    const cv::Mat coloured = ColourScale{MapUnits::kDisparity, 0.f, 6.f, name}.Colour(values);
+    seen.insert(std::vector<uchar>(coloured.datastart, coloured.dataend));
+  }
+  EXPECT_EQ(seen.size(), ColourMapNames().size());
+  const cv::Vec3b grey = ColourScale{MapUnits::kDisparity, 0.f, 6.f, "gray"}.Colour(values).at<cv::Vec3b>(0, 2);
+  EXPECT_TRUE(grey[0] == grey[1] && grey[1] == grey[2]) << grey;
+  EXPECT_THROW(ColourScale({MapUnits::kDepth, 0.f, 1.f, "rainbow"}).Colour(values),
+               std::invalid_argument);
+  EXPECT_THROW(ColourScale({MapUnits::kDepth, 2.f, 2.f, "magma"}).Colour(values),
+               std::invalid_argument);
+}
+
+TEST(ColourScale, TheAutomaticScaleSpansThePercentilesOfTheValues) {
+  cv::Mat values(1, 201, CV_32F);
+  for (int x = 0; x < 201; ++x) values.at<float>(0, x) = static_cast<float>(x);  // 200 values > 0
+  const ColourScale disparity = AutomaticScale(values, MapUnits::kDisparity);
+  EXPECT_FLOAT_EQ(disparity.low, 0.f);
+  EXPECT_FLOAT_EQ(disparity.high, 199.f);  // rank 198 of 1..200
+  const ColourScale depth = AutomaticScale(values, MapUnits::kDepth, "turbo");
+  EXPECT_FLOAT_EQ(depth.low, 3.f);  // rank 2
+  EXPECT_FLOAT_EQ(depth.high, 199.f);
+  EXPECT_EQ(depth.colour_map, "turbo");
+  const ColourScale empty = AutomaticScale(cv::Mat::zeros(2, 2, CV_32F), MapUnits::kDepth);
+  EXPECT_LT(empty.low, empty.high);
+}
+
+TEST(HintPicture, PanelsShareOneScaleAndTheTruthOverlayMarksPointsWithoutAHint) {
+  cv::Mat input(16, 128, CV_8UC3, cv::Scalar(0, 255, 0));
+  const cv::Mat near(16, 128, CV_32F, cv::Scalar(8.f)), far(16, 128, CV_32F, cv::Scalar(2.f));
+  HintPictureStyle style;
+  style.scale = ColourScale{MapUnits::kDisparity, 0.f, 8.f, "magma"};
+  style.unit_label = "px";
+  const cv::Mat one = HintPicture("title", input, {{"a", near}}, style);
+  const cv::Mat two = HintPicture("title", input, {{"a", near}, {"b", far}}, style);
+  EXPECT_EQ(one.cols, 768);  // 128 px enlarged 6 times
+  EXPECT_EQ(two.rows - one.rows, 16 * 6 + 26);  // a second map and its caption
+  HintPictureStyle untitled = style;
+  untitled.title = false;
+  EXPECT_EQ(one.rows - HintPicture("title", input, {{"a", near}}, untitled).rows, 34);
+  // The same colours for the same values in both panels: the second map is darker (farther).
+  const int first_map_y = 34 + 16 * 6 + 26 + 40;
+  const int second_map_y = first_map_y + 16 * 6 + 26;
+  const cv::Vec3b first = two.at<cv::Vec3b>(first_map_y, 300);
+  const cv::Vec3b second = two.at<cv::Vec3b>(second_map_y, 300);
+  EXPECT_GT(first[0] + first[1] + first[2], second[0] + second[1] + second[2]);
+
+  cv::Mat error(16, 128, CV_32F, cv::Scalar(NAN));
+  error.at<float>(8, 10) = -1.f;  // truth without a hint: white
+  error.at<float>(8, 100) = 0.f;  // an exact hint: the bottom of the colour bar, not black
+  const TruthOverlay overlay{"abs rel", error, 0.25f, "abs rel"};
+  const cv::Mat with = HintPicture("title", input, {{"a", near}}, style, &overlay);
+  const int overlay_y = one.rows + 26 + 8 * 6 + 3;
+  EXPECT_EQ(with.at<cv::Vec3b>(overlay_y, 10 * 6 + 3), cv::Vec3b(255, 255, 255));
+  const cv::Vec3b exact = with.at<cv::Vec3b>(overlay_y, 100 * 6 + 3);
+  const cv::Vec3b background = with.at<cv::Vec3b>(overlay_y, 50 * 6);
+  EXPECT_NE(exact, background);
+  EXPECT_NE(exact, cv::Vec3b(255, 255, 255));
+  EXPECT_THROW(HintPicture("t", input, {{"a", near}, {"b", cv::Mat(8, 8, CV_32F)}}, style),
+               std::invalid_argument);
+  const TruthOverlay small{"x", cv::Mat(8, 8, CV_32F), 1.f, ""};
+  EXPECT_THROW(HintPicture("t", input, {{"a", near}}, style, &small), std::invalid_argument);
 }
 
 TEST(HintPicture, SheetIsWideEnoughAndSaysWhenTheInputIsMissing) {
