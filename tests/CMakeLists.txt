@@ -194,3 +194,9 @@ add_test(NAME Kubernetes.IndexedJobAndMergeMakeTheHintsOfOneRun
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/kubernetes_jobs)
 set_tests_properties(Kubernetes.IndexedJobAndMergeMakeTheHintsOfOneRun PROPERTIES
   LABELS integration TIMEOUT 300)
+
+# README.md and the user docs speak to users: no development sessions, machine load, dates or
+# ../shared paths (tests/docs/speak_to_users_test.sh).
+add_test(NAME Docs.SpeakToUsers
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/speak_to_users_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Docs.SpeakToUsers PROPERTIES LABELS unit TIMEOUT 60)
