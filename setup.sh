@@ -11,7 +11,7 @@ cd "$(dirname "$0")"
 # Building and running both binaries (depth-hints-train needs LibTorch; OpenBLAS's threaded
 # build is the BLAS LibTorch runs fastest with here).
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config help2man
   libopencv-dev libtbb-dev libhdf5-dev libaec-dev libcli11-dev libfmt-dev libssl-dev zlib1g-dev
   nlohmann-json3-dev libxtensor-dev
   libtorch-dev libopenblas0-pthread

@@ -200,3 +200,10 @@ set_tests_properties(Kubernetes.IndexedJobAndMergeMakeTheHintsOfOneRun PROPERTIE
 add_test(NAME Docs.SpeakToUsers
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/speak_to_users_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(Docs.SpeakToUsers PROPERTIES LABELS unit TIMEOUT 60)
+
+# One version number: depth-hints --version and the Python package's pyproject.toml carry
+# project()'s version (tests/packaging/one_version_test.sh).
+add_test(NAME Packaging.OneVersion
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packaging/one_version_test.sh $<TARGET_FILE:depth-hints>
+    ${PROJECT_SOURCE_DIR})
+set_tests_properties(Packaging.OneVersion PROPERTIES LABELS integration TIMEOUT 60)
