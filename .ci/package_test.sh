@@ -2,12 +2,16 @@
 # CI: packages the build made by `./setup.sh test` as .deb files, installs them with apt as on a
 # clean Debian 12, and checks the installed tool: `sample` + `generate` from /usr/bin give a
 # whole store whose hints equal those of the build tree's binary, the trainer is found beside
-# depth-hints, and the Python reader installs with pip from a copy of its installed folder.
+# depth-hints, the Python reader installs with pip from a copy of its installed folder, at the
+# tool's version, and each package has its DEP-5 copyright file, a man page and a description
+# whose summary is not repeated.
 # Usage: .ci/package_test.sh [BUILD_DIR]   (run as root; BUILD_DIR defaults to build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=$(realpath "${1:-build}")
 fail() { echo "package_test: $*" >&2; exit 1; }
+work_man=$(mktemp)
+trap 'rm -f "$work_man"' EXIT
 
 rm -f "$build"/depth-hints*.deb
 (cd "$build" && cpack -G DEB)
@@ -18,6 +22,13 @@ for deb in "${debs[@]}"; do
 done
 core=$(ls "$build"/depth-hints_*.deb)
 depends=$(dpkg-deb -f "$core" Depends)
+for deb in "${debs[@]}"; do
+  description=$(dpkg-deb -f "$deb" Description)
+  summary=$(head -n 1 <<< "$description")
+  long_first=$(sed -n '2{s/^ *//;p}' <<< "$description")
+  [[ -n "$long_first" && "$long_first" != "$summary" ]] ||
+    fail "$(basename "$deb"): the long description is missing or repeats the summary: $description"
+done
 for lib in libopencv-core libopencv-imgproc libopencv-imgcodecs libopencv-calib3d libtbb \
   libhdf5 libfmt; do
   [[ "$depends" == *"$lib"* ]] || fail "$core does not depend on $lib: $depends"
@@ -27,8 +38,25 @@ DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "$
   > "$build/package_install.log"
 [[ "$(command -v depth-hints)" == /usr/bin/depth-hints ]] || fail "depth-hints is not /usr/bin"
 
+# Each installed binary's copyright file (DEP-5) and gzipped man page, which man renders.
+for deb in "${debs[@]}"; do
+  package=$(dpkg-deb -f "$deb" Package)
+  binary=/usr/bin/$package
+  copyright=/usr/share/doc/$package/copyright
+  head -n 1 "$copyright" 2>/dev/null |
+    grep -qx 'Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/' ||
+    fail "$package: no DEP-5 copyright file at $copyright"
+  grep -q '^Files: \*$' "$copyright" || fail "$copyright has no 'Files: *' paragraph"
+  page=/usr/share/man/man1/$package.1.gz
+  [[ -f "$page" ]] || fail "$package: no man page $page"
+  MANWIDTH=100 man -l "$page" > "$work_man" 2>&1 || fail "man -l $page failed: $(cat "$work_man")"
+  grep -q "^NAME" "$work_man" && grep -q "$package" "$work_man" && grep -q -- "--help" "$work_man" ||
+    fail "man -l $page shows no NAME, $package and --help: $(head -20 "$work_man")"
+  grep -q "$("$binary" --version)" "$work_man" || fail "man page $page is not of version $("$binary" --version)"
+done
+
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+trap 'rm -rf "$work" "$work_man"' EXIT
 cd "$work"  # nothing of the source or build tree is at hand from here on
 depth-hints --version
 depth-hints sample --out kitti --frames 4 --width 320 --height 100
@@ -68,6 +96,9 @@ sequence, frame, side = open(sys.argv[2]).readline().split()
 hint = depth_hints_store.HintStore(sys.argv[1]).hint(sequence, int(frame), side)
 assert hint.shape == (80, 256), hint.shape
 print(\"package_test: pip-installed depth_hints_store read a hint of shape\", hint.shape)
-" "$0/installed.h5" "$0/kitti/split.txt"' "$work"
+" "$0/installed.h5" "$0/kitti/split.txt"
+    "$0/venv/bin/pip" show depth-hints-store | sed -n "s/^Version: //p" > "$0/python_version"' "$work"
+  [[ "$(cat "$work/python_version")" == "$(depth-hints --version)" ]] ||
+    fail "the Python package is $(cat "$work/python_version"), the tool $(depth-hints --version)"
 fi
 echo "package_test: ok (${debs[*]##*/})"
