@@ -23,9 +23,10 @@ function(depth_hints_package_docs target component summary)
   add_custom_command(OUTPUT ${page}.gz
     COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
     COMMAND ${CMAKE_COMMAND} -E env "PATH=$<TARGET_FILE_DIR:${target}>:$ENV{PATH}"
-      ${HELP2MAN_EXECUTABLE} --no-info --section=1 --name=${summary} --output=${page} ${target}
+      ${HELP2MAN_EXECUTABLE} --no-info --section=1 --name=${summary}
+      --include=${PROJECT_SOURCE_DIR}/cmake/man-page.h2m --output=${page} ${target}
     COMMAND ${GZIP_EXECUTABLE} -9nf ${page}
-    DEPENDS ${target} VERBATIM)
+    DEPENDS ${target} ${PROJECT_SOURCE_DIR}/cmake/man-page.h2m VERBATIM)
   add_custom_target(${target}-man-page ALL DEPENDS ${page}.gz)
   install(FILES ${page}.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT ${component})
 endfunction()
