@@ -50,8 +50,9 @@ for deb in "${debs[@]}"; do
   page=/usr/share/man/man1/$package.1.gz
   [[ -f "$page" ]] || fail "$package: no man page $page"
   MANWIDTH=100 man -l "$page" > "$work_man" 2>&1 || fail "man -l $page failed: $(cat "$work_man")"
-  grep -q "^NAME" "$work_man" && grep -q "$package" "$work_man" && grep -q -- "--help" "$work_man" ||
-    fail "man -l $page shows no NAME, $package and --help: $(head -20 "$work_man")"
+  for shown in "^NAME" "$package" "--help"; do
+    grep -q -- "$shown" "$work_man" || fail "man -l $page does not show '$shown': $(head -20 "$work_man")"
+  done
   grep -q "$("$binary" --version)" "$work_man" || fail "man page $page is not of version $("$binary" --version)"
 done
 
