@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -61,6 +62,18 @@ SlurmJob MakeJob(const fs::path& dir, int frames, const std::string& depth_hints
                  job.merged.string() + " TIME=00:05:00 EXTRA_GENERATE_ARGS='" +
                  testing::kSmallJob + "' " + settings + " ";
   return job;
+}
+
+// The job of DIR/kitti in one process (no shards) into DIR/single.h5; its exit status.
+int RunSingle(const fs::path& dir) {
+  std::string output;
+  const int status = testing::RunDepthHints("generate --shard off" +
+                                                testing::SampleInputs(dir / "kitti") +
+                                                testing::kSmallJob + " --out " +
+                                                (dir / "single.h5").string(),
+                                            &output);
+  if (status != 0) std::cout << output;
+  return status;
 }
 
 // Submits `job` and waits (bounded) until the queue is empty; returns the jobs' logs.
@@ -137,13 +150,7 @@ TEST_F(Slurm, ArrayJobAndMergeMakeTheStoreOfOneRun) {
   const fs::path& dir = dir_;
   const SlurmJob job = MakeJob(dir, 9, testing::DepthHintsBinary(), "SHARDS=4 CPUS=1");
   std::ofstream(dir / "kitti" / "split.txt", std::ios::app) << "2000_01_01/missing 3 l\n";
-  std::string output;
-  ASSERT_EQ(testing::RunDepthHints("generate --shard off" + testing::SampleInputs(dir / "kitti") +
-                                       testing::kSmallJob + " --out " +
-                                       (dir / "single.h5").string(),
-                                   &output),
-            3)
-      << output;
+  ASSERT_EQ(RunSingle(dir), 3);
 
   const std::string logs = SubmitAndWait(*slurm_, job);
   ASSERT_TRUE(fs::exists(job.merged)) << logs;
@@ -161,13 +168,7 @@ TEST_F(Slurm, StepsGetTheirTasksCoresAndAStoppedTaskRequeuesItself) {
   const fs::path& dir = dir_;
   const SlurmJob job =
       MakeJob(dir, 4, SteppedDepthHints(dir, 1), "SHARDS=2 CPUS=2 ARRAY_THROTTLE=1 MAX_REQUEUES=2");
-  std::string output;
-  ASSERT_EQ(testing::RunDepthHints("generate --shard off" + testing::SampleInputs(dir / "kitti") +
-                                       testing::kSmallJob + " --out " +
-                                       (dir / "single.h5").string(),
-                                   &output),
-            0)
-      << output;
+  ASSERT_EQ(RunSingle(dir), 0);
 
   const std::string logs = SubmitAndWait(*slurm_, job);
   EXPECT_NE(logs.find("requeueing job"), std::string::npos) << logs;
