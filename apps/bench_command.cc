@@ -35,8 +35,12 @@ void AddBenchCommand(CLI::App& app, int* status) {
       ->capture_default_str();
   command->add_option("--repeats", o.repeats, "alternate (a) and (b) this often; best counts")
       ->capture_default_str();
-  command->add_option("--scratch", o.scratch_dir, "folder for the pipeline's store")
+  command
+      ->add_option("--scratch", o.scratch_dir,
+                   "folder for the pipeline's store: new, empty, or bench's (it leaves a marker "
+                   "file there)")
       ->capture_default_str();
+  AddOverwriteOption(command, &o.overwrite);
   command->callback([args, status] {
     args->options.hint_size = ParseSize(args->size);
     args->options.matcher = ParseMatcherKind(args->matcher);

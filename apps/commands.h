@@ -14,8 +14,8 @@ namespace depth_hints::cli {
 
 // Exit statuses shared by all commands.
 constexpr int kExitOk = 0;
-constexpr int kExitError = 1;        // nothing or not all was done: bad options, I/O error
-constexpr int kExitSomeFailed = 3;   // the job ran, but some images failed (listed)
+constexpr int kExitError = 1;       // nothing or not all was done: bad options, I/O error
+constexpr int kExitSomeFailed = 3;  // the job ran, but some images failed (listed)
 // verify: the store is not whole (worst finding wins; each finding is listed).
 constexpr int kExitStoreIncomplete = 4;  // a generate did not finish: .partial/.journal, pending
 constexpr int kExitStoreDamaged = 5;     // unreadable, truncated, corrupt, index disagrees
@@ -67,6 +67,10 @@ std::string ExitStatusHelp();
 CLI::Validator CountOrZero(const std::string& zero_means);
 // For options naming a file to write: its folder must exist (the message says so).
 CLI::Validator InExistingFolder();
+
+// The one --overwrite of every command that writes: replace an existing output this tool did not
+// make for the same job (an input of the run is never replaced; docs/bad-input.md).
+CLI::Option* AddOverwriteOption(CLI::App* command, bool* overwrite);
 
 // Parses "1024x320"; throws CLI::ValidationError.
 cv::Size ParseSize(const std::string& text);

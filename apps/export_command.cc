@@ -22,6 +22,7 @@ void AddExportCommand(CLI::App& app, int* status) {
     std::string store;
     std::string out_dir;
     bool json = false;
+    bool overwrite = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = app.add_subcommand(
@@ -38,9 +39,10 @@ void AddExportCommand(CLI::App& app, int* status) {
       ->required();
   command->add_flag("--json", args->json,
                     "print the result as JSON, with every image that has no hint");
+  AddOverwriteOption(command, &args->overwrite);
   command->callback([args, status] {
     const HintStoreReader store(args->store);
-    const NpyExport exported = ExportNpy(store, args->out_dir);
+    const NpyExport exported = ExportNpy(store, args->out_dir, args->overwrite);
     size_t failed = 0;
     for (const size_t row : exported.without_hint) {
       failed += store.record(row).status == ImageStatus::kFailed;

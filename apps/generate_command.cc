@@ -1,11 +1,15 @@
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.h"
 #include "dataset/input_text.h"
@@ -14,6 +18,7 @@
 #include "pipeline/stop_signals.h"
 #include "stereo/sgbm_sweep.h"
 #include "store/hint_store_reader.h"
+#include "util/output_file.h"
 #include "util/progress.h"
 
 namespace depth_hints::cli {
@@ -40,21 +45,66 @@ struct GenerateArgs {
 };
 
 // Where generate records how fast this machine made hints, for --check's estimates:
-// $XDG_CACHE_HOME/depth-hints (or ~/.cache/depth-hints)/generate_speed.json.
-std::filesystem::path SpeedRecordPath() {
-  const char* cache = std::getenv("XDG_CACHE_HOME");
-  const char* home = std::getenv("HOME");
-  const std::filesystem::path base = cache != nullptr && *cache != '\0'
-                                         ? std::filesystem::path(cache)
-                                         : std::filesystem::path(home ? home : "/tmp") / ".cache";
-  return base / "depth-hints" / "generate_speed.json";
+// $XDG_CACHE_HOME/depth-hints (or ~/.cache/depth-hints)/generate_speed.json; none when neither
+// is set to an absolute path (no shared folder such as /tmp stands in).
+std::optional<std::filesystem::path> SpeedRecordPath() {
+  for (const auto& [variable, below] : {std::pair{"XDG_CACHE_HOME", ""}, {"HOME", ".cache"}}) {
+    const char* value = std::getenv(variable);
+    if (value == nullptr || *value == '\0' || *value != '/') continue;
+    return std::filesystem::path(value) / below / "depth-hints" / "generate_speed.json";
+  }
+  return std::nullopt;
+}
+
+// What a speed record holds, read back.
+struct SpeedRecord {
+  double seconds_per_image = 0, store_bytes_per_image = 0;
+  int images = 0, width = 0, height = 0, sgbm_runs = 0;
+};
+
+// The speed record at `path` (not followed when a symbolic link); nullopt when there is none;
+// throws std::runtime_error naming the file when it is not a speed record.
+std::optional<SpeedRecord> ReadSpeedRecord(const std::filesystem::path& path) {
+  const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0 && errno == ENOENT) return std::nullopt;
+  if (fd < 0) {
+    throw std::runtime_error(fmt::format("cannot read it: {}", std::strerror(errno)));
+  }
+  std::string text;
+  char buffer[4096];
+  ssize_t size = 0;
+  constexpr size_t kMaxRecordBytes = 1 << 16;
+  while (text.size() <= kMaxRecordBytes && (size = read(fd, buffer, sizeof buffer)) > 0) {
+    text.append(buffer, static_cast<size_t>(size));
+  }
+  close(fd);
+  const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
+  SpeedRecord record;
+  try {
+    if (!json.is_object()) throw std::runtime_error("not a JSON object");
+    record.seconds_per_image = json.at("seconds_per_image").get<double>();
+    record.store_bytes_per_image = json.value("store_bytes_per_image", 0.0);
+    record.images = json.value("images", 0);
+    record.width = json.at("width").get<int>();
+    record.height = json.at("height").get<int>();
+    record.sgbm_runs = json.at("sgbm_runs").get<int>();
+  } catch (const nlohmann::json::exception& error) {
+    throw std::runtime_error(error.what());
+  }
+  if (!(record.seconds_per_image > 0) || record.width <= 0 || record.height <= 0 ||
+      record.sgbm_runs <= 0) {
+    throw std::runtime_error("its values are not a speed (none may be 0 or negative)");
+  }
+  return record;
 }
 
 // Records the speed of a run that made images (best effort: a cache that cannot be written
-// only costs --check its estimate).
+// only costs --check its estimate, said in one line).
 void RecordSpeed(const GenerateSummary& s, const GenerateOptions& options) {
   const size_t made = s.images_done - s.images_resumed;
   if (made == 0 || s.interrupted_by || s.store_bytes == 0) return;
+  const std::optional<std::filesystem::path> path = SpeedRecordPath();
+  if (!path) return;
   const HintStoreReader store(s.store_path);
   const StoreAttributes& attributes = store.attributes();
   const nlohmann::json record = {
@@ -65,10 +115,22 @@ void RecordSpeed(const GenerateSummary& s, const GenerateOptions& options) {
       {"sgbm_runs", PlanSweep(attributes.sweep).setting_of_run.size()},
       {"threads", options.threads},
       {"store_bytes_per_image", static_cast<double>(s.store_bytes) / s.images_done}};
-  std::error_code error;
-  const std::filesystem::path path = SpeedRecordPath();
-  std::filesystem::create_directories(path.parent_path(), error);
-  std::ofstream(path) << record.dump(2) << '\n';
+  OutputRule rule;
+  rule.job = "generate's speed record";
+  rule.made_for_job = [](const std::string& existing) {
+    try {
+      return ReadSpeedRecord(existing).has_value();
+    } catch (const std::runtime_error&) {
+      return false;
+    }
+  };
+  try {
+    std::error_code ignored;
+    std::filesystem::create_directories(path->parent_path(), ignored);
+    WriteOutputFile(path->string(), record.dump(2) + "\n", rule);
+  } catch (const OutputError& error) {
+    fmt::print(stderr, "generate: note: the speed is not recorded for --check: {}\n", error.what());
+  }
 }
 
 std::string Megabytes(double bytes) { return fmt::format("{:.1f} MB", bytes / 1e6); }
@@ -103,35 +165,42 @@ int RunCheck(const GenerateOptions& options) {
         check.hint_size.height, check.distinct_runs);
   }
   const double pixels = static_cast<double>(check.hint_size.area());
-  const std::filesystem::path record_path = SpeedRecordPath();
-  std::ifstream record_file(record_path);
-  const nlohmann::json record = nlohmann::json::parse(record_file, nullptr, false);
-  if (record.is_object() && record.value("seconds_per_image", 0.0) > 0 &&
-      record.value("width", 0) > 0 && record.value("height", 0) > 0 &&
-      record.value("sgbm_runs", 0) > 0) {
-    const double recorded_pixels = record["width"].get<double>() * record["height"].get<double>();
-    const double work =
-        pixels * check.distinct_runs / (recorded_pixels * record["sgbm_runs"].get<double>());
-    const double seconds = check.present * record["seconds_per_image"].get<double>() * work;
+  const std::optional<std::filesystem::path> record_path = SpeedRecordPath();
+  std::optional<SpeedRecord> record;
+  std::string no_record =
+      "no speed record: neither XDG_CACHE_HOME nor HOME is set to an absolute path";
+  if (record_path) {
+    no_record = fmt::format(
+        "no generate has been timed on this machine yet (a run records its "
+        "speed in {})",
+        record_path->string());
+    try {
+      record = ReadSpeedRecord(*record_path);
+    } catch (const std::runtime_error& error) {
+      no_record = fmt::format(
+          "the speed record {} is not one, so it is not used ({}); remove "
+          "it to let generate record its speed there",
+          record_path->string(), error.what());
+    }
+  }
+  if (record) {
+    const double recorded_pixels = static_cast<double>(record->width) * record->height;
+    const double work = pixels * check.distinct_runs / (recorded_pixels * record->sgbm_runs);
+    const double seconds = check.present * record->seconds_per_image * work;
     fmt::print(
         "  time         about {} on this machine: the last generate here made {} images "
         "of {}x{} at {:.2f} s each with {} SGBM runs (recorded in {}), scaled by pixels "
         "and runs\n",
-        FormatDuration(seconds), record.value("images", 0), record["width"].get<int>(),
-        record["height"].get<int>(), record["seconds_per_image"].get<double>(),
-        record["sgbm_runs"].get<int>(), record_path.string());
+        FormatDuration(seconds), record->images, record->width, record->height,
+        record->seconds_per_image, record->sgbm_runs, record_path->string());
     fmt::print(
         "  store        about {} ({:.0f} KB per image, as the last store made here, "
         "scaled by pixels)\n",
-        Megabytes(check.present * record.value("store_bytes_per_image", 0.0) * pixels /
-                  recorded_pixels),
-        record.value("store_bytes_per_image", 0.0) * pixels / recorded_pixels / 1e3);
+        Megabytes(check.present * record->store_bytes_per_image * pixels / recorded_pixels),
+        record->store_bytes_per_image * pixels / recorded_pixels / 1e3);
   } else {
     // 331 KB per 1024x320 image on the shared KITTI frames: about 1 byte per pixel.
-    fmt::print(
-        "  time         unknown: no generate has been timed on this machine yet (a run "
-        "records its speed in {})\n",
-        record_path.string());
+    fmt::print("  time         unknown: {}\n", no_record);
     fmt::print("  store        about {} (about 1 byte per hint pixel, as on KITTI frames)\n",
                Megabytes(check.present * pixels * 331e3 / (1024.0 * 320.0)));
   }
@@ -401,6 +470,7 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   command->add_option("--shard-count", args->shard_count,
                       "number of shards for JOB_COMPLETION_INDEX (Kubernetes Indexed Job "
                       "completions; or set DEPTH_HINTS_SHARD_COUNT)");
+  AddOverwriteOption(command, &o.overwrite);
   command->add_flag("--restart", o.restart,
                     "make every image again: discard the journal of an unfinished run (instead "
                     "of resuming it) or a complete store (instead of keeping it)");

@@ -24,6 +24,7 @@ struct InspectArgs {
   std::vector<std::string> images;
   std::string kitti_root;
   bool quiet = false;
+  bool overwrite = false;
 };
 
 // The rows of the --image lines; throws naming a line that is malformed or not in the store.
@@ -74,6 +75,7 @@ int Run(const InspectArgs& args) {
     }
     PictureOptions picture_options;
     picture_options.dir = args.pictures_dir;
+    picture_options.overwrite = args.overwrite;
     picture_options.kitti_root = args.kitti_root;
     picture_options.rows = PictureRows(inspection);
     if (store.HasConfidence()) {
@@ -115,6 +117,7 @@ void AddInspectCommand(CLI::App& app, int* status) {
                       "where the input images and, for the confidence curves, the ground truth "
                       "are (default: the store's source root)");
   command->add_flag("--quiet", args->quiet, "no progress output");
+  AddOverwriteOption(command, &args->overwrite);
   command->callback([args, status] { *status = Run(*args); });
 }
 

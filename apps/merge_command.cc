@@ -20,6 +20,7 @@ struct MergeArgs {
   std::vector<std::string> shard_paths;
   std::string codec;  // empty: the shards'
   std::optional<int> deflate_level;
+  bool overwrite = false;
 };
 
 // The shard stores of --out on disk, checked to be all N of one count; a missing one is named
@@ -104,13 +105,14 @@ void AddMergeCommand(CLI::App& app, int* status) {
                    "deflate level 0..9 of the images encoded again (given alone: every image "
                    "again, in the shards' codec)")
       ->check(CLI::Range(0, 9));
+  AddOverwriteOption(command, &args->overwrite);
   command->callback([args, status] {
     const std::vector<std::string> shards =
         args->shard_paths.empty() ? DiscoverShards(args->out_path) : args->shard_paths;
     MergeCoding coding;
     if (!args->codec.empty()) coding.codec = ParseStoreCodec(args->codec);
     coding.deflate_level = args->deflate_level;
-    const MergeSummary summary = MergeShardStores(shards, args->out_path, coding);
+    const MergeSummary summary = MergeShardStores(shards, args->out_path, coding, args->overwrite);
     fmt::print("merge: {} shards, {} images: {} done, {} failed -> {} ({:.1f} MB{})\n",
                summary.shards, summary.rows, summary.done, summary.failed, args->out_path,
                summary.store_bytes / 1e6, summary.reencoded ? ", encoded again" : "");

@@ -159,6 +159,12 @@ CLI::Validator InExistingFolder() {
       "PATH in an existing folder", "InExistingFolder");
 }
 
+CLI::Option* AddOverwriteOption(CLI::App* command, bool* overwrite) {
+  return command->add_flag("--overwrite", *overwrite,
+                           "replace an existing output that depth-hints did not make for this "
+                           "job (never an input of the run, never through a symbolic link)");
+}
+
 cv::Size ParseSize(const std::string& text) {
   int width = 0, height = 0;
   char separator = 0, rest = 0;

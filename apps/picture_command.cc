@@ -9,6 +9,7 @@
 #include "report/base_image.h"
 #include "report/hint_picture.h"
 #include "store/hint_store_reader.h"
+#include "util/output_file.h"
 
 namespace depth_hints::cli {
 
@@ -18,6 +19,7 @@ void AddPictureCommand(CLI::App& app, int* status) {
     std::string image;  // split-line form; empty: the first image with a hint
     std::string out_path;
     std::string kitti_root;  // empty: the store's source root
+    bool overwrite = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = app.add_subcommand(
@@ -32,7 +34,17 @@ void AddPictureCommand(CLI::App& app, int* status) {
       ->check(InExistingFolder());
   command->add_option("--kitti-root,--root", args->kitti_root,
                       "where the input images are (default: the store's source root)");
+  AddOverwriteOption(command, &args->overwrite);
   command->callback([args, status] {
+    // The PNG records this job (its tEXt chunk): a picture of the same store is replaced.
+    FileSet inputs;
+    inputs.Add(args->store, "the store");
+    OutputRule rule;
+    rule.job = JobIdentity("picture", args->store);
+    rule.overwrite = args->overwrite;
+    rule.inputs = &inputs;
+    rule = WithPngIdentity(rule);
+    CheckOutputTarget(args->out_path, rule);
     const HintStoreReader store(args->store);
     std::optional<size_t> row;
     if (args->image.empty()) {
@@ -55,12 +67,14 @@ void AddPictureCommand(CLI::App& app, int* status) {
     BaseImageFinder finder(store, args->kitti_root);
     const BaseImage input = finder.Find(*row);
     if (!input.path) throw std::runtime_error(input.error);
+    inputs.Add(*input.path, "the input image");
+    CheckOutputTarget(args->out_path, rule);
     const cv::Size size(store.attributes().camera.width, store.attributes().camera.height);
     const cv::Mat picture =
         HintPicture(fmt::format("{} (row {} of {})", ToString(record.id), *row, args->store),
                     ReadRgbImage(*input.path), store.ReadDisparity(*row), "hint disparity",
                     fmt::format("px at {}x{}", size.width, size.height));
-    WritePng(args->out_path, picture);
+    WritePng(args->out_path, picture, rule);
     fmt::print("picture: {} ({}) -> {}\n", ToString(record.id), *input.path, args->out_path);
     *status = kExitOk;
   });

@@ -12,6 +12,7 @@
 #include "report/hint_picture.h"
 #include "store/npy_export.h"
 #include "train/depth_predictor.h"
+#include "util/output_file.h"
 
 namespace depth_hints::cli {
 namespace {
@@ -21,6 +22,7 @@ struct PredictArgs {
   std::vector<std::string> images;
   std::string kitti_root, split_path, out_dir;
   bool post_process = false;
+  bool overwrite = false;
   double scale = kStereoScaleFactor;
 };
 
@@ -31,18 +33,20 @@ struct Job {
 
 // Writes <stem>.npy (depth, float32 (1,H,W)) and <stem>.png (the input above its colour-mapped
 // inverse depth, with a colour bar in 1/m).
-void PredictOne(const DepthPredictor& predictor, const PredictArgs& args, const Job& job) {
+// `rule`: the --out folder is this run's (its marker), the inputs never written over.
+void PredictOne(const DepthPredictor& predictor, const PredictArgs& args, const Job& job,
+                const OutputRule& rule) {
   const cv::Mat rgb = ReadRgbImage(job.input);
   const cv::Mat disparity = predictor.PredictDisparity(rgb, rgb.size(), args.post_process);
   cv::Mat depth;
   cv::divide(args.scale, disparity, depth);
   std::filesystem::create_directories(std::filesystem::path(job.out_stem).parent_path());
-  WriteNpyDepth(job.out_stem + ".npy", depth);
+  WriteNpyDepth(job.out_stem + ".npy", depth, rule);
   const cv::Mat inverse_depth = disparity / args.scale;
   const cv::Mat picture = HintPicture(
       fmt::format("{} (predicted by {})", job.input, args.checkpoint), rgb, inverse_depth,
       "predicted inverse depth", fmt::format("1/m (depth = {} / disparity)", args.scale));
-  WritePng(job.out_stem + ".png", picture);
+  WritePng(job.out_stem + ".png", picture, rule);
 }
 
 int Run(const PredictArgs& args) {
@@ -82,10 +86,18 @@ int Run(const PredictArgs& args) {
     }
   }
   const DepthPredictor predictor(args.checkpoint);
+  FileSet inputs;
+  inputs.Add(args.checkpoint, "the checkpoint");
+  for (const Job& job : jobs) inputs.Add(job.input, "the input image");
+  OutputRule rule;
+  rule.job = JobIdentity("predict", args.checkpoint);
+  rule.overwrite = true;
+  rule.inputs = &inputs;
+  ClaimOutputFolder(args.out_dir, rule.job, args.overwrite);
   int failed = 0;
   for (const Job& job : jobs) {
     try {
-      PredictOne(predictor, args, job);
+      PredictOne(predictor, args, job, rule);
     } catch (const std::exception& error) {
       fmt::print(stderr, "predict: {}\n", error.what());
       ++failed;
@@ -116,6 +128,7 @@ void AddPredictCommand(CLI::App& app, int* status) {
       ->add_option("--scale", args->scale,
                    "depth written = scale / disparity (5.4: KITTI metres; 1: training units)")
       ->capture_default_str();
+  AddOverwriteOption(command, &args->overwrite);
   command->callback([args, status] { *status = Run(*args); });
 }
 

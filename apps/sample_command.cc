@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "dataset/split_list.h"
 #include "synthetic/synthetic_sequence.h"
+#include "util/output_file.h"
 
 namespace depth_hints::cli {
 
@@ -14,6 +15,7 @@ void AddSampleCommand(CLI::App& app, int* status) {
     std::string out_dir;
     std::string split_path;
     SyntheticSequenceOptions options;
+    bool overwrite = false;
   };
   auto args = std::make_shared<Args>();
   SyntheticSequenceOptions& o = args->options;
@@ -29,12 +31,23 @@ void AddSampleCommand(CLI::App& app, int* status) {
       ->capture_default_str();
   command->add_option("--width", o.width, "image width")->capture_default_str();
   command->add_option("--height", o.height, "image height")->capture_default_str();
+  AddOverwriteOption(command, &args->overwrite);
   command->callback([args, status] {
+    namespace fs = std::filesystem;
+    const std::string split_path = args->split_path.empty()
+                                       ? (fs::path(args->out_dir) / "split.txt").string()
+                                       : args->split_path;
+    // --out is sample's folder (its marker); a split list elsewhere is plain text, kept when it
+    // exists unless --overwrite.
+    OutputRule split_rule;
+    split_rule.job = JobIdentity("sample", "");
+    split_rule.overwrite =
+        args->overwrite || fs::absolute(split_path).parent_path().lexically_normal() ==
+                               fs::absolute(args->out_dir).lexically_normal();
+    ClaimOutputFolder(args->out_dir, split_rule.job, args->overwrite);
+    CheckOutputTarget(split_path, split_rule);
     const std::vector<ImageId> images = WriteSyntheticSequence(args->out_dir, args->options);
-    const std::string split_path =
-        args->split_path.empty() ? (std::filesystem::path(args->out_dir) / "split.txt").string()
-                                 : args->split_path;
-    WriteSplitList(split_path, images);
+    WriteSplitList(split_path, images, split_rule);
     fmt::print("sample: {} frames of {} under {}, split list {}\n", args->options.num_frames,
                SyntheticSequenceName(args->options), args->out_dir, split_path);
     *status = kExitOk;

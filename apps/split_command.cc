@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "dataset/kitti_layout.h"
 #include "dataset/split_list.h"
+#include "util/output_file.h"
 
 namespace depth_hints::cli {
 
@@ -12,6 +13,7 @@ void AddSplitCommand(CLI::App& app, int* status) {
   struct Args {
     std::string kitti_root;
     std::string out_path;
+    bool overwrite = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = app.add_subcommand(
@@ -20,9 +22,15 @@ void AddSplitCommand(CLI::App& app, int* status) {
   command->add_option("--out", args->out_path, "split list to write")
       ->required()
       ->check(InExistingFolder());
+  AddOverwriteOption(command, &args->overwrite);
   command->callback([args, status] {
+    // A plain text list has no room for its job: an existing file is kept unless --overwrite.
+    OutputRule rule;
+    rule.job = JobIdentity("split", args->kitti_root);
+    rule.overwrite = args->overwrite;
+    CheckOutputTarget(args->out_path, rule);
     const std::vector<ImageId> images = ScanKittiRaw(args->kitti_root);
-    WriteSplitList(args->out_path, images);
+    WriteSplitList(args->out_path, images, rule);
     fmt::print("split: {} images written to {}\n", images.size(), args->out_path);
     *status = kExitOk;
   });

@@ -128,6 +128,10 @@ void AddTrainCommand(CLI::App& app, int* status) {
   command->add_option("--encoder-weights", c.encoder_weights,
                       "torchvision resnet18 state dict (torch.save) to start the encoder from");
   command->add_option("--resume", o.resume, "continue from this checkpoint");
+  command->add_flag("--restart", o.restart,
+                    "start afresh in an --out folder that holds another run, replacing its "
+                    "checkpoints, log and summary (without it, or --resume, such a folder is "
+                    "refused)");
   command
       ->add_option("--keep-checkpoints", o.keep_checkpoints,
                    "keep only the newest N epoch checkpoints (one is ~170 MB; 0: keep all)")

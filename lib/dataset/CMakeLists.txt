@@ -13,4 +13,4 @@ add_library(dh_dataset STATIC
   stereo_manifest.cc
 )
 target_include_directories(dh_dataset PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(dh_dataset PUBLIC fmt::fmt ${OpenCV_LIBS} PRIVATE OpenSSL::Crypto)
+target_link_libraries(dh_dataset PUBLIC dh_util fmt::fmt ${OpenCV_LIBS} PRIVATE OpenSSL::Crypto)

@@ -112,14 +112,11 @@ SplitList ReadSplitList(const std::string& path) {
   return list;
 }
 
-void WriteSplitList(const std::string& path, const std::vector<ImageId>& images) {
-  std::ofstream file(path, std::ios::binary);
-  for (const ImageId& id : images) file << ToString(id) << '\n';
-  file.close();
-  if (!file) {
-    throw std::runtime_error(
-        fmt::format("cannot write split list {}: {}", path, std::strerror(errno)));
-  }
+void WriteSplitList(const std::string& path, const std::vector<ImageId>& images,
+                    const OutputRule& rule) {
+  std::string text;
+  for (const ImageId& id : images) text += ToString(id) + '\n';
+  WriteOutputFile(path, text, rule);
 }
 
 std::string Sha256Hex(std::string_view bytes) {

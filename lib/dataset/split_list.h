@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dataset/image_id.h"
+#include "util/output_file.h"
 
 namespace depth_hints {
 
@@ -33,8 +34,11 @@ SplitLine ParseSplitLine(std::string_view text, int line_number);
 // std::runtime_error naming the file when it cannot be read.
 SplitList ReadSplitList(const std::string& path);
 
-// Writes one "<sequence> <frame> <l|r>" line per image. Throws std::runtime_error on failure.
-void WriteSplitList(const std::string& path, const std::vector<ImageId>& images);
+// Writes one "<sequence> <frame> <l|r>" line per image under the output rule (a plain text list
+// records no job: an existing file is replaced only with rule.overwrite or rule.made_for_job).
+// Throws OutputError naming the file on failure.
+void WriteSplitList(const std::string& path, const std::vector<ImageId>& images,
+                    const OutputRule& rule = {});
 
 // Hex SHA-256 of a byte string.
 std::string Sha256Hex(std::string_view bytes);

@@ -11,4 +11,4 @@ add_library(dh_image STATIC
   ${image_kernel_objects}
 )
 target_include_directories(dh_image PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(dh_image PUBLIC dh_dataset dh_util ${OpenCV_LIBS} PRIVATE fmt::fmt)
+target_link_libraries(dh_image PUBLIC dh_dataset dh_util ${OpenCV_LIBS} PRIVATE fmt::fmt ZLIB::ZLIB)

@@ -1,6 +1,9 @@
 #include "image/image_io.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
+#include <zlib.h>
 
 #include <cerrno>
 #include <cstdint>
@@ -10,6 +13,7 @@
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string_view>
 #include <vector>
 
 namespace depth_hints {
@@ -29,6 +33,31 @@ uint32_t BigEndian32(const uint8_t* p) {
 bool IsPng(const Bytes& b) {
   static const uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   return b.size() >= 8 && std::memcmp(b.data(), kSignature, 8) == 0;
+}
+
+// The PNG signature and IHDR chunk (length, type, 13 bytes, CRC), which a tEXt chunk follows.
+constexpr size_t kPngHeaderBytes = 8 + 4 + 4 + 13 + 4;
+
+void AppendBigEndian32(uint32_t value, Bytes* out) {
+  for (int shift = 24; shift >= 0; shift -= 8) out->push_back(static_cast<uint8_t>(value >> shift));
+}
+
+// A tEXt chunk "keyword\0text" with its CRC (of type and data, zlib's crc32 as PNG defines).
+Bytes PngTextChunk(const std::string& keyword, const std::string& text) {
+  Bytes body = {'t', 'E', 'X', 't'};
+  body.insert(body.end(), keyword.begin(), keyword.end());
+  body.push_back(0);
+  body.insert(body.end(), text.begin(), text.end());
+  Bytes chunk;
+  AppendBigEndian32(static_cast<uint32_t>(body.size() - 4), &chunk);
+  chunk.insert(chunk.end(), body.begin(), body.end());
+  AppendBigEndian32(static_cast<uint32_t>(crc32(0, body.data(), static_cast<uInt>(body.size()))),
+                    &chunk);
+  return chunk;
+}
+
+std::string_view AsText(const uint8_t* data, size_t size) {
+  return {reinterpret_cast<const char*>(data), size};
 }
 
 bool IsJpeg(const Bytes& b) {
@@ -167,11 +196,7 @@ cv::Mat ReadRgbImage(const std::string& path) {
   return rgb;
 }
 
-void WritePng(const std::string& path, const cv::Mat& image) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) {
-    Fail(path, "cannot write: it is a folder; give the path of the PNG file to write");
-  }
+void WritePng(const std::string& path, const cv::Mat& image, const OutputRule& rule) {
   if (image.empty()) Fail(path, "cannot write: the image is empty");
   Bytes png;
   try {
@@ -179,23 +204,60 @@ void WritePng(const std::string& path, const cv::Mat& image) {
   } catch (const cv::Exception& e) {
     Fail(path, std::string("cannot write: PNG encoding failed (") + e.msg + ")");
   }
-  File file(std::fopen(path.c_str(), "wb"), &std::fclose);
-  if (!file) Fail(path, std::string("cannot write: ") + std::strerror(errno));
-  if (std::fwrite(png.data(), 1, png.size(), file.get()) != png.size()) {
-    Fail(path, std::string("cannot write: ") + std::strerror(errno));
+  OutputFile file(path, WithPngIdentity(rule));
+  const Bytes job_chunk = rule.job.empty() ? Bytes{} : PngTextChunk(kPngJobKeyword, rule.job);
+  file.Write(AsText(png.data(), kPngHeaderBytes));
+  file.Write(AsText(job_chunk.data(), job_chunk.size()));
+  file.Write(AsText(png.data() + kPngHeaderBytes, png.size() - kPngHeaderBytes));
+  file.Commit();
+}
+
+OutputRule WithPngIdentity(OutputRule rule) {
+  if (!rule.made_for_job) {
+    rule.made_for_job = [job = rule.job](const std::string& existing) {
+      return !job.empty() && PngJob(existing) == job;
+    };
   }
-  if (std::fclose(file.release()) != 0) {
-    Fail(path, std::string("cannot write: ") + std::strerror(errno));
+  return rule;
+}
+
+std::optional<std::string> PngJob(const std::string& path) {
+  const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  File file(fdopen(fd, "rb"), &std::fclose);
+  if (!file) {
+    close(fd);
+    return std::nullopt;
+  }
+  Bytes signature(8);
+  if (std::fread(signature.data(), 1, 8, file.get()) != 8 || !IsPng(signature)) return {};
+  // Chunks up to the image data: length, type, data, CRC.
+  const std::string keyword = std::string(kPngJobKeyword) + '\0';
+  constexpr uint32_t kMaxTextChunk = 1 << 16;
+  for (;;) {
+    uint8_t head[8];
+    if (std::fread(head, 1, 8, file.get()) != 8) return std::nullopt;
+    const uint32_t length = BigEndian32(head);
+    const std::string type(reinterpret_cast<const char*>(head + 4), 4);
+    if (type == "IDAT" || type == "IEND") return std::nullopt;
+    if (type == "tEXt" && length <= kMaxTextChunk) {
+      std::string data(length, '\0');
+      if (std::fread(data.data(), 1, length, file.get()) != length) return std::nullopt;
+      if (data.compare(0, keyword.size(), keyword) == 0) return data.substr(keyword.size());
+      if (std::fseek(file.get(), 4, SEEK_CUR) != 0) return std::nullopt;
+    } else if (std::fseek(file.get(), static_cast<long>(length) + 4, SEEK_CUR) != 0) {
+      return std::nullopt;
+    }
   }
 }
 
-void WriteRgbPng(const std::string& path, const cv::Mat& rgb) {
+void WriteRgbPng(const std::string& path, const cv::Mat& rgb, const OutputRule& rule) {
   if (rgb.empty() || rgb.type() != CV_8UC3) {
     Fail(path, "cannot write: the image is not a non-empty 8-bit 3-channel image");
   }
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  WritePng(path, bgr);
+  WritePng(path, bgr, rule);
 }
 
 }  // namespace depth_hints

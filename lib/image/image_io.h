@@ -3,8 +3,11 @@
 
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
+
+#include "util/output_file.h"
 
 namespace depth_hints {
 
@@ -34,11 +37,22 @@ class ImageError : public std::runtime_error {
 cv::Mat ReadRgbImage(const std::string& path);
 
 // Writes an image as OpenCV's imwrite would (3 channels in BGR order, 1 channel gray, 8 or 16
-// bits) as a PNG. Throws ImageError naming the path and the reason (errno's text, a folder).
-void WritePng(const std::string& path, const cv::Mat& image);
+// bits) as a PNG, under the output rule (WithPngIdentity): rule.job is recorded in a tEXt chunk
+// after IHDR (kPngJobKeyword), and an existing PNG recording the same job counts as this job's.
+// Throws ImageError (bad image) or OutputError naming the path.
+void WritePng(const std::string& path, const cv::Mat& image, const OutputRule& rule);
 
-// Writes a CV_8UC3 RGB image as an 8-bit RGB PNG. Throws ImageError naming the path if the image
-// is not non-empty CV_8UC3 or the file cannot be written.
-void WriteRgbPng(const std::string& path, const cv::Mat& rgb);
+// Writes a CV_8UC3 RGB image as an 8-bit RGB PNG (WritePng). Throws ImageError naming the path if
+// the image is not non-empty CV_8UC3, OutputError if the file cannot be written.
+void WriteRgbPng(const std::string& path, const cv::Mat& rgb, const OutputRule& rule = {});
+
+// `rule`, its made_for_job (when unset) "the PNG there records rule.job" (PngJob): what WritePng
+// checks, for a check before the work.
+OutputRule WithPngIdentity(OutputRule rule);
+
+// The keyword of the tEXt chunk holding the job that wrote a PNG.
+inline constexpr char kPngJobKeyword[] = "depth-hints-job";
+// The job recorded in the PNG at `path` (not followed when a symbolic link), if any.
+std::optional<std::string> PngJob(const std::string& path);
 
 }  // namespace depth_hints

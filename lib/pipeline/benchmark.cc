@@ -13,6 +13,7 @@
 #include "pipeline/generate_pipeline.h"
 #include "pipeline/hint_job.h"
 #include "util/memory.h"
+#include "util/output_file.h"
 #include "util/timing.h"
 
 namespace depth_hints {
@@ -32,9 +33,15 @@ BenchmarkResult RunBenchmark(const BenchmarkOptions& options) {
     images.push_back(*line.id);
   }
   if (images.empty()) throw std::runtime_error("the benchmark split lists no images");
-  fs::create_directories(options.scratch_dir);
+  OutputRule scratch_rule;  // the scratch folder is bench's: its files are replaced
+  scratch_rule.job = JobIdentity("bench", "");
+  scratch_rule.overwrite = true;
+  FileSet inputs;
+  inputs.Add(options.split_path, "the split list");
+  scratch_rule.inputs = &inputs;
+  ClaimOutputFolder(options.scratch_dir, scratch_rule.job, options.overwrite);
   const std::string bench_split = (fs::path(options.scratch_dir) / "bench_split.txt").string();
-  WriteSplitList(bench_split, images);
+  WriteSplitList(bench_split, images, scratch_rule);
 
   BenchmarkResult result;
   result.images = images.size();
@@ -98,7 +105,8 @@ BenchmarkResult RunBenchmark(const BenchmarkOptions& options) {
     generate.sweep = options.sweep;
     generate.matcher = options.matcher;
     generate.threads = result.threads;
-    generate.restart = true;  // every repeat makes every image: no resuming, no keeping the store
+    generate.restart = true;    // every repeat makes every image: no resuming, no keeping the store
+    generate.overwrite = true;  // its summary, in bench's own folder
     const GenerateSummary summary = RunGenerate(generate, nullptr);
     if (summary.was_complete || summary.images_resumed > 0) {
       throw std::logic_error("the benchmark's pipeline run reused an earlier run's work");

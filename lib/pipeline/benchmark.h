@@ -21,7 +21,8 @@ struct BenchmarkOptions {
   MatcherKind matcher = kDefaultMatcher;  // of (b)
   int threads = 0;                        // 0: all cores
   int repeats = 1;  // (a), (b) and (c) alternate this many times; the best time of each counts
-  std::string scratch_dir;  // where (b) writes its store
+  std::string scratch_dir;  // where (b) writes its store: new, empty or bench's (its marker)
+  bool overwrite = false;   // write into a scratch folder holding other files too
 };
 
 struct BenchmarkResult {

@@ -31,12 +31,12 @@
 #include "image/image_io.h"
 #include "pipeline/hint_job.h"
 #include "pipeline/stop_signals.h"
-#include "store/file_commit.h"
 #include "store/hint_journal.h"
 #include "store/hint_store_reader.h"
 #include "store/hint_store_writer.h"
 #include "store/store_identity.h"
 #include "util/memory.h"
+#include "util/output_file.h"
 #include "util/timing.h"
 
 namespace depth_hints {
@@ -306,33 +306,18 @@ std::vector<std::vector<size_t>> PairsToMake(const Job& job, const std::vector<b
 // replaced or removed before it is read. Compares files, not names (links, ../ and all).
 void CheckOutputIsNoInput(const std::string& store_path, const GenerateOptions& options,
                           const std::vector<PairFiles>& files) {
-  struct FileId {
-    dev_t device;
-    ino_t inode;
-    bool operator<(const FileId& other) const {
-      return std::tie(device, inode) < std::tie(other.device, other.inode);
-    }
-  };
-  const auto file_id = [](const std::string& path) -> std::optional<FileId> {
-    struct stat status {};
-    if (path.empty() || ::stat(path.c_str(), &status) != 0) return std::nullopt;
-    return FileId{status.st_dev, status.st_ino};
-  };
-  std::map<FileId, std::string> outputs;
+  FileSet outputs;
   for (const std::string& output :
        {store_path, store_path + ".partial", store_path + ".journal", SummaryPath(store_path)}) {
-    if (const std::optional<FileId> id = file_id(output)) outputs.emplace(*id, output);
+    outputs.Add(output, output);
   }
   if (outputs.empty()) return;  // nothing written there yet: no input can be there
   const auto check = [&](const std::string& input, const char* what) {
-    const std::optional<FileId> id = file_id(input);
-    if (!id) return;
-    const auto found = outputs.find(*id);
-    if (found != outputs.end()) {
+    if (const std::string* output = outputs.Find(input)) {
       throw std::runtime_error(fmt::format(
           "{} (written by this generate for --out {}) is the {} {}: give --out a new file; "
           "nothing was changed",
-          found->second, options.out_path, what, input));
+          *output, options.out_path, what, input));
     }
   };
   check(options.split_path, "split list");
@@ -476,8 +461,8 @@ void AssembleStore(const Job& job, const HintJournal& journal,
     }
     for (const ImageTask& failure : failures) writer.WriteFailure(failure.row, failure.record);
     writer.Close();
-    CommitFile(job.partial_path, job.store_path);
-  } catch (const StoreError& error) {
+    PublishFile(job.partial_path, job.store_path);
+  } catch (const std::runtime_error& error) {  // StoreError, OutputError
     std::error_code ignored;
     fs::remove(job.partial_path, ignored);
     throw StoreError(
@@ -600,21 +585,32 @@ std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
   }
 }
 
-// Writes the summary JSON whole or not at all (a temporary file renamed into place).
-void WriteSummary(const GenerateSummary& summary) {
+// The output rule of the summary JSON: an existing one is this job's when generate wrote it for
+// the same store (its "made_by", or the "store" of a summary written before "made_by" was).
+OutputRule SummaryRule(const std::string& store_path, bool overwrite) {
+  OutputRule rule;
+  rule.job = JobIdentity("generate", store_path);
+  rule.overwrite = overwrite;
+  rule.made_for_job = [job = rule.job, store = EscapeText(store_path)](const std::string& path) {
+    std::ifstream file(path);
+    const nlohmann::json json = nlohmann::json::parse(file, nullptr, false);
+    if (!json.is_object()) return false;
+    const auto made_by = json.find("made_by");
+    if (made_by != json.end()) return *made_by == EscapeText(job);
+    return json.contains("images_total") && json.value("store", nlohmann::json()) == store;
+  };
+  return rule;
+}
+
+// Writes the summary JSON whole or not at all (the output rule: a temporary renamed into place).
+void WriteSummary(const GenerateSummary& summary, bool overwrite) {
   const std::string path = SummaryPath(summary.store_path);
-  const std::string temporary = path + ".new";
-  std::ofstream file(temporary);
-  file << SummaryToJson(summary) << '\n';
-  file.close();
-  if (!file) {
-    const int reason = errno;
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw StoreError(
-        fmt::format("cannot write the summary {}: {}", temporary, std::strerror(reason)));
+  try {
+    WriteOutputFile(path, SummaryToJson(summary) + "\n",
+                    SummaryRule(summary.store_path, overwrite));
+  } catch (const OutputError& error) {
+    throw StoreError(fmt::format("cannot write the summary: {}", error.what()));
   }
-  CommitFile(temporary, path);
 }
 
 }  // namespace
@@ -676,6 +672,12 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   const auto start = Clock::now();
   ValidateOptions(options);
   const Job job = PlanJob(options);
+  CheckOutputTarget(SummaryPath(job.store_path), SummaryRule(job.store_path, options.overwrite));
+  OutputRule store_rule;  // the store is kept or replaced by CheckStoreIsOurs' rule; never a link
+  store_rule.job = JobIdentity("generate", job.store_path);
+  store_rule.overwrite = true;
+  CheckOutputTarget(job.store_path, store_rule);
+  CheckOutputTarget(job.partial_path, store_rule);
   CheckStoreIsOurs(job, options.restart);
   std::error_code error;
   if (options.restart) {
@@ -778,8 +780,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
                           if (stop_signal() != 0) return nullptr;  // dropped: a re-run makes it
                           const int images = static_cast<int>(task->images.size());
                           if (in_flight) *in_flight += images;
-                          ComputePair(options, matcher, job.attributes.camera, &workspaces,
-                                      *task);
+                          ComputePair(options, matcher, job.attributes.camera, &workspaces, *task);
                           if (in_flight) *in_flight -= images;
                           return task;
                         }) &
@@ -809,13 +810,14 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   summary.mean_coverage = summary.images_done > 0 ? coverage_sum / summary.images_done : 0.0;
   summary.store_bytes = summary.interrupted_by ? 0 : fs::file_size(job.store_path, error);
   summary.peak_memory_mib = PeakMemoryMiB();
-  WriteSummary(summary);
+  WriteSummary(summary, options.overwrite);
   return summary;
 }
 
 std::string SummaryToJson(const GenerateSummary& summary) {
   nlohmann::ordered_json json;
   json["store"] = EscapeText(summary.store_path);
+  json["made_by"] = EscapeText(JobIdentity("generate", summary.store_path));
   json["complete"] = summary.interrupted_by == 0;
   json["interrupted_by"] =
       summary.interrupted_by ? nlohmann::json(SignalName(summary.interrupted_by)) : nullptr;

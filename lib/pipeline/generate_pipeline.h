@@ -43,6 +43,7 @@ struct GenerateOptions {
   std::string out_path;        // the store (for a shard: see ShardStorePath)
   std::optional<Shard> shard;  // set: make only this shard of the split list
   bool restart = false;        // make everything again: no resuming, no keeping the store
+  bool overwrite = false;      // replace a summary JSON at the store's that generate did not write
   // Make the failed rows of a complete store of this job again, keeping its done rows (a
   // journal of the job is resumed as always: its failed rows are made again anyway).
   bool retry_failed = false;
@@ -56,7 +57,7 @@ struct GenerateOptions {
   // Scale the sweep's disparity counts by hint width / 1024 (the width the reference sweep is
   // made for), rounded to multiples of 16; for a sweep that was not given explicitly.
   bool scale_sweep = false;
-  int threads = 0;           // 0: all cores
+  int threads = 0;          // 0: all cores
   int pairs_in_flight = 0;  // stereo pairs in memory at once; 0: 2 per thread
   int deflate_level = kDefaultDeflateLevel;
   StoreCodec codec = StoreCodec::kDeflate;  // how the store's chunks are compressed

@@ -9,5 +9,5 @@ add_library(dh_report STATIC
   store_inspection.cc
 )
 target_include_directories(dh_report PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(dh_report PUBLIC dh_store dh_fusion dh_image dh_dataset ${OpenCV_LIBS}
+target_link_libraries(dh_report PUBLIC dh_store dh_fusion dh_image dh_dataset dh_util ${OpenCV_LIBS}
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json)

@@ -4,10 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <stdexcept>
@@ -18,6 +15,7 @@
 #include "report/hint_picture.h"
 #include "report/inspection_report.h"
 #include "report/report_table.h"
+#include "util/output_file.h"
 
 namespace depth_hints {
 namespace {
@@ -55,8 +53,9 @@ window.addEventListener('load', function () {
 });
 )";
 
-void WritePng(const fs::path& path, const cv::Mat& picture, WrittenPictures* written) {
-  depth_hints::WritePng(path.string(), picture);
+void WritePng(const fs::path& path, const cv::Mat& picture, const OutputRule& rule,
+              WrittenPictures* written) {
+  depth_hints::WritePng(path.string(), picture, rule);
   written->pictures.push_back(path.string());
 }
 
@@ -245,6 +244,13 @@ WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
                                         const StoreInspection& inspection,
                                         const PictureOptions& options) {
   const fs::path dir(options.dir);
+  OutputRule rule;  // the folder is this job's: its files are replaced, an input never
+  rule.job = JobIdentity("inspect", store.path());
+  rule.overwrite = true;
+  FileSet inputs;
+  inputs.Add(store.path(), "the store");
+  rule.inputs = &inputs;
+  ClaimOutputFolder(options.dir, rule.job, options.overwrite);
   std::error_code error;
   fs::create_directories(dir / kImagesFolder, error);
   if (error) {
@@ -254,9 +260,9 @@ WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
   WrittenPictures written;
   const std::vector<std::string> charts = {"coverage_histogram.png", "setting_usage.png",
                                            "disparity_histogram.png"};
-  WritePng(dir / charts[0], CoverageChart(inspection), &written);
-  WritePng(dir / charts[1], SettingChart(inspection), &written);
-  WritePng(dir / charts[2], DisparityChart(inspection), &written);
+  WritePng(dir / charts[0], CoverageChart(inspection), rule, &written);
+  WritePng(dir / charts[1], SettingChart(inspection), rule, &written);
+  WritePng(dir / charts[2], DisparityChart(inspection), rule, &written);
 
   BaseImageFinder finder(store, options.kitti_root);
   const std::vector<std::string> names = SettingNames(inspection.attributes.sweep);
@@ -270,6 +276,7 @@ WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
     if (!input_path.path) {
       missing = input_path.error;
     } else {
+      inputs.Add(*input_path.path, "an input image");
       try {
         input = ReadRgbImage(*input_path.path);
       } catch (const ImageError& image_error) {
@@ -297,19 +304,13 @@ WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
       extras.charts = std::move(curves.charts);
     }
     WritePng(dir / file,
-             HintSheet(name, subtitle, input, missing, store.ReadHint(row), names, extras),
+             HintSheet(name, subtitle, input, missing, store.ReadHint(row), names, extras), rule,
              &written);
     sheets.push_back({file, name + " - " + subtitle, name, confidence});
   }
 
   written.index_html = (dir / "index.html").string();
-  std::ofstream page(written.index_html, std::ios::binary | std::ios::trunc);
-  page << IndexHtml(inspection, charts, sheets);
-  page.close();
-  if (!page) {
-    throw std::runtime_error(
-        fmt::format("cannot write {}: {}", written.index_html, std::strerror(errno)));
-  }
+  WriteOutputFile(written.index_html, IndexHtml(inspection, charts, sheets), rule);
   return written;
 }
 

@@ -23,7 +23,8 @@ struct ConfidenceCurves {
 using ConfidenceCurvesOf = std::function<ConfidenceCurves(size_t row)>;
 
 struct PictureOptions {
-  std::string dir;           // created if missing
+  std::string dir;           // created if missing; this job's (ClaimOutputFolder)
+  bool overwrite = false;    // write into a folder holding other files too (--overwrite)
   std::string kitti_root;    // where the input images are; empty: the store's source_root
   std::vector<size_t> rows;  // the images to draw (see PictureRows)
   // For a store with /hints/confidence, the curves of a row; empty: none are drawn (the sheets
@@ -43,9 +44,10 @@ std::vector<size_t> PictureRows(const StoreInspection& inspection);
 
 // Writes DIR/coverage_histogram.png, DIR/setting_usage.png, DIR/disparity_histogram.png, one
 // DIR/images/<row>-<image>.png per row, then DIR/index.html (with a store's confidence, a
-// "Confidence" table of each image's curve summary). An input image that cannot be found
-// or read is a warning (its sheet says so); throws std::runtime_error naming a file it cannot
-// write, StoreError when a hint cannot be read.
+// "Confidence" table of each image's curve summary), into a folder claimed for "inspect of
+// <store>" (its marker) first. An input image that cannot be found or read is a warning (its
+// sheet says so); throws OutputError naming a folder or file it may not or cannot write (nothing
+// is written into a foreign folder), StoreError when a hint cannot be read.
 WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
                                         const StoreInspection& inspection,
                                         const PictureOptions& options);

@@ -3,7 +3,6 @@ find_library(SZIP_LIBRARY NAMES sz REQUIRED)
 find_path(SZIP_INCLUDE_DIR szlib.h REQUIRED)
 
 add_library(dh_store STATIC
-  file_commit.cc
   hdf5_util.cc
   hint_consistency.cc
   hint_encoding.cc
@@ -19,5 +18,5 @@ add_library(dh_store STATIC
 )
 target_include_directories(dh_store PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_include_directories(dh_store PRIVATE ${SZIP_INCLUDE_DIR})
-target_link_libraries(dh_store PUBLIC dh_fusion dh_stereo dh_image dh_dataset ${OpenCV_LIBS}
+target_link_libraries(dh_store PUBLIC dh_fusion dh_stereo dh_image dh_dataset dh_util ${OpenCV_LIBS}
   PRIVATE hdf5::hdf5 ZLIB::ZLIB ${SZIP_LIBRARY})

@@ -10,7 +10,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "store/file_commit.h"
+#include "util/output_file.h"
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the journal stores numbers as in memory");
 
@@ -134,7 +134,7 @@ void CreateJournal(const std::string& path, const std::string& job) {
     unlink(temporary.c_str());
     FailSystem(temporary, "cannot write the journal", error != 0 ? error : sync_error);
   }
-  CommitFile(temporary, path);
+  PublishFile(temporary, path);
 }
 
 // The whole, checked entries of the journal open as `fd`, from `offset` on; the first torn or

@@ -2,11 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <memory>
+#include <string_view>
 #include <unordered_map>
 
 #include "dataset/input_text.h"
@@ -39,29 +36,22 @@ std::string NpyPreamble(int rows, int cols) {
   return preamble + header;
 }
 
-[[noreturn]] void FailWrite(const std::string& path, int error) {
-  throw StoreError(path, fmt::format("cannot write .npy file: {}", std::strerror(error)));
-}
-
 }  // namespace
 
-void WriteNpyDepth(const std::string& path, const cv::Mat& depth) {
+void WriteNpyDepth(const std::string& path, const cv::Mat& depth, const OutputRule& rule) {
   if (depth.type() != CV_32FC1 || depth.dims != 2) {
     throw StoreError(path, "cannot write .npy file: depth must be a 2-D CV_32FC1 image");
   }
-  std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "wb"), std::fclose);
-  if (!file) FailWrite(path, errno);
-  const std::string preamble = NpyPreamble(depth.rows, depth.cols);
-  bool written = std::fwrite(preamble.data(), 1, preamble.size(), file.get()) == preamble.size();
-  for (int y = 0; written && y < depth.rows; ++y) {
-    const size_t count = static_cast<size_t>(depth.cols);
-    written = std::fwrite(depth.ptr<float>(y), sizeof(float), count, file.get()) == count;
+  OutputFile file(path, rule);
+  file.Write(NpyPreamble(depth.rows, depth.cols));
+  for (int y = 0; y < depth.rows; ++y) {
+    file.Write(std::string_view(reinterpret_cast<const char*>(depth.ptr<float>(y)),
+                                sizeof(float) * static_cast<size_t>(depth.cols)));
   }
-  if (!written) FailWrite(path, errno);
-  if (std::fclose(file.release()) != 0) FailWrite(path, errno);
+  file.Commit();
 }
 
-NpyExport ExportNpy(const HintStoreReader& store, const std::string& out_dir) {
+NpyExport ExportNpy(const HintStoreReader& store, const std::string& out_dir, bool overwrite) {
   namespace fs = std::filesystem;
   NpyExport result;
   std::vector<size_t> done;
@@ -96,6 +86,14 @@ NpyExport ExportNpy(const HintStoreReader& store, const std::string& out_dir) {
     }
     done.push_back(row);
   }
+  const std::string job = JobIdentity("export", store.path());
+  ClaimOutputFolder(out_dir, job, overwrite);
+  FileSet inputs;
+  inputs.Add(store.path(), "the store");
+  OutputRule rule;  // the folder is this job's: its files are replaced, the store never
+  rule.job = job;
+  rule.overwrite = true;
+  rule.inputs = &inputs;
   for (const size_t row : done) {
     const ImageRecord& record = store.record(row);
     const fs::path folder = fs::path(out_dir) / record.id.sequence / CameraFolder(record.id.side);
@@ -106,7 +104,7 @@ NpyExport ExportNpy(const HintStoreReader& store, const std::string& out_dir) {
                        fmt::format("cannot create folder for .npy files: {}", error.message()));
     }
     WriteNpyDepth((folder / (FrameFileStem(record.id.frame) + ".npy")).string(),
-                  store.ReadDepth(row));
+                  store.ReadDepth(row), rule);
     ++result.written;
   }
   return result;

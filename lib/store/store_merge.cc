@@ -8,7 +8,6 @@
 #include <memory>
 #include <optional>
 
-#include "store/file_commit.h"
 #include "store/hdf5_util.h"
 #include "store/hint_encoding.h"
 #include "store/hint_store_reader.h"
@@ -16,6 +15,7 @@
 #include "store/store_identity.h"
 #include "store/store_schema.h"
 #include "store/store_shard.h"
+#include "util/output_file.h"
 
 namespace depth_hints {
 namespace {
@@ -175,8 +175,10 @@ std::vector<uint8_t> ReadRawChunk(const hdf5::Handle& dataset, size_t row,
 
 // The stored chunks of done image `local` of `shard`, as they are.
 EncodedHint CopiedChunks(const Shard& shard, size_t local, cv::Size size) {
-  EncodedHint hint{size, ReadRawChunk(shard.disparity, local, shard.path),
-                   ReadRawChunk(shard.setting, local, shard.path), {}};
+  EncodedHint hint{size,
+                   ReadRawChunk(shard.disparity, local, shard.path),
+                   ReadRawChunk(shard.setting, local, shard.path),
+                   {}};
   if (shard.confidence.get() != H5I_INVALID_HID) {
     hint.confidence_chunk = ReadRawChunk(shard.confidence, local, shard.path);
   }
@@ -186,20 +188,18 @@ EncodedHint CopiedChunks(const Shard& shard, size_t local, cv::Size size) {
 }  // namespace
 
 MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
-                              const std::string& out_path, const MergeCoding& coding) {
+                              const std::string& out_path, const MergeCoding& coding,
+                              bool overwrite) {
   hdf5::DisableErrorPrinting();
   if (shard_paths.empty()) throw StoreError(out_path, "no shard stores to merge");
+  FileSet inputs;
   for (const std::string& path : shard_paths) {
-    for (const std::string& output : {out_path, out_path + ".partial"}) {
-      std::error_code error;
-      if (std::filesystem::equivalent(path, output, error)) {
-        throw StoreError(fmt::format(
-            "{} (written by merge for --out {}) is the shard store {} it merges: give --out a new "
-            "file; nothing was changed",
-            output, out_path, path));
-      }
-    }
+    inputs.Add(path, fmt::format("the shard store {} it merges", path));
   }
+  OutputRule partial_rule;  // merge's own temporary: replaced, unless an input or a link
+  partial_rule.overwrite = true;
+  partial_rule.inputs = &inputs;
+  CheckOutputTarget(out_path + ".partial", partial_rule);
   std::vector<Shard> shards;
   for (const std::string& path : shard_paths) shards.push_back(OpenShard(path));
   std::sort(shards.begin(), shards.end(),
@@ -218,6 +218,19 @@ MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
   if (deflate_level < 0 || deflate_level > 9) {
     throw StoreError(out_path, fmt::format("deflate level must be 0..9, got {}", deflate_level));
   }
+  // An existing --out is this job's when it is a store with the merged store's attributes.
+  OutputRule rule;
+  rule.job = JobIdentity("merge", out_path);
+  rule.overwrite = overwrite;
+  rule.inputs = &inputs;
+  rule.made_for_job = [&attributes](const std::string& path) {
+    try {
+      return AttributeDifference(HintStoreReader(path).attributes(), attributes).empty();
+    } catch (const StoreError&) {
+      return false;
+    }
+  };
+  CheckOutputTarget(out_path, rule);
   const std::string partial_path = out_path + ".partial";
   MergeSummary summary;
   summary.shards = shards.size();
@@ -233,11 +246,11 @@ MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
       for (size_t local = 0; local < shard.records.size(); ++local, ++row) {
         const ImageRecord& record = shard.records[local];
         if (record.status == ImageStatus::kDone) {
-          writer.WriteHint(row,
-                           reencode ? EncodeHint(decoder->ReadHint(local), deflate_level,
-                                                 attributes.codec)
-                                    : CopiedChunks(shard, local, size),
-                           record);
+          writer.WriteHint(
+              row,
+              reencode ? EncodeHint(decoder->ReadHint(local), deflate_level, attributes.codec)
+                       : CopiedChunks(shard, local, size),
+              record);
           ++summary.done;
         } else {
           writer.WriteFailure(row, record);
@@ -246,7 +259,7 @@ MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
       }
     }
     writer.Close();
-    CommitFile(partial_path, out_path);
+    PublishFile(partial_path, out_path);
   } catch (...) {
     std::error_code ignored;
     std::filesystem::remove(partial_path, ignored);

@@ -31,8 +31,10 @@ struct MergeSummary {
 // exactly shards 0..N-1 of one run: each a readable shard store, all with the same attributes
 // (split checksum included), rows contiguous and covering the split, no row pending. Writes
 // <out_path>.partial and renames it to `out_path` once complete. A codec this HDF5 cannot write
-// is refused before anything is written.
+// is refused before anything is written, and so is (OutputError) an existing `out_path` that is
+// not a store with the merged attributes (unless `overwrite`), a shard, or a symbolic link.
 MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
-                              const std::string& out_path, const MergeCoding& coding = {});
+                              const std::string& out_path, const MergeCoding& coding = {},
+                              bool overwrite = false);
 
 }  // namespace depth_hints

@@ -5,14 +5,16 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
+#include <vector>
 
 #include "synthetic/render.h"
 #include "synthetic/scene.h"
+#include "util/output_file.h"
 
 namespace depth_hints {
 namespace {
@@ -100,12 +102,11 @@ std::vector<ImageId> WriteSyntheticSequence(const std::string& root,
     fs::create_directories(sequence_dir / GroundTruthDisparityFolder(side));
     fs::create_directories(sequence_dir / ThinMaskFolder(side));
   }
+  OutputRule rule;
+  rule.job = "sample";
+  rule.overwrite = true;
   const fs::path calibration = fs::path(root) / options.date / "calib_cam_to_cam.txt";
-  {
-    std::ofstream out(calibration, std::ios::binary | std::ios::trunc);
-    out << CalibrationText(options);
-    if (!out.flush()) throw std::runtime_error("cannot write " + calibration.string());
-  }
+  WriteOutputFile(calibration.string(), CalibrationText(options), rule);
 
   const synthetic::Scene scene = synthetic::BuildScene(options);
   std::vector<ImageId> ids;
@@ -124,9 +125,13 @@ std::vector<ImageId> WriteSyntheticSequence(const std::string& root,
       ids.push_back({sequence, frame, side});
     }
     tbb::parallel_for(size_t{0}, outputs.size(), [&](size_t i) {
-      if (!cv::imwrite(outputs[i].first.string(), outputs[i].second)) {
-        throw std::runtime_error("cannot write " + outputs[i].first.string());
+      std::vector<uchar> png;
+      if (!cv::imencode(".png", outputs[i].second, png)) {
+        throw std::runtime_error("cannot encode " + outputs[i].first.string());
       }
+      WriteOutputFile(outputs[i].first.string(),
+                      std::string_view(reinterpret_cast<const char*>(png.data()), png.size()),
+                      rule);
     });
   }
   return ids;

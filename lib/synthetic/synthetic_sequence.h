@@ -89,8 +89,9 @@ std::string ThinMaskFolder(Side side);
 //                                                           1..65535 (KITTI 2015's encoding)
 //   <root>/<sequence>/thin_mask_0{2,3}/<frame stem>.png     8-bit, the thin_mask above
 // with frame stems from FrameFileStem. Returns the ids of both sides of every frame, frame by
-// frame, left first. Throws std::invalid_argument on invalid options and std::runtime_error when a
-// file cannot be written.
+// frame, left first. Each file is written under the output rule, replacing one there (the caller
+// owns `root`: the sample command claims it, ClaimOutputFolder), never through a symbolic link.
+// Throws std::invalid_argument on invalid options and OutputError when a file cannot be written.
 std::vector<ImageId> WriteSyntheticSequence(const std::string& root,
                                             const SyntheticSequenceOptions& options);
 

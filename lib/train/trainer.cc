@@ -10,10 +10,11 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
-#include "store/file_commit.h"
+#include "util/output_file.h"
 #include "util/progress.h"
 #include "util/timing.h"
 
@@ -106,6 +107,16 @@ nlohmann::json EpochJson(const EpochLog& e) {
           {"data_wait_share", e.data_wait_share}};
 }
 
+// The output rule inside a training folder already checked to be this run's: its files are
+// replaced (a checkpoint by the next), never an input, never through a symbolic link.
+OutputRule RunFolderRule(const std::string& out_dir, const FileSet* inputs = nullptr) {
+  OutputRule rule;
+  rule.job = JobIdentity("train", out_dir);
+  rule.overwrite = true;
+  rule.inputs = inputs;
+  return rule;
+}
+
 }  // namespace
 
 void SetTorchThreads(int threads) {
@@ -157,16 +168,18 @@ void Trainer::Save(const std::string& path) const {
   archive.write("step", c10::IValue(step_));
   archive.write("epoch", c10::IValue(static_cast<int64_t>(epoch_)));
   archive.write("next_batch", c10::IValue(next_batch_));
-  // Written beside, synced, then renamed: neither a kill nor a power cut leaves a broken
+  // Serialised in memory (LibTorch aborts on a failed file write), then written beside, synced
+  // and renamed (the output rule): neither a full disk, a kill nor a power cut leaves a broken
   // checkpoint under `path`.
-  const std::string partial = path + ".partial";
+  std::ostringstream bytes;
   try {
-    archive.save_to(partial);
+    archive.save_to(bytes);
   } catch (const c10::Error& error) {
     throw std::runtime_error(
         fmt::format("{}: cannot write the checkpoint ({})", path, error.what_without_backtrace()));
   }
-  CommitFile(partial, path);
+  WriteOutputFile(path, bytes.str(),
+                  RunFolderRule(std::filesystem::path(path).parent_path().string()));
 }
 
 void Trainer::SetPosition(int epoch, int64_t next_batch) {
@@ -237,8 +250,28 @@ TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop
   const TrainingSet set(data_options);
   BatchLoader loader(set, config.batch_size, config.seed, options.prefetch);
   if (options.out_dir.empty()) throw std::runtime_error("training needs an output folder");
-  std::filesystem::create_directories(options.out_dir);
   const std::filesystem::path out(options.out_dir);
+  if (options.resume.empty() && !options.restart) {
+    for (const char* file : {"last.pt", "train_log.jsonl", "train_summary.json"}) {
+      std::error_code error;
+      if (std::filesystem::symlink_status(out / file, error).type() !=
+          std::filesystem::file_type::not_found) {
+        throw std::runtime_error(fmt::format(
+            "{} holds another training run (its {}): it is kept as it is; give --resume {} to "
+            "continue it, --restart to start afresh over it, or another --out",
+            options.out_dir, file, (out / "last.pt").string()));
+      }
+    }
+  }
+  std::filesystem::create_directories(options.out_dir);
+  FileSet inputs;
+  inputs.Add(options.data.split_path, "the split list");
+  inputs.Add(options.data.hint_store, "the hint store");
+  inputs.Add(options.resume, "the checkpoint resumed");
+  // The log is appended to when resuming (and made anew otherwise), never through a link.
+  for (const char* file : {"train_log.jsonl", "train_summary.json"}) {
+    CheckOutputTarget((out / file).string(), RunFolderRule(options.out_dir, &inputs));
+  }
   std::ofstream log(out / "train_log.jsonl",
                     options.resume.empty() ? std::ios::trunc : std::ios::app);
   if (!log)
@@ -318,6 +351,10 @@ TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop
           100 * e.data_wait_share);
       std::fflush(stdout);
       log << EpochJson(e).dump() << "\n" << std::flush;
+      if (!log) {
+        throw std::runtime_error(fmt::format(
+            "{}: cannot write: {}", (out / "train_log.jsonl").string(), std::strerror(errno)));
+      }
       summary.epochs.push_back(e);
     }
     if (epoch_done) {
@@ -325,7 +362,7 @@ TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop
       trainer->Save(epoch_path);
       std::filesystem::copy_file(epoch_path, last_path + ".partial",
                                  std::filesystem::copy_options::overwrite_existing);
-      CommitFile(last_path + ".partial", last_path);
+      PublishFile(last_path + ".partial", last_path);
       const int expired = epoch + 1 - options.keep_checkpoints;
       if (options.keep_checkpoints > 0 && expired > 0) {
         std::error_code ignored;  // a checkpoint removed by hand is no error
@@ -368,9 +405,9 @@ TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop
   for (const EpochLog& e : summary.epochs) json["epochs"].push_back(EpochJson(e));
   json["interrupted_by_signal"] = summary.interrupted_by;  // 0: it ran to the end
   const std::string summary_path = (out / "train_summary.json").string();
-  std::ofstream(summary_path + ".partial")
-      << json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-  CommitFile(summary_path + ".partial", summary_path);
+  WriteOutputFile(summary_path,
+                  json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",
+                  RunFolderRule(options.out_dir, &inputs));
   return summary;
 }
 

@@ -47,7 +47,7 @@ class Trainer {
 
   StepResult Step(const TrainingBatch& batch);
   // Writes the weights, the optimiser state, the config and the position, durably: to
-  // <path>.partial, synced, renamed to `path`, the folder synced (CommitFile).
+  // <path>.partial, synced, renamed to `path`, the folder synced (PublishFile).
   void Save(const std::string& path) const;
 
   const TrainerConfig& config() const { return config_; }
@@ -89,6 +89,9 @@ struct TrainOptions {
   int64_t max_steps = 0;  // stop this run after so many steps (0: no limit), saving last.pt
   std::string out_dir;    // epoch_<N>.pt every epoch, last.pt, train_log.jsonl, train_summary.json
   std::string resume;     // a checkpoint to continue from; empty: start afresh
+  // Start afresh in an out_dir holding another run (its last.pt, train_log.jsonl or
+  // train_summary.json), replacing it; without it (or `resume`) such a folder is refused.
+  bool restart = false;
   int keep_checkpoints = 0;            // epoch_<N>.pt files kept, the newest; 0: all
   int threads = 0;                     // torch intra-op threads; 0: all cores
   int prefetch = 2;                    // batches loaded ahead, each on its own thread

@@ -2,6 +2,7 @@
 add_library(dh_util STATIC
   cpu_features.cc
   memory.cc
+  output_file.cc
   progress.cc
 )
 target_include_directories(dh_util PUBLIC ${PROJECT_SOURCE_DIR}/lib)

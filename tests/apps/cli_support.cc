@@ -29,6 +29,22 @@ std::string SampleInputs(const std::filesystem::path& dir) {
   return " --kitti-root " + dir.string() + " --split " + (dir / "split.txt").string();
 }
 
+::testing::AssertionResult MakeSampleStore(const std::filesystem::path& dir) {
+  const ::testing::AssertionResult tree = MakeSampleTree(dir / "kitti", 2);
+  if (!tree) return tree;
+  std::string output;
+  const int status = RunDepthHints("generate" + SampleInputs(dir / "kitti") + kSmallJob +
+                                       " --out " + (dir / "store.h5").string(),
+                                   &output);
+  if (status == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "generate exited " << status << ":\n" << output;
+}
+
+bool TrainerBuilt() {
+  return std::filesystem::exists(std::filesystem::path(DepthHintsBinary()).parent_path() /
+                                 "depth-hints-train");
+}
+
 cv::Mat ReadNpyFloat(const std::filesystem::path& path, int height, int width) {
   std::ifstream file(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(file)), {});

@@ -21,6 +21,10 @@ inline constexpr char kSmallJob[] = " --quiet --size 256x80 --sweep 1x32,3x32,3x
                                           cv::Size size = {320, 100});
 // " --kitti-root DIR --split DIR/split.txt": the inputs of generate for such a tree.
 std::string SampleInputs(const std::filesystem::path& dir);
+// A sample tree of 2 frames in DIR/kitti and its store DIR/store.h5 (kSmallJob).
+::testing::AssertionResult MakeSampleStore(const std::filesystem::path& dir);
+// Whether depth-hints-train (LibTorch) is built beside depth-hints.
+bool TrainerBuilt();
 
 // The float32 payload of a (1,H,W) or (H,W) .npy file as an H x W CV_32F matrix.
 cv::Mat ReadNpyFloat(const std::filesystem::path& path, int height, int width);

@@ -123,7 +123,7 @@ TEST(CommandLine, OneOptionNameMeansOneThing) {
 }
 
 TEST(CommandLine, TrainRefusesASizeTheNetworkCannotTakeUpFront) {
-  if (!fs::exists(fs::path(testing::DepthHintsBinary()).parent_path() / "depth-hints-train")) {
+  if (!testing::TrainerBuilt()) {
     GTEST_SKIP() << "depth-hints-train is not built (no LibTorch)";
   }
   for (const char* size : {"32x32", "320x48", "100x96"}) {

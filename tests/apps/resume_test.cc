@@ -2,7 +2,6 @@
 // space leaves nothing that looks finished; re-running the same command resumes without
 // recomputing journaled images and ends with the store of an uninterrupted run.
 #include <gtest/gtest.h>
-#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +14,7 @@
 #include <thread>
 
 #include "cli_support.h"
+#include "small_disk.h"
 #include "store/hint_journal.h"
 #include "store_equality.h"
 #include "test_support.h"
@@ -236,28 +236,7 @@ TEST(Resume, ASecondSignalStopsAtOnceWithTheResumableStatus) {
   EXPECT_TRUE(fs::exists(store));
 }
 
-// A size-limited tmpfs mounted for the test's lifetime.
-class SmallDisk {
- public:
-  explicit SmallDisk(const fs::path& dir) : dir_(dir) {
-    mounted_ = mount("depth_hints_test", dir.c_str(), "tmpfs", 0, "size=1200k") == 0;
-    if (!mounted_) error_ = strerror(errno);
-  }
-  ~SmallDisk() {
-    if (mounted_) umount2(dir_.c_str(), MNT_DETACH);
-  }
-  bool mounted() const { return mounted_; }
-  const std::string& error() const { return error_; }
-  bool Resize(const std::string& size) {
-    return mount("depth_hints_test", dir_.c_str(), "tmpfs", MS_REMOUNT, ("size=" + size).c_str()) ==
-           0;
-  }
-
- private:
-  fs::path dir_;
-  bool mounted_ = false;
-  std::string error_;
-};
+using testing::SmallDisk;
 
 TEST(Resume, FullDiskFailsClearlyAndResumesOnceThereIsSpace) {
   const Sample sample = MakeSample("resume_full_disk", 15);

@@ -256,7 +256,7 @@ TEST(Trust, APictureWrittenToAFolderSaysItIsAFolder) {
                 "picture " + store.string() + " --out " + (dir / "pictures").string(), &output),
             1)
       << output;
-  EXPECT_NE(output.find("cannot write: it is a folder"), std::string::npos) << output;
+  EXPECT_NE(output.find((dir / "pictures").string() + " is a folder"), std::string::npos) << output;
 }
 
 // A calibration that float32 (the store's type) cannot hold fails its line, named, and the other

@@ -226,8 +226,8 @@ TEST(WriteRgbPngTest, ErrorsNameThePath) {
        {std::pair{no_dir, Gradient({4, 4})}, std::pair{wrong_type, cv::Mat(4, 4, CV_8UC1)}}) {
     try {
       WriteRgbPng(path, image);
-      ADD_FAILURE() << path << ": expected ImageError";
-    } catch (const ImageError& e) {
+      ADD_FAILURE() << path << ": expected ImageError or OutputError";
+    } catch (const std::runtime_error& e) {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
   }
