@@ -1,7 +1,8 @@
 // The output rule under faults and in the places the table (output_rule_test.cc) does not reach:
-// a full disk keeps the previous PNG, .npy files and training summary; an input image is never
-// picture's output; train keeps another run's folder; the speed cache of generate never falls
-// back to /tmp, follows no planted link and names a malformed record.
+// a full disk keeps the previous PNG and .npy files and fails a training checkpoint or summary
+// cleanly, naming it; an input image is never picture's output; train keeps another run's
+// folder; the speed cache of generate never falls back to /tmp, follows no planted link and
+// names a malformed record.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -252,6 +253,23 @@ TEST(OutputFaults, TrainOnAFullDiskLeavesNoEmptySummary) {
   EXPECT_NE(output.find((run / "train_summary.json").string()), std::string::npos) << output;
   EXPECT_NE(output.find("No space left on device"), std::string::npos) << output;
   EXPECT_FALSE(fs::exists(run / "train_summary.json")) << "an empty summary was left";
+}
+
+// LibTorch aborts when its own file write fails; the checkpoint goes through the output rule.
+TEST(OutputFaults, TrainCheckpointOnAFullDiskExits1NamingIt) {
+  if (!testing::TrainerBuilt()) GTEST_SKIP() << "depth-hints-train is not built (no LibTorch)";
+  const Made made = MakeStore("faults_train_checkpoint_disk");
+  const fs::path disk_dir = made.dir / "disk";
+  fs::create_directories(disk_dir);
+  SmallDisk disk(disk_dir, "4m");
+  MOUNT_OR_SKIP(disk);
+  const fs::path run = disk_dir / "run";
+  std::string output;
+  EXPECT_EQ(RunDepthHints(TrainLine(made, run), &output), 1) << output;
+  EXPECT_NE(output.find((run / "last.pt").string() + ": cannot write: No space left on device"),
+            std::string::npos)
+      << output;
+  EXPECT_EQ(Names(run), std::vector<std::string>{"train_log.jsonl"}) << "a temporary was left";
 }
 
 }  // namespace

@@ -86,6 +86,8 @@ TEST(NpyExportTest, ExportsDoneRowsInTheReferenceLayout) {
   EXPECT_EQ(exported.written, done);
   EXPECT_EQ(exported.without_hint.size(), store.records.size() - done);
 
+  OutputRule replace;  // one expected file, written again for every row
+  replace.overwrite = true;
   for (size_t row = 0; row < store.records.size(); ++row) {
     const ImageRecord& record = store.records[row];
     const std::filesystem::path file = out / record.id.sequence / CameraFolder(record.id.side) /
@@ -95,7 +97,7 @@ TEST(NpyExportTest, ExportsDoneRowsInTheReferenceLayout) {
       continue;
     }
     const std::filesystem::path expected = dir / "expected.npy";
-    WriteNpyDepth(expected.string(), reader.ReadDepth(row));
+    WriteNpyDepth(expected.string(), reader.ReadDepth(row), replace);
     EXPECT_TRUE(ReadBytes(file) == ReadBytes(expected)) << file;
   }
 }
@@ -105,8 +107,8 @@ TEST(NpyExportTest, ErrorsNameTheFile) {
   const std::string missing_dir = (dir / "no_such_dir" / "depth.npy").string();
   try {
     WriteNpyDepth(missing_dir, cv::Mat(2, 2, CV_32FC1, cv::Scalar(1.f)));
-    ADD_FAILURE() << "no StoreError";
-  } catch (const StoreError& error) {
+    ADD_FAILURE() << "no OutputError";
+  } catch (const OutputError& error) {
     EXPECT_NE(std::string(error.what()).find(missing_dir), std::string::npos) << error.what();
     EXPECT_NE(std::string(error.what()).find("No such file or directory"), std::string::npos)
         << error.what();
@@ -119,8 +121,8 @@ TEST(NpyExportTest, ErrorsNameTheFile) {
   WriteBytes(blocked, "x", 1);
   try {
     ExportNpy(HintStoreReader(store.path), blocked);
-    ADD_FAILURE() << "no StoreError";
-  } catch (const StoreError& error) {
+    ADD_FAILURE() << "no OutputError";
+  } catch (const OutputError& error) {
     EXPECT_NE(std::string(error.what()).find(blocked), std::string::npos) << error.what();
   }
 }
