@@ -327,7 +327,8 @@ TEST(Generate, SzipCodecStoresTheSameHintsThroughVerifyMergeAndExport) {
   }
   size_t compared = 0;
   for (const auto& entry : fs::recursive_directory_iterator(deflate + ".npy")) {
-    if (!entry.is_regular_file()) continue;
+    // The .npy files; the folder's marker names its store.
+    if (!entry.is_regular_file() || entry.path().extension() != ".npy") continue;
     const fs::path other = fs::path(szip + ".npy") / fs::relative(entry.path(), deflate + ".npy");
     std::ifstream a(entry.path(), std::ios::binary), b(other, std::ios::binary);
     const std::string x((std::istreambuf_iterator<char>(a)), {});

@@ -87,7 +87,7 @@ TEST(OutputFaults, PictureOnAFullDiskKeepsThePreviousPng) {
   EXPECT_EQ(RunDepthHints(command, &output), 1) << output;
   EXPECT_NE(output.find(png.string()), std::string::npos) << output;
   EXPECT_NE(output.find("No space left on device"), std::string::npos) << output;
-  EXPECT_EQ(ReadText(png), before) << "the previous picture was not kept whole";
+  EXPECT_TRUE(ReadText(png) == before) << "the previous picture was not kept whole";
   EXPECT_EQ(Names(disk_dir), names) << "a temporary was left";
 }
 
@@ -112,7 +112,7 @@ TEST(OutputFaults, ExportOnAFullDiskKeepsEveryPreviousFile) {
   EXPECT_NE(output.find("No space left on device"), std::string::npos) << output;
   EXPECT_NE(output.find(".npy"), std::string::npos) << output;
   for (const auto& [path, bytes] : before) {
-    EXPECT_EQ(ReadText(path), bytes) << path << " was not kept whole";
+    EXPECT_TRUE(ReadText(path) == bytes) << path << " was not kept whole";
   }
   EXPECT_EQ(Names(disk_dir), names) << "a temporary was left";
 }
@@ -131,7 +131,7 @@ TEST(OutputFaults, PictureNeverWritesOverItsInputImage) {
             1)
       << output;
   EXPECT_NE(output.find(image.string() + " is the input image"), std::string::npos) << output;
-  EXPECT_EQ(ReadText(image), before);
+  EXPECT_TRUE(ReadText(image) == before) << "the input image was written over";
 }
 
 // generate on the sample tree with `environment` ("env -u HOME ..." words) before the binary.
@@ -226,7 +226,7 @@ TEST(OutputFaults, TrainKeepsAFolderHoldingAnotherRun) {
   const std::string log = ReadText(run / "train_log.jsonl");
   EXPECT_EQ(RunDepthHints(TrainLine(made, run) + " --seed 7", &output), 1) << output;
   EXPECT_NE(output.find(run.string() + " holds another training run"), std::string::npos) << output;
-  EXPECT_EQ(ReadText(run / "last.pt"), checkpoint);
+  EXPECT_TRUE(ReadText(run / "last.pt") == checkpoint) << "its last.pt was replaced";
   EXPECT_EQ(ReadText(run / "train_log.jsonl"), log);
   // --resume continues it, appending to its log.
   ASSERT_EQ(

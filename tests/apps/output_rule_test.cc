@@ -285,7 +285,7 @@ TEST_P(OutputRuleRow, KeepsForeignFilesInputsAndLinks) {
     }
     EXPECT_EQ(RunDepthHints(row.line(in, out) + row.overwrite, &output), 1) << output;
     EXPECT_NE(output.find(target_of(out).string()), std::string::npos) << output;
-    EXPECT_EQ(ReadText(input), before);
+    EXPECT_TRUE(ReadText(input) == before) << input << " was written over";
   }
   {
     SCOPED_TRACE("a symbolic link at the target is refused, its destination untouched");
