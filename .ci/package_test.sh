@@ -45,7 +45,7 @@ grep -q ": whole: 8 images (8 done, 0 failed, 0 pending)" verify.txt ||
 depth-hints export --format npy installed.h5 npy-installed > /dev/null
 depth-hints export --format npy built.h5 npy-built > /dev/null
 [[ $(find npy-installed -name '*.npy' | wc -l) -eq 8 ]] || fail "export wrote no 8 .npy files"
-diff -r npy-installed npy-built || fail "installed and built binaries made different hints"
+diff -r -x .depth-hints-job npy-installed npy-built || fail "installed and built binaries made different hints"
 
 # The trainer, when packaged: depth-hints hands `train` over to /usr/bin/depth-hints-train.
 if [[ -x /usr/bin/depth-hints-train ]]; then

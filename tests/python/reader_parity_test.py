@@ -48,7 +48,9 @@ class ParityWithExportedNpy(unittest.TestCase):
         cls.images = cls.store.images()
 
     def test_every_exported_image_is_checked(self):
-        exported = sum(len(files) for _, _, files in os.walk(os.path.join(STORE_DIR, "npy")))
+        exported = sum(
+            sum(name.endswith(".npy") for name in files)
+            for _, _, files in os.walk(os.path.join(STORE_DIR, "npy")))
         self.assertGreater(len(self.images), 0)
         self.assertEqual(len(self.images), exported)
 

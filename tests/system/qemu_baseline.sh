@@ -30,6 +30,6 @@ for how in native qemu; do
     --split "$scratch/split.txt" --out "$scratch/$how.h5" --threads 2
   "$depth_hints" export --format npy "$scratch/$how.h5" "$scratch/$how"
 done
-diff -r "$scratch/native" "$scratch/qemu"
+diff -r -x .depth-hints-job "$scratch/native" "$scratch/qemu"  # the markers name their stores
 echo "qemu ($cpu): baseline kernels equal OpenCV; generated hints equal the native run's"
 rm -rf "$scratch"
