@@ -14,8 +14,8 @@ namespace depth_hints::cli {
 
 // Exit statuses shared by all commands.
 constexpr int kExitOk = 0;
-constexpr int kExitError = 1;       // nothing or not all was done: bad options, I/O error
-constexpr int kExitSomeFailed = 3;  // the job ran, but some images failed (listed)
+constexpr int kExitError = 1;        // nothing or not all was done: bad options, I/O error
+constexpr int kExitSomeFailed = 3;   // the job ran, but some images failed (listed)
 // verify: the store is not whole (worst finding wins; each finding is listed).
 constexpr int kExitStoreIncomplete = 4;  // a generate did not finish: .partial/.journal, pending
 constexpr int kExitStoreDamaged = 5;     // unreadable, truncated, corrupt, index disagrees

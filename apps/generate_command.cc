@@ -63,12 +63,14 @@ struct SpeedRecord {
 };
 
 // The speed record at `path` (not followed when a symbolic link); nullopt when there is none;
-// throws std::runtime_error naming the file when it is not a speed record.
+// throws std::runtime_error saying why when it is not a speed record.
 std::optional<SpeedRecord> ReadSpeedRecord(const std::filesystem::path& path) {
   const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
   if (fd < 0 && errno == ENOENT) return std::nullopt;
   if (fd < 0) {
-    throw std::runtime_error(fmt::format("cannot read it: {}", std::strerror(errno)));
+    throw std::runtime_error(errno == ELOOP
+                                 ? "it is a symbolic link, which is not followed"
+                                 : fmt::format("cannot read it: {}", std::strerror(errno)));
   }
   std::string text;
   char buffer[4096];
@@ -171,15 +173,14 @@ int RunCheck(const GenerateOptions& options) {
       "no speed record: neither XDG_CACHE_HOME nor HOME is set to an absolute path";
   if (record_path) {
     no_record = fmt::format(
-        "no generate has been timed on this machine yet (a run records its "
-        "speed in {})",
+        "no generate has been timed on this machine yet (a run records its speed in {})",
         record_path->string());
     try {
       record = ReadSpeedRecord(*record_path);
     } catch (const std::runtime_error& error) {
       no_record = fmt::format(
-          "the speed record {} is not one, so it is not used ({}); remove "
-          "it to let generate record its speed there",
+          "the speed record {} is not one, so it is not used ({}); remove it to let generate "
+          "record its speed there",
           record_path->string(), error.what());
     }
   }

@@ -41,10 +41,13 @@ void AddSampleCommand(CLI::App& app, int* status) {
     // exists unless --overwrite.
     OutputRule split_rule;
     split_rule.job = JobIdentity("sample", "");
-    split_rule.overwrite =
-        args->overwrite || fs::absolute(split_path).parent_path().lexically_normal() ==
-                               fs::absolute(args->out_dir).lexically_normal();
     ClaimOutputFolder(args->out_dir, split_rule.job, args->overwrite);
+    FileSet out_folder;
+    out_folder.Add(args->out_dir, "sample's folder");
+    const fs::path split_folder = fs::path(split_path).parent_path();
+    split_rule.overwrite =
+        args->overwrite ||
+        out_folder.Find(split_folder.empty() ? "." : split_folder.string()) != nullptr;
     CheckOutputTarget(split_path, split_rule);
     const std::vector<ImageId> images = WriteSyntheticSequence(args->out_dir, args->options);
     WriteSplitList(split_path, images, split_rule);

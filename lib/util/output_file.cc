@@ -63,6 +63,10 @@ void SyncFolder(int folder, const std::string& path) {
 // Checks the entry `name` of the open folder against the rule (see CheckOutputTarget).
 void CheckEntry(int folder, const std::string& name, const std::string& path,
                 const OutputRule& rule) {
+  if (name.empty() || name == "." || name == "..") {
+    throw OutputError(fmt::format(
+        "{} names a folder: give the path of the file to write; nothing was written", path));
+  }
   struct stat status {};
   if (fstatat(folder, name.c_str(), &status, AT_SYMLINK_NOFOLLOW) != 0) {
     if (errno == ENOENT) return;
@@ -199,7 +203,10 @@ void PublishFile(const std::string& temporary, const std::string& final_path) {
   SyncFolder(handle.fd(), final_path);
 }
 
-void ClaimOutputFolder(const std::string& folder, const std::string& job, bool overwrite) {
+void ClaimOutputFolder(const std::string& given, const std::string& job, bool overwrite) {
+  // "dir/" would make lstat and open follow a link at dir.
+  std::string folder = given;
+  while (folder.size() > 1 && folder.back() == '/') folder.pop_back();
   std::error_code error;
   const fs::path path(folder);
   struct stat status {};

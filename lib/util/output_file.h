@@ -85,9 +85,9 @@ void PublishFile(const std::string& temporary, const std::string& final_path);
 // --pictures, predict).
 inline constexpr char kOutputMarkerName[] = ".depth-hints-job";
 
-// Makes `folder` (created when missing, not through a symbolic link) this job's: accepted when
-// it is new or empty, holds this job's marker, or `overwrite` is set; then the marker is written.
-// Throws OutputError naming the folder and what is in it otherwise; nothing is changed.
-void ClaimOutputFolder(const std::string& folder, const std::string& job, bool overwrite);
+// Makes folder `given` (created when missing, not through a symbolic link) this job's: accepted
+// when it is new or empty, holds this job's marker, or `overwrite` is set; then the marker is
+// written. Throws OutputError naming the folder and what is in it otherwise; nothing is changed.
+void ClaimOutputFolder(const std::string& given, const std::string& job, bool overwrite);
 
 }  // namespace depth_hints

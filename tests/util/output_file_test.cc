@@ -127,6 +127,14 @@ TEST(ClaimOutputFolder, TakesNewEmptyOrOwnFoldersOnly) {
       ErrorOf([&] { ClaimOutputFolder((dir / "foreign").string(), "export of s.h5", false); });
   EXPECT_NE(foreign.find("e.g. theirs.npy"), std::string::npos) << foreign;
   EXPECT_FALSE(fs::exists(dir / "foreign" / kOutputMarkerName));
+  fs::create_directory_symlink(dir / "new", dir / "link");
+  for (const std::string& link : {(dir / "link").string(), (dir / "link").string() + "//"}) {
+    EXPECT_NE(ErrorOf([&] {
+                ClaimOutputFolder(link, "export of s.h5", true);
+              }).find("is a symbolic link"),
+              std::string::npos)
+        << link;
+  }
   ClaimOutputFolder((dir / "foreign").string(), "export of s.h5", true);
   EXPECT_EQ(ReadText(dir / "foreign" / kOutputMarkerName), "export of s.h5\n");
   EXPECT_EQ(ReadText(dir / "foreign" / "theirs.npy"), "theirs");
