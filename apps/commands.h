@@ -68,6 +68,10 @@ CLI::Validator CountOrZero(const std::string& zero_means);
 // For options naming a file to write: its folder must exist (the message says so).
 CLI::Validator InExistingFolder();
 
+// The one --overwrite of every command that writes: replace an existing output this tool did not
+// make for the same job (an input of the run is never replaced; docs/bad-input.md).
+CLI::Option* AddOverwriteOption(CLI::App* command, bool* overwrite);
+
 // Parses "1024x320"; throws CLI::ValidationError.
 cv::Size ParseSize(const std::string& text);
 

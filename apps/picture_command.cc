@@ -13,6 +13,7 @@
 #include "report/base_image.h"
 #include "report/hint_picture.h"
 #include "store/hint_store_reader.h"
+#include "util/output_file.h"
 
 namespace depth_hints::cli {
 namespace {
@@ -25,7 +26,7 @@ struct PictureArgs {
   std::string units = "disparity";
   std::string range;  // "LOW:HIGH"; empty: automatic
   std::string colour_map = "magma";
-  bool no_title = false, no_truth = false;
+  bool no_title = false, no_truth = false, overwrite = false;
   std::string compare;  // another store of the same hint size; empty: none
 };
 
@@ -85,7 +86,8 @@ struct Picture {
   std::string what;  // the image drawn and its input file, for the command's line
 };
 
-Picture DrawPicture(const PictureArgs& args) {
+// Adds the files it reads besides the stores to `inputs`.
+Picture DrawPicture(const PictureArgs& args, FileSet& inputs) {
   const HintStoreReader store(args.store);
   const size_t row = ChosenRow(store, args.image);
   const ImageRecord& record = store.record(row);
@@ -93,6 +95,7 @@ Picture DrawPicture(const PictureArgs& args) {
   BaseImageFinder finder(store, args.kitti_root);
   const BaseImage input = finder.Find(row);
   if (!input.path) throw std::runtime_error(input.error);
+  inputs.Add(*input.path, "the input image");
 
   auto [values, unit_label] = HintValues(store, row, units);
   std::vector<PicturePanel> panels = {{"hint of " + args.store, values}};
@@ -174,9 +177,21 @@ void AddPictureCommand(CLI::App& app, int* status) {
   command->add_option("--compare", args->compare,
                       "another store of the same hint size: its hint of the image is drawn below, "
                       "on the same colour scale");
+  AddOverwriteOption(command, &args->overwrite);
   command->callback([args, status] {
-    const Picture picture = DrawPicture(*args);
-    WritePng(args->out_path, picture.image);
+    // The PNG records this job (its tEXt chunk): a picture of the same store is replaced.
+    FileSet inputs;
+    inputs.Add(args->store, "the store");
+    inputs.Add(args->compare, "the compared store");
+    OutputRule rule;
+    rule.job = JobIdentity("picture", args->store);
+    rule.overwrite = args->overwrite;
+    rule.inputs = &inputs;
+    rule = WithPngIdentity(rule);
+    CheckOutputTarget(args->out_path, rule);
+    const Picture picture = DrawPicture(*args, inputs);
+    CheckOutputTarget(args->out_path, rule);
+    WritePng(args->out_path, picture.image, rule);
     fmt::print("picture: {} -> {}\n", picture.what, args->out_path);
     *status = kExitOk;
   });
