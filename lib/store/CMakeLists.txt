@@ -3,6 +3,7 @@ find_library(SZIP_LIBRARY NAMES sz REQUIRED)
 find_path(SZIP_INCLUDE_DIR szlib.h REQUIRED)
 
 add_library(dh_store STATIC
+  attribute_digest.cc
   file_commit.cc
   hdf5_util.cc
   hint_consistency.cc
@@ -14,6 +15,7 @@ add_library(dh_store STATIC
   split_comparison.cc
   store_identity.cc
   store_merge.cc
+  store_open.cc
   store_schema.cc
   store_verify.cc
 )

@@ -1,6 +1,7 @@
 #include "store/hdf5_util.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <utility>
@@ -206,11 +207,16 @@ std::vector<int32_t> ReadIntArrayAttribute(hid_t object, const char* name,
 
 Handle CreateColumn(hid_t parent, const char* name, hid_t file_type, hsize_t rows,
                     const std::string& path) {
+  const std::string what = fmt::format("cannot create dataset '{}'", name);
   const Handle space(H5Screate_simple(1, &rows, nullptr), H5Sclose, path,
                      "cannot create a dataspace");
+  const Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, path, what);
+  const hsize_t chunk = std::clamp<hsize_t>(rows, 1, kColumnChunkRows);
+  Check(H5Pset_chunk(properties.get(), 1, &chunk), path, what);
+  Check(H5Pset_fletcher32(properties.get()), path, what);
   return Handle(
-      H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-      H5Dclose, path, fmt::format("cannot create dataset '{}'", name));
+      H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, properties.get(), H5P_DEFAULT),
+      H5Dclose, path, what);
 }
 
 Handle OpenDataset(hid_t parent, const char* name, const std::string& path) {
@@ -258,6 +264,30 @@ void CheckStorage(hid_t dataset, hsize_t elements, const std::string& path, cons
             "only {} bytes of it",
             name, elements, static_cast<double>(needed), stored));
   }
+}
+
+std::string ChunkLayout(hid_t dataset, const std::string& path) {
+  const std::string what = "cannot inspect how a dataset is stored";
+  const Handle properties(H5Dget_create_plist(dataset), H5Pclose, path, what);
+  if (H5Pget_layout(properties.get()) != H5D_CHUNKED) return "contiguous";
+  const int rank = H5Pget_chunk(properties.get(), 0, nullptr);
+  if (rank < 0) Fail(path, what);
+  std::vector<hsize_t> chunk(static_cast<size_t>(rank));
+  if (H5Pget_chunk(properties.get(), rank, chunk.data()) < 0) Fail(path, what);
+  std::string layout = fmt::format("chunk {}", fmt::join(chunk, "x"));
+  const int filters = H5Pget_nfilters(properties.get());
+  if (filters < 0) Fail(path, what);
+  for (int k = 0; k < filters; ++k) {
+    unsigned flags = 0, config = 0;
+    size_t count = 16;
+    std::vector<unsigned> parameters(count);
+    const H5Z_filter_t id = H5Pget_filter2(properties.get(), static_cast<unsigned>(k), &flags,
+                                           &count, parameters.data(), 0, nullptr, &config);
+    if (id < 0) Fail(path, what);
+    parameters.resize(std::min<size_t>(count, parameters.size()));
+    layout += fmt::format("; filter {} flags {} ({})", id, flags, fmt::join(parameters, " "));
+  }
+  return layout;
 }
 
 bool HasChunk(hid_t dataset, hsize_t row) {

@@ -92,7 +92,10 @@ float ReadFloatAttribute(hid_t object, const char* name, const std::string& path
 std::string ReadStringAttribute(hid_t object, const char* name, const std::string& path);
 std::vector<int32_t> ReadIntArrayAttribute(hid_t object, const char* name, const std::string& path);
 
-// Creates a contiguous one-dimensional dataset of `rows` elements of `file_type`.
+// Rows per chunk of an index column.
+constexpr hsize_t kColumnChunkRows = 16384;
+// Creates a one-dimensional dataset of `rows` elements of `file_type`, in chunks of
+// kColumnChunkRows rows, each with HDF5's Fletcher-32 checksum.
 Handle CreateColumn(hid_t parent, const char* name, hid_t file_type, hsize_t rows,
                     const std::string& path);
 // Opens a dataset that is a hard link of the file holding its own data: fails on an external or
@@ -102,6 +105,10 @@ Handle OpenDataset(hid_t parent, const char* name, const std::string& path);
 // all of it; chunked: enough for deflate's largest expansion), so that nothing is allocated for
 // a size the file cannot back.
 void CheckStorage(hid_t dataset, hsize_t elements, const std::string& path, const char* name);
+// How a chunked dataset stores its data, as text: the chunk shape, then each filter of its
+// pipeline with its flags and parameters, in order (a contiguous dataset: "contiguous"). Two
+// datasets of one element type with equal layouts store an image in the same bytes.
+std::string ChunkLayout(hid_t dataset, const std::string& path);
 // Whether the chunk holding row `row` of a chunked [N,H,W] dataset is stored.
 bool HasChunk(hid_t dataset, hsize_t row);
 // The dimensions of a dataset.

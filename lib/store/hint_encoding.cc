@@ -73,8 +73,8 @@ std::vector<uint8_t> Deflate(const std::vector<uint8_t>& shuffled,
 }
 
 // HDF5's SZIP filter: the uncompressed size as a little-endian uint32, then libaec's szlib
-// stream of the image's samples.
-std::vector<uint8_t> Szip(const cv::Mat& image) {
+// stream of the image's samples; then HDF5's Fletcher-32 filter: their checksum, little-endian.
+std::vector<uint8_t> SzipWithChecksum(const cv::Mat& image) {
   const cv::Mat continuous = image.isContinuous() ? image : image.clone();
   const std::array<unsigned, 4> parameters = SzipParameters(
       continuous.cols, continuous.rows, static_cast<int>(continuous.elemSize1() * 8));
@@ -96,10 +96,39 @@ std::vector<uint8_t> Szip(const cv::Mat& image) {
     throw std::runtime_error("SZIP compression failed with status " + std::to_string(status));
   }
   compressed.resize(4 + size);
+  const uint32_t checksum = Fletcher32(compressed.data(), compressed.size());
+  for (int k = 0; k < 4; ++k) compressed.push_back(static_cast<uint8_t>(checksum >> (8 * k)));
   return compressed;
 }
 
+// One of Fletcher-32's sums reduced modulo 65535, keeping it below 2^17.
+uint32_t FoldSum(uint32_t sum) { return (sum & 0xffff) + (sum >> 16); }
+
 }  // namespace
+
+uint32_t Fletcher32(const uint8_t* data, size_t size) {
+  // 360 words is the most that can be summed before a 32-bit sum could overflow.
+  constexpr size_t kWordsPerFold = 360;
+  uint32_t low = 0, high = 0;
+  size_t words = size / 2;
+  while (words > 0) {
+    const size_t block = std::min(words, kWordsPerFold);
+    for (size_t k = 0; k < block; ++k, data += 2) {
+      low += static_cast<uint32_t>(data[0]) << 8 | data[1];
+      high += low;
+    }
+    words -= block;
+    low = FoldSum(low);
+    high = FoldSum(high);
+  }
+  if (size % 2 != 0) {
+    low += static_cast<uint32_t>(*data) << 8;
+    high += low;
+    low = FoldSum(low);
+    high = FoldSum(high);
+  }
+  return FoldSum(high) << 16 | FoldSum(low);
+}
 
 std::array<unsigned, 4> SzipParameters(int width, int height, int bits) {
   // As HDF5 1.10's H5Pset_szip and set_local do: K13 and raw always, the byte order of the type;
@@ -136,7 +165,7 @@ EncodedHint EncodeHint(const FusedHint& hint, int deflate_level, StoreCodec code
   encoded.size = hint.disparity.size();
   encoded.disparity_chunk =
       codec == StoreCodec::kSzip
-          ? Szip(hint.disparity)
+          ? SzipWithChecksum(hint.disparity)
           : Deflate(Shuffle(hint.disparity), {PlaneCoding::kMatches, PlaneCoding::kRuns},
                     deflate_level);
   encoded.setting_chunk = Deflate(Shuffle(hint.setting), {PlaneCoding::kRuns}, deflate_level);

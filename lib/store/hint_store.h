@@ -1,7 +1,7 @@
 // What a hint store holds: one row per image of a split list or manifest, the attributes a
 // reader needs to interpret the rows, and the per-image hint itself.
 //
-// HDF5 layout (schema 3), readable with plain h5py and the HDF5 tools, no custom filters:
+// HDF5 layout (schema 4), readable with plain h5py and the HDF5 tools, no custom filters:
 //   /hints/disparity  int16 [N,H,W]  SGBM fixed point (1/16 px) in the base view; 0 = no hint
 //   /hints/setting    uint8 [N,H,W]  index into the sweep of the winning setting; 255 = no hint
 //   /index/...        one entry per row: sequence, frame, side, source size, coverage, status,
@@ -21,6 +21,9 @@
 // without them (its holes never won, its inverse was exact); schema 1 is schema 2 without the
 // calibration columns. Schema 3 also has `matcher` ("opencv" | "native"; absent from
 // stores made before it) and `codec` (see StoreCodec; absent: "deflate"). All are read.
+// Schema 4 is schema 3 sealed (docs/store-format.md, "Integrity"): the root attribute
+// attributes_sha256 (see attribute_digest.h), HDF5's Fletcher-32 filter after SZIP on an SZIP
+// disparity, and the index columns in chunks with Fletcher-32.
 #pragma once
 
 #include <cstdint>
@@ -38,7 +41,10 @@
 
 namespace depth_hints {
 
-constexpr int kStoreSchemaVersion = 3;
+constexpr int kStoreSchemaVersion = 4;
+// The most rows a store may have (about ten times KITTI raw's images, both sides); readers refuse
+// a store declaring more before they allocate anything for its index.
+constexpr size_t kMaxStoreRows = 1'000'000;
 
 // How the hint chunks are compressed, root attribute `codec`. Readers need not care: HDF5
 // decodes both with its built-in filters.

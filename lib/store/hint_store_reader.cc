@@ -7,8 +7,8 @@
 #include <unordered_map>
 
 #include "dataset/input_text.h"
-#include "image/image_io.h"
 #include "store/hdf5_util.h"
+#include "store/store_open.h"
 #include "store/store_schema.h"
 
 namespace depth_hints {
@@ -125,64 +125,24 @@ struct HintStoreReader::Impl {
 
 HintStoreReader::HintStoreReader(const std::string& path, int min_confidence)
     : impl_(std::make_unique<Impl>()) {
-  hdf5::DisableErrorPrinting();
   Impl& impl = *impl_;
   impl.path = path;
-  impl.file = hdf5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
-                           "cannot open the hint store");
-  impl.attributes = store_schema::ReadAttributes(impl.file.get(), path);
-
-  const hdf5::Handle hints(H5Gopen2(impl.file.get(), store_schema::kHintsGroup, H5P_DEFAULT),
-                           H5Gclose, path, "not a hint store: cannot open group /hints");
-  impl.disparity = hdf5::OpenDataset(hints.get(), store_schema::kDisparityDataset, path);
-  impl.setting = hdf5::OpenDataset(hints.get(), store_schema::kSettingDataset, path);
-  const std::vector<hsize_t> shape = hdf5::DatasetShape(impl.disparity.get(), path);
-  const HintCamera& camera = impl.attributes.camera;
-  if (!WithinImageLimits(camera.width, camera.height)) {
-    throw StoreError(
-        path,
-        fmt::format(
-            "bad hint store: its hint size {}x{} is beyond any image this tool makes (at most {} "
-            "px a side, {} px in all)",
-            camera.width, camera.height, kMaxImageSide, kMaxImagePixels));
-  }
-  if (shape.size() != 3 || shape[1] != static_cast<hsize_t>(camera.height) ||
-      shape[2] != static_cast<hsize_t>(camera.width) ||
-      hdf5::DatasetShape(impl.setting.get(), path) != shape) {
-    throw StoreError(
-        path,
-        fmt::format("not a hint store: /hints/disparity and /hints/setting must both be [N,{},{}]",
-                    camera.height, camera.width));
-  }
-  const size_t rows = shape[0];
-  if (rows == 0) {
-    throw StoreError(path,
-                     "bad hint store: it holds no images (generate never writes an empty store)");
-  }
-  const htri_t has_confidence =
-      H5Lexists(hints.get(), store_schema::kConfidenceDataset, H5P_DEFAULT);
-  if (has_confidence < 0) hdf5::Fail(path, "cannot look for /hints/confidence");
-  if (has_confidence > 0) {
-    impl.confidence = hdf5::OpenDataset(hints.get(), store_schema::kConfidenceDataset, path);
-    if (hdf5::DatasetShape(impl.confidence.get(), path) != shape) {
-      throw StoreError(path, fmt::format("bad hint store: /hints/confidence must be [N,{},{}]",
-                                         camera.height, camera.width));
-    }
-  }
-  impl.min_confidence = min_confidence;
-  if (min_confidence > 0 && has_confidence == 0) {
+  OpenedStore store = OpenStore(path);
+  if (min_confidence > 0 && store.confidence.get() == H5I_INVALID_HID) {
     throw StoreError(
         path,
         "a minimum confidence needs /hints/confidence, which this store has not (make it "
         "with generate --keep-confidence)");
   }
-
-  const hdf5::Handle index(H5Gopen2(impl.file.get(), store_schema::kIndexGroup, H5P_DEFAULT),
-                           H5Gclose, path, "not a hint store: cannot open group /index");
-  impl.records =
-      store_schema::ReadIndex(store_schema::OpenIndex(index.get(), rows, path), rows, path);
-  impl.rows_by_id.reserve(rows);
-  for (size_t row = 0; row < rows; ++row) impl.rows_by_id.emplace(impl.records[row].id, row);
+  impl.min_confidence = min_confidence;
+  impl.records = store_schema::ReadIndex(store.index, store.rows, path);
+  impl.attributes = std::move(store.attributes);
+  impl.disparity = std::move(store.disparity);
+  impl.setting = std::move(store.setting);
+  impl.confidence = std::move(store.confidence);
+  impl.file = std::move(store.file);
+  impl.rows_by_id.reserve(store.rows);
+  for (size_t row = 0; row < store.rows; ++row) impl.rows_by_id.emplace(impl.records[row].id, row);
 }
 
 HintStoreReader::~HintStoreReader() = default;

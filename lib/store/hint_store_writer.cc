@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <utility>
 
+#include "store/attribute_digest.h"
 #include "store/hdf5_util.h"
 #include "store/store_schema.h"
 
@@ -33,8 +34,8 @@ void CheckSzipParameters(hid_t dataset, const HintCamera& camera, int bits, cons
   }
 }
 
-// A [rows, H, W] dataset in chunks of one image, shuffled then deflated (with `szip`, SZIP
-// instead), allocated chunk by chunk as images are written; unwritten images read as `fill`.
+// A [rows, H, W] dataset in chunks of one image, shuffled then deflated (with `szip`, SZIP then
+// Fletcher-32 instead), allocated chunk by chunk as images are written; unwritten images read as `fill`.
 template <typename T>
 hdf5::Handle CreateHintDataset(hid_t group, const char* name, T fill, size_t rows,
                                const HintCamera& camera, const std::string& path,
@@ -50,6 +51,7 @@ hdf5::Handle CreateHintDataset(hid_t group, const char* name, T fill, size_t row
   if (szip) {
     hdf5::Check(H5Pset_szip(properties.get(), H5_SZIP_NN_OPTION_MASK, kSzipPixelsPerBlock), path,
                 what);
+    hdf5::Check(H5Pset_fletcher32(properties.get()), path, what);
   } else {
     hdf5::Check(H5Pset_shuffle(properties.get()), path, what);
     hdf5::Check(H5Pset_deflate(properties.get(), kDefaultDeflateLevel), path, what);
@@ -81,8 +83,6 @@ std::string StoreCodecUnavailable(StoreCodec codec) {
   }
   return "";
 }
-
-namespace {}  // namespace
 
 struct HintStoreWriter::Impl {
   std::string path;
@@ -128,11 +128,13 @@ HintStoreWriter::HintStoreWriter(const std::string& path, const StoreAttributes&
       !unavailable.empty()) {
     throw StoreError(path, unavailable);
   }
-  if (rows.empty() || attributes.camera.width <= 0 || attributes.camera.height <= 0) {
+  if (rows.empty() || rows.size() > kMaxStoreRows || attributes.camera.width <= 0 ||
+      attributes.camera.height <= 0) {
     throw StoreError(
         path, fmt::format("cannot create a hint store of {} rows of {}x{} hints: it needs rows and "
-                          "a size",
-                          rows.size(), attributes.camera.width, attributes.camera.height));
+                          "a size (and at most {} rows)",
+                          rows.size(), attributes.camera.width, attributes.camera.height,
+                          kMaxStoreRows));
   }
   Impl& impl = *impl_;
   impl.path = path;
@@ -151,6 +153,7 @@ HintStoreWriter::HintStoreWriter(const std::string& path, const StoreAttributes&
       hdf5::WriteAttribute(impl.file.get(), name, int32_t{value}, path);
     }
   }
+  WriteAttributesDigest(impl.file.get(), path);  // after the last root attribute
 
   const hdf5::Handle hints(
       H5Gcreate2(impl.file.get(), store_schema::kHintsGroup, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
@@ -215,6 +218,15 @@ void HintStoreWriter::WriteFailure(size_t row, const ImageRecord& record) {
   ImageRecord failed = record;
   failed.status = ImageStatus::kFailed;
   impl_->WriteOutcome(row, failed);
+}
+
+std::array<std::string, 3> HintStoreWriter::HintLayouts() const {
+  const Impl& impl = *impl_;
+  return {hdf5::ChunkLayout(impl.disparity.get(), impl.path),
+          hdf5::ChunkLayout(impl.setting.get(), impl.path),
+          impl.confidence.get() == H5I_INVALID_HID
+              ? std::string()
+              : hdf5::ChunkLayout(impl.confidence.get(), impl.path)};
 }
 
 void HintStoreWriter::Flush() {

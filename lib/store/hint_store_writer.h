@@ -2,6 +2,7 @@
 // not thread-safe); encode hints elsewhere with EncodeHint.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -38,6 +39,9 @@ class HintStoreWriter {
   // Stores the index entry of a row that has no hint (`record` with status kFailed). Throws
   // StoreError as WriteHint does.
   void WriteFailure(size_t row, const ImageRecord& record);
+  // How /hints/disparity, setting and confidence store a chunk (hdf5::ChunkLayout; confidence
+  // empty without one): a chunk copied from a dataset of the same layout needs no re-encoding.
+  std::array<std::string, 3> HintLayouts() const;
   // Pushes everything written so far to the file.
   void Flush();
   // Flushes and closes; throws StoreError on failure. The destructor closes silently.

@@ -14,18 +14,17 @@
 #include "store/hint_store_reader.h"
 #include "store/hint_store_writer.h"
 #include "store/store_identity.h"
+#include "store/store_open.h"
 #include "store/store_schema.h"
 #include "store/store_shard.h"
 
 namespace depth_hints {
 namespace {
 
-// One open shard store: what it says about itself and its rows.
+// What a shard store says about itself and its rows (read and closed again: merge opens one
+// shard at a time).
 struct Shard {
   std::string path;
-  hdf5::Handle file;  // declared first: closed last
-  hdf5::Handle disparity, setting;
-  hdf5::Handle confidence;  // when the run kept one (attributes.confidence_scale)
   StoreAttributes attributes;
   ShardPlacement placement;
   std::vector<ImageRecord> records;
@@ -35,61 +34,23 @@ struct Shard {
   }
 };
 
-Shard OpenShard(const std::string& path) {
-  Shard shard;
-  shard.path = path;
+OpenedStore OpenShardStore(const std::string& path) {
   std::error_code error;
-  if (!std::filesystem::exists(path, error)) {
-    throw StoreError(path, "no such shard store");
-  }
-  shard.file = hdf5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
-                            "cannot open the shard store");
-  const hid_t file = shard.file.get();
-  shard.attributes = store_schema::ReadAttributes(file, path);
-  if (!hdf5::HasAttribute(file, shard_attribute::kIndex, path)) {
+  if (!std::filesystem::exists(path, error)) throw StoreError(path, "no such shard store");
+  OpenedStore store = OpenStore(path);
+  if (!store.shard) {
     throw StoreError(
         path,
         fmt::format("not a shard store (no '{}' attribute): it was not made with generate --shard",
                     shard_attribute::kIndex));
   }
-  ShardPlacement& placement = shard.placement;
-  placement.index = hdf5::ReadIntAttribute(file, shard_attribute::kIndex, path);
-  placement.count = hdf5::ReadIntAttribute(file, shard_attribute::kCount, path);
-  const int32_t first_row = hdf5::ReadIntAttribute(file, shard_attribute::kFirstRow, path);
-  const int32_t split_rows = hdf5::ReadIntAttribute(file, shard_attribute::kSplitRows, path);
-  if (placement.count < 1 || placement.index < 0 || placement.index >= placement.count ||
-      first_row < 0 || split_rows < 0) {
-    throw StoreError(
-        path, fmt::format(
-                  "bad shard store: shard {} of {}, first row {} of {} rows cannot be (negative or "
-                  "outside the count)",
-                  placement.index, placement.count, first_row, split_rows));
-  }
-  placement.first_row = static_cast<size_t>(first_row);
-  placement.split_rows = static_cast<size_t>(split_rows);
+  return store;
+}
 
-  const hdf5::Handle hints(H5Gopen2(file, store_schema::kHintsGroup, H5P_DEFAULT), H5Gclose, path,
-                           "not a hint store: cannot open group /hints");
-  shard.disparity = hdf5::OpenDataset(hints.get(), store_schema::kDisparityDataset, path);
-  shard.setting = hdf5::OpenDataset(hints.get(), store_schema::kSettingDataset, path);
-  if (!shard.attributes.confidence_scale.empty()) {
-    shard.confidence = hdf5::OpenDataset(hints.get(), store_schema::kConfidenceDataset, path);
-  }
-  const std::vector<hsize_t> shape = hdf5::DatasetShape(shard.disparity.get(), path);
-  const HintCamera& camera = shard.attributes.camera;
-  if (shape.size() != 3 || shape[1] != static_cast<hsize_t>(camera.height) ||
-      shape[2] != static_cast<hsize_t>(camera.width) ||
-      hdf5::DatasetShape(shard.setting.get(), path) != shape) {
-    throw StoreError(path, "not a hint store: bad /hints dataset shapes");
-  }
-  if (shape[0] == 0) {
-    throw StoreError(fmt::format(
-        "{}: bad hint store: it holds no images (generate never writes an empty store)", path));
-  }
-  const hdf5::Handle index(H5Gopen2(file, store_schema::kIndexGroup, H5P_DEFAULT), H5Gclose, path,
-                           "not a hint store: cannot open group /index");
-  shard.records =
-      store_schema::ReadIndex(store_schema::OpenIndex(index.get(), shape[0], path), shape[0], path);
+Shard ReadShard(const std::string& path) {
+  OpenedStore store = OpenShardStore(path);
+  Shard shard{path, store.attributes, *store.shard,
+              store_schema::ReadIndex(store.index, store.rows, path)};
   const auto pending =
       std::find_if(shard.records.begin(), shard.records.end(),
                    [](const ImageRecord& r) { return r.status == ImageStatus::kPending; });
@@ -174,13 +135,26 @@ std::vector<uint8_t> ReadRawChunk(const hdf5::Handle& dataset, size_t row,
 }
 
 // The stored chunks of done image `local` of `shard`, as they are.
-EncodedHint CopiedChunks(const Shard& shard, size_t local, cv::Size size) {
-  EncodedHint hint{size, ReadRawChunk(shard.disparity, local, shard.path),
-                   ReadRawChunk(shard.setting, local, shard.path), {}};
+EncodedHint CopiedChunks(const OpenedStore& shard, size_t local, cv::Size size,
+                         const std::string& path) {
+  EncodedHint hint{size, ReadRawChunk(shard.disparity, local, path),
+                   ReadRawChunk(shard.setting, local, path), {}};
   if (shard.confidence.get() != H5I_INVALID_HID) {
-    hint.confidence_chunk = ReadRawChunk(shard.confidence, local, shard.path);
+    hint.confidence_chunk = ReadRawChunk(shard.confidence, local, path);
   }
   return hint;
+}
+
+// Whether the chunks of `shard` are stored exactly as `writer` stores its own.
+bool StoredAlike(const OpenedStore& shard, const HintStoreWriter& writer, const std::string& path) {
+  const std::array<std::string, 3> layouts = writer.HintLayouts();
+  const hid_t datasets[3] = {shard.disparity.get(), shard.setting.get(), shard.confidence.get()};
+  for (size_t k = 0; k < layouts.size(); ++k) {
+    const bool present = datasets[k] != H5I_INVALID_HID;
+    if (present != !layouts[k].empty()) return false;
+    if (present && hdf5::ChunkLayout(datasets[k], path) != layouts[k]) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -201,7 +175,7 @@ MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
     }
   }
   std::vector<Shard> shards;
-  for (const std::string& path : shard_paths) shards.push_back(OpenShard(path));
+  for (const std::string& path : shard_paths) shards.push_back(ReadShard(path));
   std::sort(shards.begin(), shards.end(),
             [](const Shard& a, const Shard& b) { return a.placement.index < b.placement.index; });
   CheckShardsFormOneRun(shards);
@@ -228,15 +202,21 @@ MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
     const cv::Size size(attributes.camera.width, attributes.camera.height);
     size_t row = 0;
     for (const Shard& shard : shards) {
+      // Opened again, one at a time; a shard stored otherwise than the output (h5repack) is
+      // decoded and encoded again rather than copied.
+      std::optional<OpenedStore> stored(OpenShardStore(shard.path));
+      const bool decode = reencode || !StoredAlike(*stored, writer, shard.path);
+      if (decode) stored.reset();
       const std::unique_ptr<HintStoreReader> decoder =
-          reencode ? std::make_unique<HintStoreReader>(shard.path) : nullptr;
+          decode ? std::make_unique<HintStoreReader>(shard.path) : nullptr;
+      summary.reencoded = summary.reencoded || decode;
       for (size_t local = 0; local < shard.records.size(); ++local, ++row) {
         const ImageRecord& record = shard.records[local];
         if (record.status == ImageStatus::kDone) {
           writer.WriteHint(row,
-                           reencode ? EncodeHint(decoder->ReadHint(local), deflate_level,
-                                                 attributes.codec)
-                                    : CopiedChunks(shard, local, size),
+                           decode ? EncodeHint(decoder->ReadHint(local), deflate_level,
+                                               attributes.codec)
+                                  : CopiedChunks(*stored, local, size, shard.path),
                            record);
           ++summary.done;
         } else {

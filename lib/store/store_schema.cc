@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "dataset/input_text.h"
+#include "image/image_io.h"
 
 namespace depth_hints::store_schema {
 namespace {
@@ -81,12 +82,39 @@ std::string UtcNow() {
   return text;
 }
 
-hdf5::Handle OpenColumn(hid_t index_group, const char* name, size_t rows, const std::string& path) {
+// How an index column is stored: a number of one exact file type, a variable-length string, or
+// the one-byte fixed string of `side`.
+struct ColumnType {
+  hid_t number = H5I_INVALID_HID;  // H5T_STD_..., H5T_IEEE_...; invalid for strings
+  bool fixed_one_byte_string = false;
+  const char* name;  // as the schema says it
+};
+constexpr ColumnType kText{H5I_INVALID_HID, false, "str"};
+constexpr ColumnType kSideLetter{H5I_INVALID_HID, true, "one-byte string"};
+ColumnType Number(hid_t type, const char* name) { return {type, false, name}; }
+
+bool HasType(hid_t dataset, const ColumnType& expected, const std::string& path) {
+  const hdf5::Handle type(H5Dget_type(dataset), H5Tclose, path, "cannot inspect the index");
+  if (expected.number != H5I_INVALID_HID) return H5Tequal(type.get(), expected.number) > 0;
+  if (H5Tget_class(type.get()) != H5T_STRING) return false;
+  if (expected.fixed_one_byte_string) {
+    return H5Tis_variable_str(type.get()) == 0 && H5Tget_size(type.get()) == 1;
+  }
+  return H5Tis_variable_str(type.get()) > 0;
+}
+
+hdf5::Handle OpenColumn(hid_t index_group, const char* name, const ColumnType& type, size_t rows,
+                        const std::string& path) {
   hdf5::Handle dataset = hdf5::OpenDataset(index_group, name, path);
   const std::vector<hsize_t> shape = hdf5::DatasetShape(dataset.get(), path);
   if (shape.size() != 1 || shape[0] != rows) {
     throw StoreError(path, fmt::format("not a hint store: /{}/{} does not hold {} rows",
                                        kIndexGroup, name, rows));
+  }
+  if (!HasType(dataset.get(), type, path)) {
+    throw StoreError(path, fmt::format("bad hint store: /{}/{} is not of type {}, as the schema "
+                                       "says (readers do not convert it)",
+                                       kIndexGroup, name, type.name));
   }
   hdf5::CheckStorage(dataset.get(), rows, path, name);
   return dataset;
@@ -97,6 +125,29 @@ std::vector<T> ReadNumbers(const hdf5::Handle& dataset, size_t rows, const std::
   std::vector<T> values(rows);
   hdf5::ReadColumn(dataset.get(), hdf5::TypeOf<T>::Memory(), values.data(), path);
   return values;
+}
+
+// Every store's camera is the reference's at its hint size (generate makes no other).
+void CheckCamera(const HintCamera& camera, const std::string& path) {
+  if (!WithinImageLimits(camera.width, camera.height)) {
+    throw StoreError(
+        path,
+        fmt::format(
+            "bad hint store: its hint size {}x{} is beyond any image this tool makes (at most {} "
+            "px a side, {} px in all)",
+            camera.width, camera.height, kMaxImageSide, kMaxImagePixels));
+  }
+  const HintCamera reference = HintCamera::Reference(camera.width, camera.height);
+  for (const CameraFloat& field : kCameraFloats) {
+    const float stored = camera.*field.member, expected = reference.*field.member;
+    // Relative 1e-6: float32 rounding of other ways to compute it, far below any damage.
+    if (!(std::abs(stored - expected) <= 1e-6f * expected)) {
+      throw StoreError(path, fmt::format("bad hint store: its camera {} is {}, but a store of {}x{} "
+                                         "hints has {} (the reference camera)",
+                                         field.name, stored, camera.width, camera.height,
+                                         expected));
+    }
+  }
 }
 
 }  // namespace
@@ -139,7 +190,7 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
   hdf5::WriteAttribute(file, "created_utc", UtcNow(), path);
 }
 
-StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
+int32_t ReadSchemaVersion(hid_t file, const std::string& path) {
   if (!hdf5::HasAttribute(file, kSchemaVersion, path)) {
     throw StoreError(
         path, fmt::format("not a hint store: the file has no '{}' attribute", kSchemaVersion));
@@ -150,6 +201,11 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
         path, fmt::format("unsupported hint store schema_version {} (this build reads {} to {})",
                           version, kOldestReadableSchemaVersion, kStoreSchemaVersion));
   }
+  return version;
+}
+
+StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
+  const int32_t version = ReadSchemaVersion(file, path);
   for (const SchemaConstant& constant : kSchemaConstants) {
     const int32_t value = hdf5::ReadIntAttribute(file, constant.name, path);
     if (value != constant.value) {
@@ -164,6 +220,7 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
   for (const CameraFloat& field : kCameraFloats) {
     attributes.camera.*field.member = hdf5::ReadFloatAttribute(file, field.name, path);
   }
+  CheckCamera(attributes.camera, path);
   const std::vector<int32_t> block_sizes =
       hdf5::ReadIntArrayAttribute(file, "sweep_block_size", path);
   const std::vector<int32_t> num_disparities =
@@ -231,19 +288,29 @@ IndexDatasets CreateIndex(hid_t index_group, size_t rows, const std::string& pat
 }
 
 IndexDatasets OpenIndex(hid_t index_group, size_t rows, const std::string& path) {
-  const auto column = [&](const char* name) { return OpenColumn(index_group, name, rows, path); };
+  const auto column = [&](const char* name, const ColumnType& type) {
+    return OpenColumn(index_group, name, type, rows, path);
+  };
   // A column newer than schema 1 (calibration) or 2 (image_path): absent from older stores.
-  const auto optional_column = [&](const char* name) {
+  const auto optional_column = [&](const char* name, const ColumnType& type) {
     const htri_t exists = H5Lexists(index_group, name, H5P_DEFAULT);
     if (exists < 0) hdf5::Fail(path, fmt::format("cannot look for /{}/{}", kIndexGroup, name));
-    return exists > 0 ? column(name) : hdf5::Handle();
+    return exists > 0 ? column(name, type) : hdf5::Handle();
   };
-  return {column("sequence"),       column("frame"),
-          column("side"),           column("source_width"),
-          column("source_height"),  column("coverage"),
-          column("status"),         column("error"),
-          optional_column("fx"),    optional_column("baseline"),
-          optional_column("doffs"), optional_column("image_path")};
+  const ColumnType int32 = Number(hdf5::TypeOf<int32_t>::File(), "int32");
+  const ColumnType float32 = Number(hdf5::TypeOf<float>::File(), "float32");
+  return {column("sequence", kText),
+          column("frame", int32),
+          column("side", kSideLetter),
+          column("source_width", int32),
+          column("source_height", int32),
+          column("coverage", float32),
+          column("status", Number(hdf5::TypeOf<int8_t>::File(), "int8")),
+          column("error", kText),
+          optional_column("fx", float32),
+          optional_column("baseline", float32),
+          optional_column("doffs", float32),
+          optional_column("image_path", kText)};
 }
 
 void WriteIndexCalibration(const IndexDatasets& index, size_t first, const ImageRecord* records,
@@ -353,10 +420,18 @@ std::vector<ImageRecord> ReadIndex(const IndexDatasets& index, size_t rows,
     record.status = static_cast<ImageStatus>(status[row]);
     record.error = error[row];
     record.image_path = image_path[row];
-    if (calibration.size() == std::size(kCalibrationColumns) && !std::isnan(calibration[0][row])) {
+    if (calibration.size() == std::size(kCalibrationColumns) &&
+        !(std::isnan(calibration[0][row]) && std::isnan(calibration[1][row]) &&
+          std::isnan(calibration[2][row]))) {
       StereoCalibration& stereo = record.calibration.emplace();
       for (size_t k = 0; k < calibration.size(); ++k) {
         stereo.*kCalibrationColumns[k].value = calibration[k][row];
+      }
+      if (const std::string problem = CalibrationProblem(stereo); !problem.empty()) {
+        throw StoreError(path, fmt::format("bad hint store: row {} has a calibration that cannot "
+                                           "be used (fx {}, baseline {}, doffs {}): {}",
+                                           row, stereo.fx, stereo.baseline, stereo.doffs,
+                                           problem));
       }
     }
   }

@@ -19,8 +19,12 @@ constexpr int16_t kHoleDisparity = 0;
 
 // Writes all root attributes, including schema_version and created_utc (now).
 void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::string& path);
-// Reads the root attributes; throws StoreError when the file is not a hint store or its
-// schema_version is not kOldestReadableSchemaVersion..kStoreSchemaVersion.
+// The schema_version; throws StoreError when it is missing or not
+// kOldestReadableSchemaVersion..kStoreSchemaVersion.
+int32_t ReadSchemaVersion(hid_t file, const std::string& path);
+// Reads the root attributes; throws StoreError when the file is not a hint store, for a schema
+// version as above, and for a camera that is not HintCamera::Reference of the hint size (within
+// float rounding) or a size beyond WithinImageLimits. The digest is not checked here (OpenStore).
 StoreAttributes ReadAttributes(hid_t file, const std::string& path);
 
 // The open datasets of /index, one per ImageRecord field; the calibration columns (fx,
@@ -32,7 +36,8 @@ struct IndexDatasets {
 };
 
 IndexDatasets CreateIndex(hid_t index_group, size_t rows, const std::string& path);
-// Opens /index; throws StoreError unless every dataset holds `rows` entries.
+// Opens /index; throws StoreError unless every dataset holds `rows` entries of exactly the type
+// the schema gives it.
 IndexDatasets OpenIndex(hid_t index_group, size_t rows, const std::string& path);
 // Writes the calibration of records[0..count) to rows [first, first + count).
 void WriteIndexCalibration(const IndexDatasets& index, size_t first, const ImageRecord* records,

@@ -16,6 +16,8 @@
 #include "store/hint_consistency.h"
 #include "store/hint_store.h"
 #include "store/split_comparison.h"
+#include "store/attribute_digest.h"
+#include "store/store_open.h"
 #include "store/store_schema.h"
 #include "store/store_shard.h"
 
@@ -93,51 +95,23 @@ class Verifier {
 
   // Checks the file; a problem that leaves nothing further to check throws StoreError.
   void CheckFile(const SplitList* split) {
-    const hdf5::Handle file = OpenFile();
-    if (file.get() == H5I_INVALID_HID) return;
-    const StoreAttributes attributes = store_schema::ReadAttributes(file.get(), path_);
-    CheckAttributes(file.get(), attributes);
-
-    const hdf5::Handle hints(H5Gopen2(file.get(), store_schema::kHintsGroup, H5P_DEFAULT), H5Gclose,
-                             path_, "not a hint store: cannot open group /hints");
-    const hdf5::Handle disparity =
-        hdf5::OpenDataset(hints.get(), store_schema::kDisparityDataset, path_);
-    const hdf5::Handle setting =
-        hdf5::OpenDataset(hints.get(), store_schema::kSettingDataset, path_);
-    const size_t rows =
-        CheckHintDataset(disparity, store_schema::kDisparityDataset, H5T_STD_I16LE, attributes);
-    if (CheckHintDataset(setting, store_schema::kSettingDataset, H5T_STD_U8LE, attributes) !=
-        rows) {
-      throw StoreError(path_, "/hints/disparity and /hints/setting differ in rows");
-    }
-
-    if (!attributes.confidence_scale.empty()) {
-      confidence_ = hdf5::OpenDataset(hints.get(), store_schema::kConfidenceDataset, path_);
-      if (CheckHintDataset(confidence_, store_schema::kConfidenceDataset, H5T_STD_U8LE,
-                           attributes) != rows) {
-        throw StoreError(path_, "/hints/disparity and /hints/confidence differ in rows");
-      }
-    }
-
-    const hdf5::Handle index_group(H5Gopen2(file.get(), store_schema::kIndexGroup, H5P_DEFAULT),
-                                   H5Gclose, path_, "not a hint store: cannot open group /index");
-    const RawIndex index =
-        ReadRawIndex(store_schema::OpenIndex(index_group.get(), rows, path_), rows, path_);
-    result_.rows = rows;
-    if (rows == 0) {
-      Add(StoreHealth::kDamaged, "",
-          "the store holds no images (generate never writes an empty store)");
-    }
-    CheckRows(index, attributes, disparity, setting);
-    if (split != nullptr) CheckSplit(*split, attributes, ReadShard(file.get()), index);
+    if (!CanOpenFile()) return;
+    OpenedStore store = OpenStore(path_, false);
+    CheckAttributes(store.file.get(), store.schema_version, store.attributes);
+    confidence_ = std::move(store.confidence);
+    const RawIndex index = ReadRawIndex(store.index, store.rows, path_);
+    result_.rows = store.rows;
+    CheckRows(index, store.attributes, store.disparity, store.setting);
+    if (split != nullptr) CheckSplit(*split, store.attributes, store.shard, index);
   }
 
  private:
-  // The open file; an invalid handle, with the finding added, when HDF5 cannot open it.
-  hdf5::Handle OpenFile() {
+  // Whether HDF5 opens the file; when not, with the finding added.
+  bool CanOpenFile() {
     try {
-      return hdf5::Handle(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path_,
-                          "HDF5 cannot open it");
+      hdf5::Handle(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path_,
+                   "HDF5 cannot open it");
+      return true;
     } catch (const StoreError& error) {
       if (result_.partial) {
         Add(StoreHealth::kIncomplete, "",
@@ -148,25 +122,16 @@ class Verifier {
         Add(StoreHealth::kDamaged, "",
             "HDF5 cannot open it, it is truncated or not an HDF5 file: " + error.InnermostCause());
       }
-      return {};
+      return false;
     }
   }
 
-  void CheckAttributes(hid_t file, const StoreAttributes& attributes) {
-    const HintCamera& camera = attributes.camera;
-    if (!WithinImageLimits(camera.width, camera.height)) {
-      throw StoreError(
-          path_, fmt::format("bad attributes: hint size {}x{} (at most {} px a side, {} px in all)",
-                             camera.width, camera.height, kMaxImageSide, kMaxImagePixels));
-    }
-    for (const float value : {camera.fx, camera.fy, camera.cx, camera.cy, camera.baseline}) {
-      if (!(std::isfinite(value) && value > 0)) {
-        Add(StoreHealth::kDamaged, "",
-            fmt::format("bad attributes: camera fx {} fy {} cx {} cy {} baseline {} must all be "
-                        "positive",
-                        camera.fx, camera.fy, camera.cx, camera.cy, camera.baseline));
-        break;
-      }
+  // The attributes beyond OpenStore's checks, and their digest, each problem a finding.
+  void CheckAttributes(hid_t file, int schema_version, const StoreAttributes& attributes) {
+    try {
+      CheckAttributesDigest(file, schema_version >= 4, path_);
+    } catch (const StoreError& error) {
+      Add(StoreHealth::kDamaged, "", error.WithoutPath());
     }
     const std::vector<SweepSetting>& settings = attributes.sweep.settings;
     if (settings.empty() || settings.size() >= kHoleSetting) {
@@ -192,31 +157,6 @@ class Verifier {
         Add(StoreHealth::kDamaged, "", fmt::format("bad attributes: '{}' is missing", name));
       }
     }
-  }
-
-  // Checks a [N,H,W] hint dataset of `file_type` in (1,H,W) chunks; returns N.
-  size_t CheckHintDataset(const hdf5::Handle& dataset, const char* name, hid_t file_type,
-                          const StoreAttributes& attributes) {
-    const std::string what = fmt::format("cannot inspect /hints/{}", name);
-    const hdf5::Handle type(H5Dget_type(dataset.get()), H5Tclose, path_, what);
-    const std::vector<hsize_t> shape = hdf5::DatasetShape(dataset.get(), path_);
-    const hsize_t height = attributes.camera.height, width = attributes.camera.width;
-    if (H5Tequal(type.get(), file_type) <= 0 || shape.size() != 3 || shape[1] != height ||
-        shape[2] != width) {
-      throw StoreError(
-          path_, fmt::format("not a hint store: /hints/{} must be [N,{},{}] of {}", name, height,
-                             width, file_type == H5T_STD_I16LE ? "int16" : "uint8"));
-    }
-    const hdf5::Handle properties(H5Dget_create_plist(dataset.get()), H5Pclose, path_, what);
-    hsize_t chunk[3] = {0, 0, 0};
-    if (H5Pget_layout(properties.get()) != H5D_CHUNKED ||
-        H5Pget_chunk(properties.get(), 3, chunk) != 3 || chunk[0] != 1 || chunk[1] != height ||
-        chunk[2] != width) {
-      throw StoreError(path_, fmt::format("not a hint store: /hints/{} is not stored in chunks of "
-                                          "one image (1,{},{})",
-                                          name, height, width));
-    }
-    return shape[0];
   }
 
   void CheckRows(const RawIndex& index, const StoreAttributes& attributes,
@@ -392,23 +332,6 @@ class Verifier {
           fmt::format("... and {} more differences from {}", differences.size() - listed,
                       split.path));
     }
-  }
-
-  // The shard placement of a shard store; nullopt for a store of a whole split.
-  std::optional<ShardPlacement> ReadShard(hid_t file) const {
-    if (!hdf5::HasAttribute(file, shard_attribute::kIndex, path_)) return std::nullopt;
-    ShardPlacement shard;
-    shard.index = hdf5::ReadIntAttribute(file, shard_attribute::kIndex, path_);
-    shard.count = hdf5::ReadIntAttribute(file, shard_attribute::kCount, path_);
-    const int32_t first_row = hdf5::ReadIntAttribute(file, shard_attribute::kFirstRow, path_);
-    const int32_t split_rows = hdf5::ReadIntAttribute(file, shard_attribute::kSplitRows, path_);
-    if (first_row < 0 || split_rows < 0) {
-      throw StoreError(path_, fmt::format("bad shard attributes: first row {} of {} rows",
-                                          first_row, split_rows));
-    }
-    shard.first_row = static_cast<size_t>(first_row);
-    shard.split_rows = static_cast<size_t>(split_rows);
-    return shard;
   }
 
   StoreVerification& result_;

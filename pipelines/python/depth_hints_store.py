@@ -12,19 +12,60 @@ precomputed indices, and the depth conversion as a table lookup over the 65,536 
 computed once with the reference's float32 operations (so the bits are the same).
 """
 
+import hashlib
 import os
 
 import h5py
 import numpy as np
 
-SUPPORTED_SCHEMA_VERSIONS = (1, 2, 3)  # 2: per-image calibration; 3: optional confidence
+# 2: per-image calibration; 3: optional confidence; 4: sealed (attributes_sha256, Fletcher-32)
+SUPPORTED_SCHEMA_VERSIONS = (1, 2, 3, 4)
+MAX_STORE_ROWS = 1_000_000  # as the C++ reader: the most rows a store may have
 _DISPARITY_SCALE = 16  # raw SGBM disparities are fixed point with 4 fractional bits
 _STATUS_DONE = 1
 _DEPTH_EPSILON = np.float32(1e-7)  # the reference's guard in fx * baseline / (d + 1e-7)
+_DIGEST = "attributes_sha256"
+# The reference camera every store has, as factors of the hint width or height (or a constant).
+_CAMERA = (("fx", 0.58, 2), ("fy", 1.92, 1), ("cx", 0.5, 2), ("cy", 0.5, 1), ("baseline", 0.1, 0))
+_INDEX_DTYPES = {"frame": "<i4", "source_width": "<i4", "source_height": "<i4",
+                 "coverage": "<f4", "status": "|i1", "fx": "<f4", "baseline": "<f4",
+                 "doffs": "<f4"}
+_INDEX_TEXT = ("sequence", "error", "image_path")
+_OPTIONAL_INDEX = ("fx", "baseline", "doffs", "image_path")  # absent from older schemas
 
 
 class HintStoreError(LookupError):
     """An image the store does not hold, or a file that is not a readable hint store."""
+
+
+def canonical_attributes(handle):
+    """The canonical bytes of every root attribute but attributes_sha256 (docs/store-format.md,
+    "Integrity"): per attribute in name order, name NUL tag NUL dims NUL length NUL value."""
+    parts = []
+    for name in sorted(handle.attrs.keys()):
+        if name == _DIGEST:
+            continue
+        attribute = h5py.h5a.open(handle.id, name.encode())
+        dtype, shape = attribute.dtype, attribute.shape
+        string = h5py.check_string_dtype(dtype)
+        if string is not None and string.length is None and shape == ():
+            tag, value = "str", handle.attrs[name]
+            value = value.encode("utf-8") if isinstance(value, str) else bytes(value)
+        elif string is None and dtype.kind in "iuf":
+            tag = f"{dtype.kind}{dtype.itemsize}"
+            value = np.asarray(handle.attrs[name], dtype=dtype.newbyteorder("<")).tobytes()
+        else:
+            raise HintStoreError(f"{handle.filename}: bad hint store: attribute '{name}' has a "
+                                 "type hint stores do not use")
+        dims = ",".join(str(extent) for extent in shape)
+        parts.append(b"\0".join([name.encode(), tag.encode(), dims.encode(),
+                                  str(len(value)).encode(), value]))
+    return b"".join(parts)
+
+
+def attributes_digest(handle):
+    """The hex SHA-256 a sealed store keeps in its root attribute attributes_sha256."""
+    return hashlib.sha256(canonical_attributes(handle)).hexdigest()
 
 
 def nearest_indices(source_size, target_size):
@@ -176,9 +217,13 @@ class HintStore:
             raw[confidence < min_confidence] = 0
         return raw
 
-    @staticmethod
-    def _read_chunk(dataset, row, dtype):
-        """Row `row` of an [N, H, W] dataset, read with one HDF5 call into a new array."""
+    def _read_chunk(self, dataset, row, dtype):
+        """Row `row` of an [N, H, W] dataset, read with one HDF5 call into a new array; a done
+        row without a stored chunk (which HDF5 would read as the fill value) is damage."""
+        if dataset.id.get_chunk_info_by_coord((row, 0, 0)).byte_offset is None:
+            raise HintStoreError(f"{self.path}: damaged store: row {row} is marked done, but "
+                                 f"{dataset.name} has no chunk for it (`depth-hints verify` "
+                                 "lists all such damage)")
         _, height, width = dataset.shape
         out = np.empty((height, width), dtype=dtype)
         file_space = dataset.id.get_space()
@@ -210,17 +255,12 @@ class HintStore:
             handle = h5py.File(self.path, "r")
         except OSError as error:
             raise HintStoreError(f"{self.path}: cannot open the hint store: {error}") from None
+        try:
+            hints, index = _checked_groups(self.path, handle)
+        except BaseException:
+            handle.close()
+            raise
         attributes = handle.attrs
-        version = attributes.get("schema_version")
-        if version is None:
-            raise HintStoreError(f"{self.path}: not a hint store: no 'schema_version' attribute")
-        if int(version) not in SUPPORTED_SCHEMA_VERSIONS:
-            raise HintStoreError(f"{self.path}: unsupported hint store schema_version {version} "
-                                 f"(this reader knows {SUPPORTED_SCHEMA_VERSIONS})")
-        if int(attributes["disparity_scale"]) != _DISPARITY_SCALE:
-            raise HintStoreError(f"{self.path}: bad hint store: disparity_scale is "
-                                 f"{attributes['disparity_scale']}, expected {_DISPARITY_SCALE}")
-        index = handle["index"]
         sequences = index["sequence"].asstr()[()]
         frames = index["frame"][()]
         sides = index["side"][()]
@@ -233,14 +273,15 @@ class HintStore:
         for row in np.flatnonzero(statuses == _STATUS_DONE).tolist():
             image = (sequences[row], int(frames[row]), sides[row].decode())
             calibration = tuple(float(column[row]) for column in calibrations)
+            calibrated = not all(np.isnan(value) for value in calibration)
+            if calibrated and not (calibration[0] > 0 and calibration[1] > 0
+                                   and np.isfinite(calibration).all()):
+                raise HintStoreError(f"{self.path}: bad hint store: row {row} has a calibration "
+                                     f"that cannot be used (fx, baseline, doffs {calibration})")
             rows.setdefault(image, (row, (int(source_heights[row]), int(source_widths[row])),
-                                    None if np.isnan(calibration[0]) else calibration))
-        hints = handle["hints"]
+                                    calibration if calibrated else None))
         disparity = hints["disparity"]
         confidence = hints["confidence"] if "confidence" in hints else None
-        if confidence is not None and confidence.shape != disparity.shape:
-            raise HintStoreError(f"{self.path}: bad hint store: /hints/confidence has shape "
-                                 f"{confidence.shape}, /hints/disparity {disparity.shape}")
         fx, baseline = np.float32(attributes["fx"]), np.float32(attributes["baseline"])
         self._file = handle
         self._disparity = disparity
@@ -258,6 +299,92 @@ class HintStore:
         except KeyError:
             raise HintStoreError(f"{self.path}: no hint for '{sequence} {frame} {side}' "
                                  "(not in the store, or its hint failed)") from None
+
+
+def _hard_link(path, group, name):
+    """Fails unless `group`/`name` is a hard link of the file holding its own data."""
+    link = group.get(name, getlink=True)
+    if link is None:
+        raise HintStoreError(f"{path}: not a hint store: it has no {group.name.rstrip('/')}/{name}")
+    if not isinstance(link, h5py.HardLink):
+        kind = "a soft" if isinstance(link, h5py.SoftLink) else "an external"
+        raise HintStoreError(f"{path}: not a hint store: {group.name.rstrip('/')}/{name} is {kind} "
+                             "link, not an object of the file itself")
+    target = group[name]
+    if isinstance(target, h5py.Dataset) and (target.is_virtual or target.external):
+        raise HintStoreError(f"{path}: not a hint store: dataset {target.name} keeps its data in "
+                             "other files")
+    return target
+
+
+def _checked_groups(path, handle):
+    """/hints and /index of an open store after the checks the C++ reader makes (store_open.h):
+    schema and constants, the reference camera, the attribute digest (from schema 4), links,
+    exact dtypes, shapes, chunks and the row cap."""
+    attributes = handle.attrs
+    version = attributes.get("schema_version")
+    if version is None:
+        raise HintStoreError(f"{path}: not a hint store: no 'schema_version' attribute")
+    if int(version) not in SUPPORTED_SCHEMA_VERSIONS:
+        raise HintStoreError(f"{path}: unsupported hint store schema_version {version} "
+                             f"(this reader knows {SUPPORTED_SCHEMA_VERSIONS})")
+    if int(attributes["disparity_scale"]) != _DISPARITY_SCALE:
+        raise HintStoreError(f"{path}: bad hint store: disparity_scale is "
+                             f"{attributes['disparity_scale']}, expected {_DISPARITY_SCALE}")
+    width, height = int(attributes["width"]), int(attributes["height"])
+    if not (0 < width <= 20000 and 0 < height <= 20000 and width * height <= 100_000_000):
+        raise HintStoreError(f"{path}: bad hint store: its hint size {width}x{height} is beyond "
+                             "any image this tool makes")
+    for name, factor, axis in _CAMERA:
+        stored = attributes[name]
+        scale = {2: width, 1: height, 0: 1}[axis]
+        expected = np.float32(np.float32(factor) * np.float32(scale))
+        if not abs(float(stored) - float(expected)) <= 1e-6 * float(expected):
+            raise HintStoreError(f"{path}: bad hint store: its camera {name} is {stored}, but a "
+                                 f"store of {width}x{height} hints has {expected}")
+    if _DIGEST in attributes:
+        if attributes[_DIGEST] != attributes_digest(handle):
+            raise HintStoreError(f"{path}: damaged store: its root attributes do not match their "
+                                 f"SHA-256 '{_DIGEST}'")
+    elif int(version) >= 4:
+        raise HintStoreError(f"{path}: damaged store: its root attribute '{_DIGEST}' is missing")
+    hints = _hard_link(path, handle, "hints")
+    index = _hard_link(path, handle, "index")
+    names = ["disparity", "setting"] + (["confidence"] if "confidence" in hints else [])
+    rows = None
+    for name in names:
+        dataset = _hard_link(path, hints, name)
+        dtype = "<i2" if name == "disparity" else "|u1"
+        if (dataset.dtype.str != dtype or len(dataset.shape) != 3
+                or dataset.shape[1:] != (height, width) or dataset.chunks != (1, height, width)):
+            raise HintStoreError(f"{path}: not a hint store: /hints/{name} must be "
+                                 f"[N,{height},{width}] of {np.dtype(dtype).name} in chunks of one "
+                                 f"image, not {dataset.shape} of {dataset.dtype}")
+        if rows is not None and dataset.shape[0] != rows:
+            raise HintStoreError(f"{path}: bad hint store: the /hints datasets differ in rows")
+        rows = dataset.shape[0]
+    if rows == 0:
+        raise HintStoreError(f"{path}: bad hint store: it holds no images")
+    if rows > MAX_STORE_ROWS:
+        raise HintStoreError(f"{path}: bad hint store: /hints/disparity declares {rows} entries, "
+                             f"more than the {MAX_STORE_ROWS} rows a store may have")
+    for name in ("sequence", "frame", "side", "source_width", "source_height", "coverage",
+                 "status", "error", "fx", "baseline", "doffs", "image_path"):
+        if name in _OPTIONAL_INDEX and name not in index:
+            continue
+        column = _hard_link(path, index, name)
+        if name in _INDEX_TEXT:
+            string = h5py.check_string_dtype(column.dtype)
+            fits = string is not None and string.length is None
+        elif name == "side":
+            string = h5py.check_string_dtype(column.dtype)
+            fits = string is not None and string.length == 1
+        else:
+            fits = column.dtype.str == _INDEX_DTYPES[name]
+        if not fits or column.shape != (rows,):
+            raise HintStoreError(f"{path}: bad hint store: /index/{name} is {column.shape} of "
+                                 f"{column.dtype}, not the schema's {rows} entries of its type")
+    return hints, index
 
 
 def _depth_table(fx, baseline):

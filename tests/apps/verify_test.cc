@@ -268,7 +268,7 @@ TEST_F(VerifyTest, AStoreOfNoRowsIsNamedByEveryCommandThatReadsOne) {
       "f.attrs['shard_first_row'] = np.int32(0); f.attrs['split_rows'] = np.int32(0)");
   const std::string message = copy_.string() + ": bad hint store: it holds no images";
   EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
-  EXPECT_NE(output_.find("the store holds no images"), std::string::npos) << output_;
+  EXPECT_NE(output_.find("bad hint store: it holds no images"), std::string::npos) << output_;
   const std::string store = " " + copy_.string();
   for (const std::string& command :
        {"inspect --quiet" + store, "inspect --quiet --json" + store,
