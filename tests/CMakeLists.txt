@@ -66,6 +66,7 @@ set(fusion_test_links dh_stereo dh_image dh_synthetic)
 set(stereo_test_links dh_image dh_synthetic)
 set(synthetic_test_links dh_eval)  # reads the written disparity back with eval's KITTI reader
 set(eval_test_links dh_pipeline)
+set(store_test_links hdf5::hdf5)  # the integrity tests damage stores through HDF5 itself
 foreach(stage dataset synthetic image stereo fusion store pipeline report eval apps)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cc)
   if(NOT stage_sources)

@@ -211,9 +211,11 @@ Handle CreateColumn(hid_t parent, const char* name, hid_t file_type, hsize_t row
   const Handle space(H5Screate_simple(1, &rows, nullptr), H5Sclose, path,
                      "cannot create a dataspace");
   const Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, path, what);
-  const hsize_t chunk = std::clamp<hsize_t>(rows, 1, kColumnChunkRows);
-  Check(H5Pset_chunk(properties.get(), 1, &chunk), path, what);
-  Check(H5Pset_fletcher32(properties.get()), path, what);
+  if (H5Tis_variable_str(file_type) == 0) {  // HDF5 filters no variable-length data
+    const hsize_t chunk = std::clamp<hsize_t>(rows, 1, kColumnChunkRows);
+    Check(H5Pset_chunk(properties.get(), 1, &chunk), path, what);
+    Check(H5Pset_fletcher32(properties.get()), path, what);
+  }
   return Handle(
       H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, properties.get(), H5P_DEFAULT),
       H5Dclose, path, what);

@@ -94,8 +94,9 @@ std::vector<int32_t> ReadIntArrayAttribute(hid_t object, const char* name, const
 
 // Rows per chunk of an index column.
 constexpr hsize_t kColumnChunkRows = 16384;
-// Creates a one-dimensional dataset of `rows` elements of `file_type`, in chunks of
-// kColumnChunkRows rows, each with HDF5's Fletcher-32 checksum.
+// Creates a one-dimensional dataset of `rows` elements of `file_type`: in chunks of
+// kColumnChunkRows rows, each with HDF5's Fletcher-32 checksum; variable-length strings, which
+// HDF5 does not filter, contiguous (their digest: store_schema::IndexTextDigest).
 Handle CreateColumn(hid_t parent, const char* name, hid_t file_type, hsize_t rows,
                     const std::string& path);
 // Opens a dataset that is a hard link of the file holding its own data: fails on an external or

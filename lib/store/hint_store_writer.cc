@@ -178,6 +178,7 @@ HintStoreWriter::HintStoreWriter(const std::string& path, const StoreAttributes&
     record.error.clear();
   }
   store_schema::WriteIndexIds(impl.index, 0, pending.data(), pending.size(), path);
+  store_schema::SealIndexText(impl.index, path);
   store_schema::WriteIndexCalibration(impl.index, 0, pending.data(), pending.size(), path);
   store_schema::WriteIndexOutcomes(impl.index, 0, pending.data(), pending.size(), true, path);
 }

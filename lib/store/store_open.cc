@@ -116,6 +116,7 @@ OpenedStore OpenStore(const std::string& path, bool check_digest) {
   store.rows = rows;
   const hdf5::Handle index = OpenGroup(file, store_schema::kIndexGroup, path);
   store.index = store_schema::OpenIndex(index.get(), rows, path);
+  store.index.sealed = store.schema_version >= 4;
   if (check_digest) CheckAttributesDigest(file, store.schema_version >= 4, path);
   return store;
 }

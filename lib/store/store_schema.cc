@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "dataset/input_text.h"
+#include "dataset/split_list.h"
 #include "image/image_io.h"
 
 namespace depth_hints::store_schema {
@@ -148,6 +149,18 @@ void CheckCamera(const HintCamera& camera, const std::string& path) {
                                          expected));
     }
   }
+}
+
+std::string IndexTextSha256(const std::vector<std::string>& sequence,
+                            const std::vector<std::string>& image_path) {
+  std::string bytes;
+  for (const std::vector<std::string>* column : {&sequence, &image_path}) {
+    for (const std::string& text : *column) {
+      bytes += text;
+      bytes += '\0';
+    }
+  }
+  return Sha256Hex(bytes);
 }
 
 }  // namespace
@@ -377,14 +390,38 @@ void WriteIndexOutcomes(const IndexDatasets& index, size_t first, const ImageRec
   write(index.status, hdf5::TypeOf<int8_t>::Memory(), status.data());
 }
 
+void SealIndexText(const IndexDatasets& index, const std::string& path) {
+  hdf5::WriteAttribute(index.sequence.get(), kIndexTextDigest,
+                       IndexTextSha256(hdf5::ReadStringColumn(index.sequence.get(), path),
+                                       hdf5::ReadStringColumn(index.image_path.get(), path)),
+                       path);
+}
+
+void CheckIndexText(const IndexDatasets& index, const std::vector<std::string>& sequence,
+                    const std::vector<std::string>& image_path, const std::string& path) {
+  if (!hdf5::HasAttribute(index.sequence.get(), kIndexTextDigest, path)) {
+    if (!index.sealed) return;
+    throw StoreError(path, fmt::format("damaged store: /{}/sequence has lost its attribute '{}' "
+                                       "(every store of this schema has it)",
+                                       kIndexGroup, kIndexTextDigest));
+  }
+  if (hdf5::ReadStringAttribute(index.sequence.get(), kIndexTextDigest, path) !=
+      IndexTextSha256(sequence, image_path)) {
+    throw StoreError(path, fmt::format("damaged store: the sequences or image paths of /{} do not "
+                                       "match their SHA-256 '{}'",
+                                       kIndexGroup, kIndexTextDigest));
+  }
+}
+
 std::vector<ImageRecord> ReadIndex(const IndexDatasets& index, size_t rows,
                                    const std::string& path) {
   const std::vector<std::string> sequence = hdf5::ReadStringColumn(index.sequence.get(), path);
   const std::vector<std::string> error = hdf5::ReadStringColumn(index.error.get(), path);
+  const bool has_image_path = index.image_path.get() != H5I_INVALID_HID;
   const std::vector<std::string> image_path =
-      index.image_path.get() != H5I_INVALID_HID
-          ? hdf5::ReadStringColumn(index.image_path.get(), path)
-          : std::vector<std::string>(rows);
+      has_image_path ? hdf5::ReadStringColumn(index.image_path.get(), path)
+                     : std::vector<std::string>();
+  CheckIndexText(index, sequence, image_path, path);
   const std::vector<int32_t> frame = ReadNumbers<int32_t>(index.frame, rows, path);
   const std::vector<int32_t> source_width = ReadNumbers<int32_t>(index.source_width, rows, path);
   const std::vector<int32_t> source_height = ReadNumbers<int32_t>(index.source_height, rows, path);
@@ -419,7 +456,7 @@ std::vector<ImageRecord> ReadIndex(const IndexDatasets& index, size_t rows,
     record.coverage = coverage[row];
     record.status = static_cast<ImageStatus>(status[row]);
     record.error = error[row];
-    record.image_path = image_path[row];
+    if (has_image_path) record.image_path = image_path[row];
     if (calibration.size() == std::size(kCalibrationColumns) &&
         !(std::isnan(calibration[0][row]) && std::isnan(calibration[1][row]) &&
           std::isnan(calibration[2][row]))) {

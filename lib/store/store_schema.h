@@ -33,7 +33,13 @@ struct IndexDatasets {
   hdf5::Handle sequence, frame, side, source_width, source_height, coverage, status, error;
   hdf5::Handle fx, baseline, doffs;
   hdf5::Handle image_path;  // not open for stores before schema 3
+  bool sealed = false;      // schema 4 and later: the id texts must have their digest
 };
+
+// The attribute of /index/sequence that seals the id texts (schema 4): the hex SHA-256 of every
+// stored sequence, then every image_path (none before schema 3), each followed by a NUL byte.
+// Variable-length strings live outside the datasets' chunks, which Fletcher-32 covers.
+constexpr char kIndexTextDigest[] = "text_sha256";
 
 IndexDatasets CreateIndex(hid_t index_group, size_t rows, const std::string& path);
 // Opens /index; throws StoreError unless every dataset holds `rows` entries of exactly the type
@@ -51,6 +57,13 @@ void WriteIndexIds(const IndexDatasets& index, size_t first, const ImageRecord* 
 // heap, which keeps per-image updates cheap.
 void WriteIndexOutcomes(const IndexDatasets& index, size_t first, const ImageRecord* records,
                         size_t count, bool with_error, const std::string& path);
+// Writes kIndexTextDigest over the id texts as stored now; call once they are written.
+void SealIndexText(const IndexDatasets& index, const std::string& path);
+// Throws StoreError "damaged store: ..." unless the id texts read (`image_path` empty for a store
+// without the column) match kIndexTextDigest; when it is missing, only if `index.sealed`.
+void CheckIndexText(const IndexDatasets& index, const std::vector<std::string>& sequence,
+                    const std::vector<std::string>& image_path, const std::string& path);
+// Reads every row, checking the id texts (CheckIndexText) and each calibration.
 std::vector<ImageRecord> ReadIndex(const IndexDatasets& index, size_t rows,
                                    const std::string& path);
 

@@ -40,7 +40,7 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 
 // The index exactly as stored, so that bad values are reported rather than thrown.
 struct RawIndex {
-  std::vector<std::string> sequence, error;
+  std::vector<std::string> sequence, error, image_path;  // image_path: empty before schema 3
   std::vector<int32_t> frame, source_width, source_height;
   std::vector<float> coverage;
   std::vector<int8_t> status;
@@ -60,6 +60,9 @@ RawIndex ReadRawIndex(const store_schema::IndexDatasets& index, size_t rows,
   RawIndex raw;
   raw.sequence = hdf5::ReadStringColumn(index.sequence.get(), path);
   raw.error = hdf5::ReadStringColumn(index.error.get(), path);
+  if (index.image_path.get() != H5I_INVALID_HID) {
+    raw.image_path = hdf5::ReadStringColumn(index.image_path.get(), path);
+  }
   raw.frame = ReadNumbers<int32_t>(index.frame, rows, path);
   raw.source_width = ReadNumbers<int32_t>(index.source_width, rows, path);
   raw.source_height = ReadNumbers<int32_t>(index.source_height, rows, path);
@@ -100,6 +103,11 @@ class Verifier {
     CheckAttributes(store.file.get(), store.schema_version, store.attributes);
     confidence_ = std::move(store.confidence);
     const RawIndex index = ReadRawIndex(store.index, store.rows, path_);
+    try {
+      store_schema::CheckIndexText(store.index, index.sequence, index.image_path, path_);
+    } catch (const StoreError& error) {
+      Add(StoreHealth::kDamaged, "", error.WithoutPath());
+    }
     result_.rows = store.rows;
     CheckRows(index, store.attributes, store.disparity, store.setting);
     if (split != nullptr) CheckSplit(*split, store.attributes, store.shard, index);

@@ -61,7 +61,7 @@ rows = [
 {rows}]
 f = h5py.File('hints.h5', 'r')
 a = f.attrs
-for name, value in [('schema_version', 3), ('width', W), ('height', H), ('disparity_scale', 16),
+for name, value in [('schema_version', 4), ('width', W), ('height', H), ('disparity_scale', 16),
                     ('hole_setting', 255), ('hole_disparity', 0), ('sgbm_p1', {p1}),
                     ('sgbm_p2', {p2}), ('sgbm_speckle_range', {speckle_range}),
                     ('sgbm_speckle_window_size', {speckle_window_size})]:

@@ -171,9 +171,10 @@ StoreAttributes SzipAttributes(cv::Size size) {
 }
 
 // A --codec szip store: the C++ reader returns every hint bit for bit, and its SZIP chunks are
-// the bytes HDF5 itself writes through H5Pset_szip (h5py decodes ours and encodes theirs:
-// Debian's h5py reads and writes SZIP). Where SZIP does not shrink the data (the random hints)
-// HDF5 stores the chunk unfiltered; ours stays SZIP-coded, a little larger, and decodes the same.
+// the bytes HDF5 itself writes through H5Pset_szip + H5Pset_fletcher32 (h5py decodes ours and
+// encodes theirs: Debian's h5py reads and writes SZIP). Where SZIP does not shrink the data (the
+// random hints) HDF5 skips SZIP for the chunk; ours stays SZIP-coded, a little larger, and
+// decodes the same.
 TEST(HintEncodingTest, SzipChunksRoundTripAndAreHdf5sOwnBytes) {
   ASSERT_EQ(StoreCodecUnavailable(StoreCodec::kSzip), "") << "Debian's HDF5 has SZIP";
   const auto dir = MakeScratchDir("szip_store");
@@ -212,9 +213,10 @@ for size in ('1024x320', '37x19', '5000x16'):
         assert ours.attrs['codec'] == 'szip'
         d = ours['hints']['disparity']
         assert d.compression == 'szip' and d.compression_opts == ('nn', 8), d.compression_opts
+        assert d.fletcher32
         t = theirs.create_dataset('disparity', shape=d.shape, dtype=d.dtype, chunks=d.chunks,
                                   compression='szip', compression_opts=('nn', 8),
-                                  fillvalue=d.fillvalue)
+                                  fletcher32=True, fillvalue=d.fillvalue)
         assert d.id.get_create_plist().get_filter(0)[:3] == t.id.get_create_plist().get_filter(0)[:3]
         for i in range(d.shape[0]):
             t[i] = d[i]

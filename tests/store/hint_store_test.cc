@@ -271,7 +271,7 @@ TEST(HintStoreTest, ReaderRejectsOtherHdf5FilesAndSchemaVersions) {
 import h5py, numpy as np
 h5py.File('plain.h5', 'w').create_dataset('x', data=np.arange(3))
 with h5py.File('hints.h5', 'r+') as f:
-    f.attrs['schema_version'] = np.int32(4)
+    f.attrs['schema_version'] = np.int32(5)
 )",
                       &output),
             0)
@@ -284,7 +284,7 @@ with h5py.File('hints.h5', 'r+') as f:
 
   const std::string version_message = StoreErrorMessage([&] { HintStoreReader{store.path}; });
   EXPECT_NE(version_message.find(store.path), std::string::npos) << version_message;
-  EXPECT_NE(version_message.find("schema_version 4"), std::string::npos) << version_message;
+  EXPECT_NE(version_message.find("schema_version 5"), std::string::npos) << version_message;
 }
 
 TEST(HintStoreTest, ReadsSchema1StoresWithoutCalibration) {
@@ -294,6 +294,7 @@ TEST(HintStoreTest, ReadsSchema1StoresWithoutCalibration) {
   ASSERT_EQ(RunPython(dir, R"(
 import h5py, numpy as np
 with h5py.File('hints.h5', 'r+') as f:
+    del f.attrs['attributes_sha256']  # schema 1 had no digest
     f.attrs['schema_version'] = np.int32(1)
     for name in ('fx', 'baseline', 'doffs'):
         del f['index'][name]
