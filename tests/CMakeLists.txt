@@ -160,11 +160,13 @@ foreach(script reader_parity_test reader_dataloader_test)
     FIXTURES_REQUIRED "python_reader_store;python_reader_package" SKIP_RETURN_CODE 77
     TIMEOUT 600 LABELS system)
 endforeach()
-add_test(NAME python_reader.reader_confidence_test
-  COMMAND ${python_reader_venv}/bin/python
-    ${CMAKE_CURRENT_SOURCE_DIR}/python/reader_confidence_test.py)
-set_tests_properties(python_reader.reader_confidence_test PROPERTIES
-  FIXTURES_REQUIRED python_reader_package TIMEOUT 300 LABELS system)
+# Stores made with h5py in the test itself: confidence, and the checks of the reader.
+foreach(script reader_confidence_test reader_integrity_test)
+  add_test(NAME python_reader.${script}
+    COMMAND ${python_reader_venv}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}.py)
+  set_tests_properties(python_reader.${script} PROPERTIES
+    FIXTURES_REQUIRED python_reader_package TIMEOUT 300 LABELS system)
+endforeach()
 # The speed script runs (one pass, so it is quick) and reports; its figures are not asserted.
 add_test(NAME python_reader.benchmark_script
   COMMAND ${python_reader_venv}/bin/python ${PROJECT_SOURCE_DIR}/pipelines/python/benchmark_reader.py

@@ -17,14 +17,22 @@ HEIGHT, WIDTH = 256, 256  # 65,536 pixels: every int16 value once
 
 
 def write_store(path, disparity, confidence=None, schema_version=3, failed_rows=()):
-    count = disparity.shape[0]
+    """A store of every dataset and attribute the reader checks, as a schema `schema_version`
+    store without digests (schema 4 stores get them: attributes_digest)."""
+    count, height, width = disparity.shape
     with h5py.File(path, "w") as file:
         file.attrs["schema_version"] = np.int32(schema_version)
         file.attrs["disparity_scale"] = np.int32(16)
-        file.attrs["fx"] = np.float32(0.58 * disparity.shape[2])
-        file.attrs["baseline"] = np.float32(0.1)
+        file.attrs["width"], file.attrs["height"] = np.int32(width), np.int32(height)
+        # The reference camera, in float32 as the C++ writer computes it.
+        for name, factor, extent in (("fx", 0.58, width), ("fy", 1.92, height),
+                                     ("cx", 0.5, width), ("cy", 0.5, height), ("baseline", 0.1, 1)):
+            file.attrs[name] = np.float32(np.float32(factor) * np.float32(extent))
         chunks = (1,) + disparity.shape[1:]
         file.create_dataset("hints/disparity", data=disparity, chunks=chunks, shuffle=True,
+                            compression="gzip", compression_opts=4)
+        setting = np.where(disparity > 0, 1, 255).astype(np.uint8)
+        file.create_dataset("hints/setting", data=setting, chunks=chunks, shuffle=True,
                             compression="gzip", compression_opts=4)
         if confidence is not None:
             file.create_dataset("hints/confidence", data=confidence, chunks=chunks, shuffle=True,
@@ -35,11 +43,15 @@ def write_store(path, disparity, confidence=None, schema_version=3, failed_rows=
                                      dtype=h5py.string_dtype())
         index["frame"] = np.arange(count, dtype=np.int32)
         index["side"] = np.array([b"l"] * count, dtype="S1")
-        status = np.ones(count, np.uint8)
+        status = np.ones(count, np.int8)
         status[list(failed_rows)] = 2
         index["status"] = status
         index["source_height"] = np.full(count, 375, np.int32)
         index["source_width"] = np.full(count, 1242, np.int32)
+        index["coverage"] = np.full(count, 0.5, np.float32)
+        index["error"] = np.array([""] * count, dtype=h5py.string_dtype())
+        if schema_version >= 4:
+            file.attrs["attributes_sha256"] = depth_hints_store.attributes_digest(file)
 
 
 def every_int16_value(seed):
@@ -138,9 +150,9 @@ class ReaderOnHandMadeStores(unittest.TestCase):
         with self.assertRaisesRegex(depth_hints_store.HintStoreError, "no hint for 'seq/1 1 l'"):
             store.hint("seq/1", 1, "l")
         future = os.path.join(self.folder.name, "future.h5")
-        write_store(future, self.disparity, schema_version=4)
+        write_store(future, self.disparity, schema_version=5)
         with self.assertRaisesRegex(depth_hints_store.HintStoreError,
-                                    "unsupported hint store schema_version 4"):
+                                    "unsupported hint store schema_version 5"):
             depth_hints_store.HintStore(future).hint("seq/0", 0, "l")
 
 
