@@ -152,7 +152,7 @@ add_test(NAME python_reader.make_store
     ${PROJECT_SOURCE_DIR}/data_manifests/kitti_raw_reference_hints.txt ${python_reader_dir})
 set_tests_properties(python_reader.make_store PROPERTIES
   FIXTURES_SETUP python_reader_store SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS system)
-foreach(script reader_parity_test reader_dataloader_test)
+foreach(script reader_parity_test reader_dataloader_test reader_flip_campaign_test)
   add_test(NAME python_reader.${script}
     COMMAND ${python_reader_venv}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}.py
       ${python_reader_dir})

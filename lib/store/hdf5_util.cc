@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <fstream>
 #include <utility>
 
 #include "store/hint_store.h"
@@ -290,6 +291,21 @@ std::string ChunkLayout(hid_t dataset, const std::string& path) {
     layout += fmt::format("; filter {} flags {} ({})", id, flags, fmt::join(parameters, " "));
   }
   return layout;
+}
+
+std::string ContiguousBytes(hid_t dataset, const std::string& path) {
+  const haddr_t offset = H5Dget_offset(dataset);
+  const hsize_t size = H5Dget_storage_size(dataset);
+  if (offset == HADDR_UNDEF) {
+    H5Eclear2(H5E_DEFAULT);
+    throw StoreError(path, "a variable-length string column is not stored contiguously");
+  }
+  std::ifstream file(path, std::ios::binary);
+  std::string bytes(size, '\0');
+  file.seekg(static_cast<std::streamoff>(offset));
+  file.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (!file) throw StoreError(path, "cannot read the stored bytes of an index column");
+  return bytes;
 }
 
 bool HasChunk(hid_t dataset, hsize_t row) {

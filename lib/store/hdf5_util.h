@@ -110,6 +110,9 @@ void CheckStorage(hid_t dataset, hsize_t elements, const std::string& path, cons
 // pipeline with its flags and parameters, in order (a contiguous dataset: "contiguous"). Two
 // datasets of one element type with equal layouts store an image in the same bytes.
 std::string ChunkLayout(hid_t dataset, const std::string& path);
+// The bytes a contiguous dataset keeps in the file at `path`, read from the file itself (not
+// through HDF5); fails for a dataset that is not stored contiguously.
+std::string ContiguousBytes(hid_t dataset, const std::string& path);
 // Whether the chunk holding row `row` of a chunked [N,H,W] dataset is stored.
 bool HasChunk(hid_t dataset, hsize_t row);
 // The dimensions of a dataset.

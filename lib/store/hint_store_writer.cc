@@ -238,6 +238,7 @@ void HintStoreWriter::Flush() {
 void HintStoreWriter::Close() {
   Impl& impl = *impl_;
   store_schema::IndexDatasets& index = impl.index;
+  store_schema::SealIndexStorage(impl.file.get(), index, impl.path);
   if (impl.confidence.get() != H5I_INVALID_HID) {
     hdf5::Check(impl.confidence.Close(), impl.path, "cannot close a dataset of the hint store");
   }

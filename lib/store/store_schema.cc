@@ -163,6 +163,14 @@ std::string IndexTextSha256(const std::vector<std::string>& sequence,
   return Sha256Hex(bytes);
 }
 
+std::string IndexStorageSha256(const IndexDatasets& index, const std::string& path) {
+  std::string bytes;
+  for (const hdf5::Handle* column : {&index.sequence, &index.error, &index.image_path}) {
+    if (column->get() != H5I_INVALID_HID) bytes += hdf5::ContiguousBytes(column->get(), path);
+  }
+  return Sha256Hex(bytes);
+}
+
 }  // namespace
 
 void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::string& path) {
@@ -390,6 +398,34 @@ void WriteIndexOutcomes(const IndexDatasets& index, size_t first, const ImageRec
   write(index.status, hdf5::TypeOf<int8_t>::Memory(), status.data());
 }
 
+void SealIndexStorage(hid_t file, const IndexDatasets& index, const std::string& path) {
+  hdf5::Check(H5Fflush(file, H5F_SCOPE_LOCAL), path, "cannot flush the hint store");
+  hdf5::WriteAttribute(index.sequence.get(), kIndexStorageDigest, IndexStorageSha256(index, path),
+                       path);
+}
+
+void CheckIndexStorage(const IndexDatasets& index, const std::string& path) {
+  if (!hdf5::HasAttribute(index.sequence.get(), kIndexStorageDigest, path)) {
+    if (!index.sealed) return;
+    throw StoreError(path, fmt::format("damaged store: /{}/sequence has lost its attribute '{}' "
+                                       "(every complete store of this schema has it)",
+                                       kIndexGroup, kIndexStorageDigest));
+  }
+  const std::string stored = hdf5::ReadStringAttribute(index.sequence.get(), kIndexStorageDigest,
+                                                       path);
+  std::string computed;
+  try {
+    computed = IndexStorageSha256(index, path);
+  } catch (const StoreError&) {
+    computed.clear();  // a column moved elsewhere: not as written
+  }
+  if (stored != computed) {
+    throw StoreError(path, fmt::format("damaged store: the string columns of /{} are not stored "
+                                       "as they were written (their SHA-256 '{}' differs)",
+                                       kIndexGroup, kIndexStorageDigest));
+  }
+}
+
 void SealIndexText(const IndexDatasets& index, const std::string& path) {
   hdf5::WriteAttribute(index.sequence.get(), kIndexTextDigest,
                        IndexTextSha256(hdf5::ReadStringColumn(index.sequence.get(), path),
@@ -415,6 +451,7 @@ void CheckIndexText(const IndexDatasets& index, const std::vector<std::string>& 
 
 std::vector<ImageRecord> ReadIndex(const IndexDatasets& index, size_t rows,
                                    const std::string& path) {
+  CheckIndexStorage(index, path);
   const std::vector<std::string> sequence = hdf5::ReadStringColumn(index.sequence.get(), path);
   const std::vector<std::string> error = hdf5::ReadStringColumn(index.error.get(), path);
   const bool has_image_path = index.image_path.get() != H5I_INVALID_HID;

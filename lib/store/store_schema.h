@@ -57,13 +57,23 @@ void WriteIndexIds(const IndexDatasets& index, size_t first, const ImageRecord* 
 // heap, which keeps per-image updates cheap.
 void WriteIndexOutcomes(const IndexDatasets& index, size_t first, const ImageRecord* records,
                         size_t count, bool with_error, const std::string& path);
+// The attribute of /index/sequence that seals where the strings are (schema 4): the hex SHA-256
+// of the bytes /index/sequence, error and image_path keep in the file, their references to the
+// strings, which HDF5 follows unchecked (a damaged one can crash it).
+constexpr char kIndexStorageDigest[] = "text_storage_sha256";
+// Flushes `file` and writes kIndexStorageDigest; call when no index string changes any more.
+void SealIndexStorage(hid_t file, const IndexDatasets& index, const std::string& path);
+// Throws StoreError "damaged store: ..." unless the stored references match kIndexStorageDigest
+// (when it is missing: only if `index.sealed`); call before any string of the index is read.
+void CheckIndexStorage(const IndexDatasets& index, const std::string& path);
 // Writes kIndexTextDigest over the id texts as stored now; call once they are written.
 void SealIndexText(const IndexDatasets& index, const std::string& path);
 // Throws StoreError "damaged store: ..." unless the id texts read (`image_path` empty for a store
 // without the column) match kIndexTextDigest; when it is missing, only if `index.sealed`.
 void CheckIndexText(const IndexDatasets& index, const std::vector<std::string>& sequence,
                     const std::vector<std::string>& image_path, const std::string& path);
-// Reads every row, checking the id texts (CheckIndexText) and each calibration.
+// Reads every row, checking the string references (CheckIndexStorage), the id texts
+// (CheckIndexText) and each calibration.
 std::vector<ImageRecord> ReadIndex(const IndexDatasets& index, size_t rows,
                                    const std::string& path);
 

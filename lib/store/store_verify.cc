@@ -102,6 +102,9 @@ class Verifier {
     OpenedStore store = OpenStore(path_, false);
     CheckAttributes(store.file.get(), store.schema_version, store.attributes);
     confidence_ = std::move(store.confidence);
+    // A .partial store is sealed when generate closes it; before HDF5 follows a reference.
+    if (result_.partial) store.index.sealed = false;
+    store_schema::CheckIndexStorage(store.index, path_);
     const RawIndex index = ReadRawIndex(store.index, store.rows, path_);
     try {
       store_schema::CheckIndexText(store.index, index.sequence, index.image_path, path_);

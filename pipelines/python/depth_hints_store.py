@@ -20,11 +20,15 @@ import numpy as np
 
 # 2: per-image calibration; 3: optional confidence; 4: sealed (attributes_sha256, Fletcher-32)
 SUPPORTED_SCHEMA_VERSIONS = (1, 2, 3, 4)
-MAX_STORE_ROWS = 1_000_000  # as the C++ reader: the most rows a store may have
+MAX_STORE_ROWS = 1_000_000  # as the C++ reader (kMaxStoreRows): the most rows a store may have
+# As the C++ reader (WithinImageLimits): the largest hint size
+_MAX_SIDE, _MAX_PIXELS = 20_000, 50_000_000
 _DISPARITY_SCALE = 16  # raw SGBM disparities are fixed point with 4 fractional bits
 _STATUS_DONE = 1
 _DEPTH_EPSILON = np.float32(1e-7)  # the reference's guard in fx * baseline / (d + 1e-7)
 _DIGEST = "attributes_sha256"
+_TEXT_DIGEST = "text_sha256"  # attribute of /index/sequence
+_STORAGE_DIGEST = "text_storage_sha256"  # attribute of /index/sequence
 # The reference camera every store has, as factors of the hint width or height (or a constant).
 _CAMERA = (("fx", 0.58, 2), ("fy", 1.92, 1), ("cx", 0.5, 2), ("cy", 0.5, 1), ("baseline", 0.1, 0))
 _INDEX_DTYPES = {"frame": "<i4", "source_width": "<i4", "source_height": "<i4",
@@ -228,7 +232,11 @@ class HintStore:
         out = np.empty((height, width), dtype=dtype)
         file_space = dataset.id.get_space()
         file_space.select_hyperslab((row, 0, 0), (1, height, width))
-        dataset.id.read(h5py.h5s.create_simple((height, width)), file_space, out)
+        try:
+            dataset.id.read(h5py.h5s.create_simple((height, width)), file_space, out)
+        except OSError as error:  # a chunk whose checksum or compressed stream is damaged
+            raise HintStoreError(f"{self.path}: damaged store: row {row} of {dataset.name} cannot "
+                                 f"be read: {error}") from None
         return out
 
     def _gather(self, image, size, flip):
@@ -256,12 +264,22 @@ class HintStore:
         except OSError as error:
             raise HintStoreError(f"{self.path}: cannot open the hint store: {error}") from None
         try:
-            hints, index = _checked_groups(self.path, handle)
+            self._load(handle)
+        except OSError as error:  # HDF5 failed: a checksum, a compressed stream, a bad link
+            handle.close()
+            raise HintStoreError(f"{self.path}: damaged store: {error}") from None
         except BaseException:
             handle.close()
             raise
+
+    def _load(self, handle):
+        """Checks the open store and loads its index (see _checked_groups)."""
+        hints, index = _checked_groups(self.path, handle)
         attributes = handle.attrs
+        sealed = int(attributes["schema_version"]) >= 4
+        _check_index_storage(self.path, index, sealed)  # before h5py follows a string reference
         sequences = index["sequence"].asstr()[()]
+        _check_index_text(self.path, index, sequences, sealed)
         frames = index["frame"][()]
         sides = index["side"][()]
         statuses = index["status"][()]
@@ -317,6 +335,49 @@ def _hard_link(path, group, name):
     return target
 
 
+def _check_index_storage(path, index, sealed):
+    """The stored references of the string columns against the text_storage_sha256 of
+    /index/sequence (the C++ reader's CheckIndexStorage): HDF5 follows them unchecked."""
+    stored = index["sequence"].attrs.get(_STORAGE_DIGEST)
+    if stored is None:
+        if sealed:
+            raise HintStoreError(f"{path}: damaged store: /index/sequence has lost its attribute "
+                                 f"'{_STORAGE_DIGEST}'")
+        return
+    digest = hashlib.sha256()
+    with open(path, "rb") as file:
+        for name in ("sequence", "error", "image_path"):
+            if name not in index:
+                continue
+            offset = index[name].id.get_offset()
+            if offset is None:
+                digest = None
+                break
+            file.seek(offset)
+            digest.update(file.read(index[name].id.get_storage_size()))
+    if digest is None or stored != digest.hexdigest():
+        raise HintStoreError(f"{path}: damaged store: the string columns of /index are not stored "
+                             f"as they were written (their SHA-256 '{_STORAGE_DIGEST}' differs)")
+
+
+def _check_index_text(path, index, sequences, sealed):
+    """The sequences and image paths against the text_sha256 of /index/sequence (the C++
+    reader's CheckIndexText); a sealed store (schema 4) must have it."""
+    stored = index["sequence"].attrs.get(_TEXT_DIGEST)
+    if stored is None:
+        if sealed:
+            raise HintStoreError(f"{path}: damaged store: /index/sequence has lost its attribute "
+                                 f"'{_TEXT_DIGEST}'")
+        return
+    texts = list(sequences)
+    if "image_path" in index:
+        texts += list(index["image_path"].asstr()[()])
+    digest = hashlib.sha256(b"".join(text.encode("utf-8") + b"\0" for text in texts))
+    if stored != digest.hexdigest():
+        raise HintStoreError(f"{path}: damaged store: the sequences or image paths of /index do "
+                             f"not match their SHA-256 '{_TEXT_DIGEST}'")
+
+
 def _checked_groups(path, handle):
     """/hints and /index of an open store after the checks the C++ reader makes (store_open.h):
     schema and constants, the reference camera, the attribute digest (from schema 4), links,
@@ -332,7 +393,8 @@ def _checked_groups(path, handle):
         raise HintStoreError(f"{path}: bad hint store: disparity_scale is "
                              f"{attributes['disparity_scale']}, expected {_DISPARITY_SCALE}")
     width, height = int(attributes["width"]), int(attributes["height"])
-    if not (0 < width <= 20000 and 0 < height <= 20000 and width * height <= 100_000_000):
+    if not (0 < width <= _MAX_SIDE and 0 < height <= _MAX_SIDE
+            and width * height <= _MAX_PIXELS):
         raise HintStoreError(f"{path}: bad hint store: its hint size {width}x{height} is beyond "
                              "any image this tool makes")
     for name, factor, axis in _CAMERA:

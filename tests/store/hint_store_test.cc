@@ -63,18 +63,6 @@ bool SameImage(const cv::Mat& a, const cv::Mat& b) {
   return true;
 }
 
-// The message of the StoreError `action` throws; fails the test when it throws nothing.
-template <typename Action>
-std::string StoreErrorMessage(Action action) {
-  try {
-    action();
-  } catch (const StoreError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no StoreError thrown";
-  return "";
-}
-
 TEST(HintStoreTest, AttributesRoundTrip) {
   const auto dir = MakeScratchDir("attributes");
   const TestStore store = WriteTestStore(dir, {40, 16}, 3, 1);

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <random>
 
@@ -22,30 +23,27 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The message of the StoreError `action` throws; empty (and a failure) when it throws none.
-template <typename Action>
-std::string RefusalOf(Action action) {
-  try {
-    action();
-  } catch (const StoreError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no StoreError thrown";
-  return "";
-}
-
-// A store of `rows` done rows of random hints at 256x64 (fx 148.48), written with `codec`.
+// A store of `rows` done rows of random hints at 256x64 (fx 148.48), written with `codec`; with
+// `confidence`, /hints/confidence too and a last row that failed.
 std::string WriteDoneStore(const fs::path& dir, const std::string& name, StoreCodec codec,
-                           size_t rows = 3, unsigned seed = 5) {
+                           size_t rows = 3, unsigned seed = 5, bool confidence = false) {
   const std::string path = (dir / name).string();
   StoreAttributes attributes = TestAttributes(256, 64);
   attributes.codec = codec;
+  if (confidence) attributes.confidence_scale = "test: 255 = sure";
   std::vector<ImageRecord> records;
   for (size_t row = 0; row < rows; ++row) records.push_back(TestRecord(row));
   HintStoreWriter writer(path, attributes, records);
   std::mt19937 rng(seed);
   for (size_t row = 0; row < rows; ++row) {
-    const FusedHint hint = RealisticHint(rng, {256, 64});
+    if (confidence && row + 1 == rows) {
+      records[row].status = ImageStatus::kFailed;
+      records[row].error = "cannot read image_02/0000000011.png: no such file";
+      writer.WriteFailure(row, records[row]);
+      continue;
+    }
+    FusedHint hint = RealisticHint(rng, {256, 64});
+    if (confidence) hint.confidence = cv::Mat(hint.disparity > 0) / 255 * 200;
     records[row].status = ImageStatus::kDone;
     records[row].coverage = Coverage(hint);
     writer.WriteHint(row, EncodeHint(hint, kDefaultDeflateLevel, codec), records[row]);
@@ -70,6 +68,7 @@ std::string EverythingRead(const std::string& path) {
     const FusedHint hint = reader.ReadHint(row);
     all.append(hint.disparity.ptr<char>(), hint.disparity.total() * hint.disparity.elemSize());
     all.append(hint.setting.ptr<char>(), hint.setting.total());
+    if (reader.HasConfidence()) all.append(hint.confidence.ptr<char>(), hint.confidence.total());
     const cv::Mat depth = reader.ReadDepth(row);
     all.append(depth.ptr<char>(), depth.total() * depth.elemSize());
   }
@@ -145,7 +144,7 @@ TEST(StoreIntegrity, EveryBitFlipOfAnIndexFrameIsRefused) {
   for (int bit = 0; bit < 32; ++bit) {
     const uint64_t offset = frames[0].offset + 4 + bit / 8;  // row 1's frame
     FlipFileBit(path, offset, bit % 8);
-    const std::string message = RefusalOf([&] { HintStoreReader{path}; });
+    const std::string message = StoreErrorMessage([&] { HintStoreReader{path}; });
     EXPECT_NE(message.find(path), std::string::npos) << bit << ": " << message;
     const StoreVerification verification = VerifyStore(path, "");
     EXPECT_EQ(verification.health(), StoreHealth::kDamaged) << bit;
@@ -160,7 +159,7 @@ TEST(StoreIntegrity, AChangedCameraIsRefusedWithOrWithoutTheDigest) {
   const fs::path dir = MakeScratchDir("camera");
   const std::string sealed = WriteDoneStore(dir, "sealed.h5", StoreCodec::kDeflate);
   FlipAttributeBit(sealed, "fx", 17);
-  std::string message = RefusalOf([&] { HintStoreReader{sealed}; });
+  std::string message = StoreErrorMessage([&] { HintStoreReader{sealed}; });
   EXPECT_NE(message.find(sealed + ": bad hint store: its camera fx is 150.48"), std::string::npos)
       << message;
   EXPECT_EQ(VerifyStore(sealed, "").health(), StoreHealth::kDamaged);
@@ -173,7 +172,7 @@ TEST(StoreIntegrity, AChangedCameraIsRefusedWithOrWithoutTheDigest) {
       MakeUnsealedSchema3(old);
       EXPECT_NO_THROW(HintStoreReader{old});
       SetFloatAttribute(old, name, value);
-      message = RefusalOf([&] { HintStoreReader{old}; });
+      message = StoreErrorMessage([&] { HintStoreReader{old}; });
       EXPECT_NE(message.find(old + ": bad hint store: its camera " + name), std::string::npos)
           << message;
     }
@@ -185,7 +184,7 @@ TEST(StoreIntegrity, TheAttributeDigestSealsEveryRootAttribute) {
   const std::string path = WriteDoneStore(dir, "store.h5", StoreCodec::kDeflate);
   const std::string before = EverythingRead(path);
   FlipAttributeBit(path, "tool_version", 3);
-  std::string message = RefusalOf([&] { HintStoreReader{path}; });
+  std::string message = StoreErrorMessage([&] { HintStoreReader{path}; });
   EXPECT_NE(message.find(path + ": damaged store: its root attributes do not match their SHA-256 "
                                 "'attributes_sha256'"),
             std::string::npos)
@@ -197,7 +196,7 @@ TEST(StoreIntegrity, TheAttributeDigestSealsEveryRootAttribute) {
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   H5Adelete(file, "attributes_sha256");
   H5Fclose(file);
-  message = RefusalOf([&] { HintStoreReader{path}; });
+  message = StoreErrorMessage([&] { HintStoreReader{path}; });
   EXPECT_NE(message.find("its root attribute 'attributes_sha256' is missing"), std::string::npos)
       << message;
   MakeUnsealedSchema3(path);
@@ -225,7 +224,7 @@ TEST(StoreIntegrity, HintAndIndexDatasetsOfAnotherTypeAreRefused) {
         Case{"/index/fx", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 8, "/index/fx is not of type float32"}}) {
     const std::string path = WriteDoneStore(dir, "store.h5", StoreCodec::kDeflate);
     ReplaceDataset(path, edit.dataset, edit.file_type, edit.memory_type, edit.element_size);
-    const std::string message = RefusalOf([&] { HintStoreReader{path}; });
+    const std::string message = StoreErrorMessage([&] { HintStoreReader{path}; });
     EXPECT_NE(message.find(path), std::string::npos) << message;
     EXPECT_NE(message.find(edit.expected), std::string::npos) << edit.dataset << ": " << message;
     EXPECT_EQ(VerifyStore(path, "").health(), StoreHealth::kDamaged) << edit.dataset;
@@ -248,7 +247,7 @@ TEST(StoreIntegrity, GroupsThatAreLinksAreRefused) {
         H5Lcreate_soft(moved.c_str(), file, group, H5P_DEFAULT, H5P_DEFAULT);
       }
       H5Fclose(file);
-      const std::string message = RefusalOf([&] { HintStoreReader{path}; });
+      const std::string message = StoreErrorMessage([&] { HintStoreReader{path}; });
       EXPECT_NE(message.find(path + ": not a hint store: /" + group + " is " +
                              (external ? "an external" : "a soft") + " link"),
                 std::string::npos)
@@ -278,7 +277,7 @@ TEST(StoreIntegrity, MoreRowsThanTheCapAreRefusedBeforeAllocating) {
   }
   H5Fclose(file);
   EXPECT_LT(fs::file_size(path), 1u << 20);
-  const std::string message = RefusalOf([&] { HintStoreReader{path}; });
+  const std::string message = StoreErrorMessage([&] { HintStoreReader{path}; });
   EXPECT_NE(message.find(path + ": bad hint store: /hints/disparity declares 1000001 entries, more "
                                 "than the 1000000 rows a store may have"),
             std::string::npos)
@@ -360,6 +359,91 @@ TEST(StoreIntegrity, MergeOpensOneShardAtATime) {
   ASSERT_EQ(setrlimit(RLIMIT_NOFILE, &saved), 0);
   EXPECT_EQ(error, "");
   EXPECT_EQ(HintStoreReader((dir / "merged.h5").string()).size(), 120u);
+}
+
+// What one flipped bit did: the reader refused the store (or a row), returned exactly what it
+// returned before, or returned something else (a silently wrong answer).
+enum class FlipOutcome { kRefused, kUnchanged, kChanged };
+
+struct Campaign {
+  std::string path, before;
+  int flips = 0, refused = 0, unchanged = 0;
+  std::vector<std::string> silent;  // flips whose changed values reached the reader
+  std::vector<std::string> unflagged;  // flips the reader refused but verify called whole
+
+  // Reads everything after `flip` (then undone by `undo`) and records what happened.
+  template <typename Flip, typename Undo>
+  void Try(const std::string& what, Flip flip, Undo undo) {
+    flip();
+    ++flips;
+    FlipOutcome outcome = FlipOutcome::kUnchanged;
+    try {
+      outcome = EverythingRead(path) == before ? FlipOutcome::kUnchanged : FlipOutcome::kChanged;
+    } catch (const StoreError&) {
+      outcome = FlipOutcome::kRefused;
+    }
+    if (outcome == FlipOutcome::kChanged) silent.push_back(what);
+    if (outcome == FlipOutcome::kRefused) {
+      ++refused;
+      if (VerifyStore(path, "").health() != StoreHealth::kDamaged) unflagged.push_back(what);
+    }
+    if (outcome == FlipOutcome::kUnchanged) ++unchanged;
+    undo();
+  }
+};
+
+// Item 5 of issue 25: random single-bit flips, seeded, over the stored bytes of every dataset and
+// the value of every attribute, for both codecs: no flip reaches a reader as a changed value,
+// and verify calls every store damaged that the reader refuses.
+TEST(StoreCampaign, EveryBitFlipIsRefusedOrChangesNothingAReaderReturns) {
+  const fs::path dir = MakeScratchDir("flip_campaign");
+  for (const StoreCodec codec : {StoreCodec::kDeflate, StoreCodec::kSzip}) {
+    Campaign campaign;
+    campaign.path = WriteDoneStore(dir, std::string(StoreCodecName(codec)) + ".h5", codec, 4, 8,
+                                   codec == StoreCodec::kDeflate);
+    campaign.before = EverythingRead(campaign.path);
+    std::mt19937 rng(codec == StoreCodec::kDeflate ? 11 : 12);
+    std::vector<std::string> datasets;
+    for (const char* name : {"/hints/disparity", "/hints/setting", "/hints/confidence"}) {
+      datasets.push_back(name);
+    }
+    for (const char* name : {"sequence", "frame", "side", "source_width", "source_height",
+                             "coverage", "status", "error", "fx", "baseline", "doffs",
+                             "image_path"}) {
+      datasets.push_back(std::string("/index/") + name);
+    }
+    if (codec == StoreCodec::kSzip) datasets.erase(datasets.begin() + 2);  // no confidence
+    for (const std::string& dataset : datasets) {
+      const std::vector<StoredBytes> stored = StoredBytesOf(campaign.path, dataset);
+      ASSERT_FALSE(stored.empty()) << dataset;
+      for (int k = 0; k < 12; ++k) {
+        const StoredBytes& chunk = stored[rng() % stored.size()];
+        const uint64_t offset = chunk.offset + rng() % chunk.size;
+        const int bit = static_cast<int>(rng() % 8);
+        const auto flip = [&] { FlipFileBit(campaign.path, offset, bit); };
+        campaign.Try(dataset + " byte " + std::to_string(offset), flip, flip);
+      }
+    }
+    for (const std::string& name : RootAttributeNames(campaign.path)) {
+      const size_t bits = FlipAttributeBit(campaign.path, name, 0);
+      FlipAttributeBit(campaign.path, name, 0);
+      for (int k = 0; k < 3; ++k) {
+        const size_t bit = rng() % bits;
+        const auto flip = [&] { FlipAttributeBit(campaign.path, name, bit); };
+        campaign.Try("attribute " + name + " bit " + std::to_string(bit), flip, flip);
+      }
+    }
+    EXPECT_EQ(EverythingRead(campaign.path), campaign.before) << "the flips were not undone";
+    EXPECT_TRUE(campaign.silent.empty())
+        << StoreCodecName(codec) << ": read as other values: " << ::testing::PrintToString(campaign.silent);
+    EXPECT_TRUE(campaign.unflagged.empty())
+        << StoreCodecName(codec) << ": verify saw no damage: "
+        << ::testing::PrintToString(campaign.unflagged);
+    EXPECT_GT(campaign.refused, campaign.flips * 9 / 10) << StoreCodecName(codec);
+    std::cout << StoreCodecName(codec) << ": " << campaign.flips << " flips, " << campaign.refused
+              << " refused by the reader and verify, " << campaign.unchanged
+              << " changed nothing a reader returns\n";
+  }
 }
 
 }  // namespace

@@ -19,6 +19,18 @@
 
 namespace depth_hints::testing {
 
+// The message of the StoreError `action` throws; fails the test when it throws nothing.
+template <typename Action>
+std::string StoreErrorMessage(Action action) {
+  try {
+    action();
+  } catch (const StoreError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "no StoreError thrown";
+  return "";
+}
+
 inline StoreAttributes TestAttributes(int width, int height) {
   StoreAttributes attributes;
   attributes.camera = HintCamera::Reference(width, height);
