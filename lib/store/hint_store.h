@@ -23,7 +23,8 @@
 // stores made before it) and `codec` (see StoreCodec; absent: "deflate"). All are read.
 // Schema 4 is schema 3 sealed (docs/store-format.md, "Integrity"): the root attribute
 // attributes_sha256 (see attribute_digest.h), HDF5's Fletcher-32 filter after SZIP on an SZIP
-// disparity, and the index columns in chunks with Fletcher-32.
+// disparity, the numeric index columns in chunks with Fletcher-32, and the attributes
+// text_sha256 and text_storage_sha256 of /index/sequence (see store_schema.h).
 #pragma once
 
 #include <cstdint>

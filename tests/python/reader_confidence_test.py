@@ -4,6 +4,7 @@ int16 value, and the flip/resize gather against numpy's own flip and index arith
   reader_confidence_test.py   (needs no other file)
 """
 
+import hashlib
 import os
 import tempfile
 import unittest
@@ -50,8 +51,25 @@ def write_store(path, disparity, confidence=None, schema_version=3, failed_rows=
         index["source_width"] = np.full(count, 1242, np.int32)
         index["coverage"] = np.full(count, 0.5, np.float32)
         index["error"] = np.array([""] * count, dtype=h5py.string_dtype())
-        if schema_version >= 4:
-            file.attrs["attributes_sha256"] = depth_hints_store.attributes_digest(file)
+    if schema_version >= 4:
+        seal(path)
+
+
+def seal(path):
+    """The digests of a schema 4 store (docs/store-format.md, "Integrity"), made here from their
+    definition rather than by the package under test."""
+    with h5py.File(path, "r+") as file:
+        index = file["index"]
+        texts = [t.encode() + b"\0" for t in index["sequence"].asstr()[()]]
+        index["sequence"].attrs["text_sha256"] = hashlib.sha256(b"".join(texts)).hexdigest()
+    stored = b""
+    with h5py.File(path, "r") as file, open(path, "rb") as raw:
+        for name in ("sequence", "error"):
+            raw.seek(file["index"][name].id.get_offset())
+            stored += raw.read(file["index"][name].id.get_storage_size())
+    with h5py.File(path, "r+") as file:
+        file["index/sequence"].attrs["text_storage_sha256"] = hashlib.sha256(stored).hexdigest()
+        file.attrs["attributes_sha256"] = depth_hints_store.attributes_digest(file)
 
 
 def every_int16_value(seed):
