@@ -13,10 +13,10 @@
 namespace depth_hints {
 
 struct EncodedHint {
-  cv::Size size;                         // of the hint images, checked by the writer
+  cv::Size size;  // of the hint images, checked by the writer
   // shuffle(2-byte) + deflate, or SZIP + Fletcher-32, of the int16 image
   std::vector<uint8_t> disparity_chunk;
-  std::vector<uint8_t> setting_chunk;    // shuffle(1-byte) + deflate of the uint8 image
+  std::vector<uint8_t> setting_chunk;       // shuffle(1-byte) + deflate of the uint8 image
   std::vector<uint8_t> confidence_chunk{};  // the same of the confidence; empty without one
 };
 
@@ -38,8 +38,9 @@ uint32_t Fletcher32(const uint8_t* data, size_t size);
 
 // The chunks HDF5 would store for `hint` (little-endian int16, C order) under `codec`: deflate
 // at `deflate_level` (0..9; any level decodes, the store's datasets advertise the default), and
-// for kSzip the disparity with SzipParameters followed by Fletcher32 of the SZIP bytes. The confidence is encoded when the hint has one.
-// Thread-safe; does not touch HDF5. Throws std::invalid_argument on a bad type, size or level.
+// for kSzip the disparity with SzipParameters followed by Fletcher32 of the SZIP bytes. The
+// confidence is encoded when the hint has one. Thread-safe; does not touch HDF5. Throws
+// std::invalid_argument on a bad type, size or level.
 EncodedHint EncodeHint(const FusedHint& hint, int deflate_level = kDefaultDeflateLevel,
                        StoreCodec codec = StoreCodec::kDeflate);
 

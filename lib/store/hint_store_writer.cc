@@ -35,7 +35,8 @@ void CheckSzipParameters(hid_t dataset, const HintCamera& camera, int bits, cons
 }
 
 // A [rows, H, W] dataset in chunks of one image, shuffled then deflated (with `szip`, SZIP then
-// Fletcher-32 instead), allocated chunk by chunk as images are written; unwritten images read as `fill`.
+// Fletcher-32 instead), allocated chunk by chunk as images are written; unwritten images read as
+// `fill`.
 template <typename T>
 hdf5::Handle CreateHintDataset(hid_t group, const char* name, T fill, size_t rows,
                                const HintCamera& camera, const std::string& path,
@@ -131,10 +132,10 @@ HintStoreWriter::HintStoreWriter(const std::string& path, const StoreAttributes&
   if (rows.empty() || rows.size() > kMaxStoreRows || attributes.camera.width <= 0 ||
       attributes.camera.height <= 0) {
     throw StoreError(
-        path, fmt::format("cannot create a hint store of {} rows of {}x{} hints: it needs rows and "
-                          "a size (and at most {} rows)",
-                          rows.size(), attributes.camera.width, attributes.camera.height,
-                          kMaxStoreRows));
+        path,
+        fmt::format("cannot create a hint store of {} rows of {}x{} hints: it needs rows and "
+                    "a size (and at most {} rows)",
+                    rows.size(), attributes.camera.width, attributes.camera.height, kMaxStoreRows));
   }
   Impl& impl = *impl_;
   impl.path = path;

@@ -14,9 +14,10 @@ hdf5::Handle OpenGroup(hid_t file, const char* name, const std::string& path) {
     hdf5::Fail(path, fmt::format("not a hint store: cannot open group /{}", name));
   }
   if (link.type != H5L_TYPE_HARD) {
-    throw StoreError(path, fmt::format("not a hint store: /{} is {} link, not a group of the file "
-                                       "itself",
-                                       name, link.type == H5L_TYPE_SOFT ? "a soft" : "an external"));
+    throw StoreError(path,
+                     fmt::format("not a hint store: /{} is {} link, not a group of the file "
+                                 "itself",
+                                 name, link.type == H5L_TYPE_SOFT ? "a soft" : "an external"));
   }
   return hdf5::Handle(H5Gopen2(file, name, H5P_DEFAULT), H5Gclose, path,
                       fmt::format("not a hint store: cannot open group /{}", name));
@@ -86,8 +87,8 @@ OpenedStore OpenStore(const std::string& path, bool check_digest) {
   store.setting = hdf5::OpenDataset(hints.get(), store_schema::kSettingDataset, path);
   const size_t rows = CheckHintDataset(store.disparity, store_schema::kDisparityDataset,
                                        H5T_STD_I16LE, camera, path);
-  if (CheckHintDataset(store.setting, store_schema::kSettingDataset, H5T_STD_U8LE, camera,
-                       path) != rows) {
+  if (CheckHintDataset(store.setting, store_schema::kSettingDataset, H5T_STD_U8LE, camera, path) !=
+      rows) {
     throw StoreError(path, "bad hint store: /hints/disparity and /hints/setting differ in rows");
   }
   const htri_t has_confidence =

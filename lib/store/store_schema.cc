@@ -143,10 +143,10 @@ void CheckCamera(const HintCamera& camera, const std::string& path) {
     const float stored = camera.*field.member, expected = reference.*field.member;
     // Relative 1e-6: float32 rounding of other ways to compute it, far below any damage.
     if (!(std::abs(stored - expected) <= 1e-6f * expected)) {
-      throw StoreError(path, fmt::format("bad hint store: its camera {} is {}, but a store of {}x{} "
-                                         "hints has {} (the reference camera)",
-                                         field.name, stored, camera.width, camera.height,
-                                         expected));
+      throw StoreError(path,
+                       fmt::format("bad hint store: its camera {} is {}, but a store of {}x{} "
+                                   "hints has {} (the reference camera)",
+                                   field.name, stored, camera.width, camera.height, expected));
     }
   }
 }
@@ -411,8 +411,8 @@ void CheckIndexStorage(const IndexDatasets& index, const std::string& path) {
                                        "(every complete store of this schema has it)",
                                        kIndexGroup, kIndexStorageDigest));
   }
-  const std::string stored = hdf5::ReadStringAttribute(index.sequence.get(), kIndexStorageDigest,
-                                                       path);
+  const std::string stored =
+      hdf5::ReadStringAttribute(index.sequence.get(), kIndexStorageDigest, path);
   std::string computed;
   try {
     computed = IndexStorageSha256(index, path);
@@ -504,8 +504,7 @@ std::vector<ImageRecord> ReadIndex(const IndexDatasets& index, size_t rows,
       if (const std::string problem = CalibrationProblem(stereo); !problem.empty()) {
         throw StoreError(path, fmt::format("bad hint store: row {} has a calibration that cannot "
                                            "be used (fx {}, baseline {}, doffs {}): {}",
-                                           row, stereo.fx, stereo.baseline, stereo.doffs,
-                                           problem));
+                                           row, stereo.fx, stereo.baseline, stereo.doffs, problem));
       }
     }
   }

@@ -335,14 +335,21 @@ def _hard_link(path, group, name):
     return target
 
 
+def _index_digest(path, index, name, sealed):
+    """The digest attribute `name` of /index/sequence; None when a store before schema 4 (not
+    `sealed`) has none."""
+    stored = index["sequence"].attrs.get(name)
+    if stored is None and sealed:
+        raise HintStoreError(f"{path}: damaged store: /index/sequence has lost its attribute "
+                             f"'{name}'")
+    return stored
+
+
 def _check_index_storage(path, index, sealed):
     """The stored references of the string columns against the text_storage_sha256 of
     /index/sequence (the C++ reader's CheckIndexStorage): HDF5 follows them unchecked."""
-    stored = index["sequence"].attrs.get(_STORAGE_DIGEST)
+    stored = _index_digest(path, index, _STORAGE_DIGEST, sealed)
     if stored is None:
-        if sealed:
-            raise HintStoreError(f"{path}: damaged store: /index/sequence has lost its attribute "
-                                 f"'{_STORAGE_DIGEST}'")
         return
     digest = hashlib.sha256()
     with open(path, "rb") as file:
@@ -363,11 +370,8 @@ def _check_index_storage(path, index, sealed):
 def _check_index_text(path, index, sequences, sealed):
     """The sequences and image paths against the text_sha256 of /index/sequence (the C++
     reader's CheckIndexText); a sealed store (schema 4) must have it."""
-    stored = index["sequence"].attrs.get(_TEXT_DIGEST)
+    stored = _index_digest(path, index, _TEXT_DIGEST, sealed)
     if stored is None:
-        if sealed:
-            raise HintStoreError(f"{path}: damaged store: /index/sequence has lost its attribute "
-                                 f"'{_TEXT_DIGEST}'")
         return
     texts = list(sequences)
     if "image_path" in index:

@@ -58,6 +58,12 @@ class VerifyTest : public ::testing::Test {
         << output;
   }
 
+  // Python that makes the store one of schema 3, without the digests of schema 4, so that the
+  // strings an edit changes are checked one by one rather than refused as a whole.
+  static constexpr char kUnseal[] =
+      "for name in ('text_sha256', 'text_storage_sha256'): del f['index/sequence'].attrs[name]\n"
+      "del f.attrs['attributes_sha256']; f.attrs['schema_version'] = np.int32(3)\n";
+
   static fs::path* root_;
   fs::path dir_, copy_;
   std::string output_;
@@ -134,14 +140,14 @@ TEST_F(VerifyTest, AMissingChunkOrAMissingAttributeIsDamage) {
 // verify names row by row, and export refuses before it writes anything.
 TEST_F(VerifyTest, NamesThatLeaveTheFolderOrRepeatAreDamageExportRefuses) {
   const fs::path outside = dir_ / "outside";
-  EditCopy(
-      "s = f['index/sequence']\n"
-      "s[1] = '../../esc'\n"
-      "s[2] = '" +
-      outside.string() +
-      "'\n"
-      "s[5] = s[4]; f['index/frame'][5] = f['index/frame'][4]; "
-      "f['index/side'][5] = f['index/side'][4]");
+  EditCopy(std::string(kUnseal) +
+           "s = f['index/sequence']\n"
+           "s[1] = '../../esc'\n"
+           "s[2] = '" +
+           outside.string() +
+           "'\n"
+           "s[5] = s[4]; f['index/frame'][5] = f['index/frame'][4]; "
+           "f['index/side'][5] = f['index/side'][4]");
   EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
   for (const std::string& expected :
        {std::string("row 1: its sequence '../../esc' cannot be a folder name: it has a '..' "
@@ -314,7 +320,8 @@ TEST_F(VerifyTest, AnotherSplitOrOrderDoesNotMatch) {
 }
 
 TEST_F(VerifyTest, FailedImagesAreListedWithTheirReason) {
-  EditCopy("f['index/status'][4] = 2\nf['index/error'][4] = 'image_02/x.png: missing'");
+  EditCopy(std::string(kUnseal) +
+           "f['index/status'][4] = 2\nf['index/error'][4] = 'image_02/x.png: missing'");
   EXPECT_EQ(Verify(copy_.string()), kSomeFailed) << output_;
   EXPECT_NE(output_.find(std::string(kSequence) + " 2 l: failed: image_02/x.png: missing"),
             std::string::npos)

@@ -212,16 +212,16 @@ TEST(StoreIntegrity, HintAndIndexDatasetsOfAnotherTypeAreRefused) {
     size_t element_size;
     const char* expected;
   };
-  for (const Case& edit :
-       {Case{"/hints/disparity", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, 4,
-             "/hints/disparity must be [N,64,256] of int16"},
-        Case{"/hints/disparity", H5T_STD_I32LE, H5T_NATIVE_INT32, 4,
-             "/hints/disparity must be [N,64,256] of int16"},
-        Case{"/hints/setting", H5T_STD_I16LE, H5T_NATIVE_INT16, 2,
-             "/hints/setting must be [N,64,256] of uint8"},
-        Case{"/index/frame", H5T_STD_I64LE, H5T_NATIVE_INT64, 8,
-             "/index/frame is not of type int32"},
-        Case{"/index/fx", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 8, "/index/fx is not of type float32"}}) {
+  for (const Case& edit : {Case{"/hints/disparity", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, 4,
+                                "/hints/disparity must be [N,64,256] of int16"},
+                           Case{"/hints/disparity", H5T_STD_I32LE, H5T_NATIVE_INT32, 4,
+                                "/hints/disparity must be [N,64,256] of int16"},
+                           Case{"/hints/setting", H5T_STD_I16LE, H5T_NATIVE_INT16, 2,
+                                "/hints/setting must be [N,64,256] of uint8"},
+                           Case{"/index/frame", H5T_STD_I64LE, H5T_NATIVE_INT64, 8,
+                                "/index/frame is not of type int32"},
+                           Case{"/index/fx", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 8,
+                                "/index/fx is not of type float32"}}) {
     const std::string path = WriteDoneStore(dir, "store.h5", StoreCodec::kDeflate);
     ReplaceDataset(path, edit.dataset, edit.file_type, edit.memory_type, edit.element_size);
     const std::string message = StoreErrorMessage([&] { HintStoreReader{path}; });
@@ -298,9 +298,9 @@ std::vector<std::string> WriteShards(const fs::path& dir, size_t count,
     const std::string path = (dir / ("h.shard-" + std::to_string(shard) + ".h5")).string();
     std::vector<ImageRecord> records;
     for (size_t row = 0; row < 3; ++row) records.push_back(TestRecord(shard * 3 + row));
-    HintStoreWriter writer(path, attributes, records,
-                           ShardPlacement{static_cast<int>(shard), static_cast<int>(count),
-                                          shard * 3, count * 3});
+    HintStoreWriter writer(
+        path, attributes, records,
+        ShardPlacement{static_cast<int>(shard), static_cast<int>(count), shard * 3, count * 3});
     for (size_t row = 0; row < 3; ++row) {
       hints->push_back(RealisticHint(rng, {256, 64}));
       records[row].status = ImageStatus::kDone;
@@ -368,7 +368,7 @@ enum class FlipOutcome { kRefused, kUnchanged, kChanged };
 struct Campaign {
   std::string path, before;
   int flips = 0, refused = 0, unchanged = 0;
-  std::vector<std::string> silent;  // flips whose changed values reached the reader
+  std::vector<std::string> silent;     // flips whose changed values reached the reader
   std::vector<std::string> unflagged;  // flips the reader refused but verify called whole
 
   // Reads everything after `flip` (then undone by `undo`) and records what happened.
@@ -407,9 +407,9 @@ TEST(StoreCampaign, EveryBitFlipIsRefusedOrChangesNothingAReaderReturns) {
     for (const char* name : {"/hints/disparity", "/hints/setting", "/hints/confidence"}) {
       datasets.push_back(name);
     }
-    for (const char* name : {"sequence", "frame", "side", "source_width", "source_height",
-                             "coverage", "status", "error", "fx", "baseline", "doffs",
-                             "image_path"}) {
+    for (const char* name :
+         {"sequence", "frame", "side", "source_width", "source_height", "coverage", "status",
+          "error", "fx", "baseline", "doffs", "image_path"}) {
       datasets.push_back(std::string("/index/") + name);
     }
     if (codec == StoreCodec::kSzip) datasets.erase(datasets.begin() + 2);  // no confidence
@@ -435,10 +435,11 @@ TEST(StoreCampaign, EveryBitFlipIsRefusedOrChangesNothingAReaderReturns) {
     }
     EXPECT_EQ(EverythingRead(campaign.path), campaign.before) << "the flips were not undone";
     EXPECT_TRUE(campaign.silent.empty())
-        << StoreCodecName(codec) << ": read as other values: " << ::testing::PrintToString(campaign.silent);
+        << StoreCodecName(codec)
+        << ": read as other values: " << ::testing::PrintToString(campaign.silent);
     EXPECT_TRUE(campaign.unflagged.empty())
-        << StoreCodecName(codec) << ": verify saw no damage: "
-        << ::testing::PrintToString(campaign.unflagged);
+        << StoreCodecName(codec)
+        << ": verify saw no damage: " << ::testing::PrintToString(campaign.unflagged);
     EXPECT_GT(campaign.refused, campaign.flips * 9 / 10) << StoreCodecName(codec);
     std::cout << StoreCodecName(codec) << ": " << campaign.flips << " flips, " << campaign.refused
               << " refused by the reader and verify, " << campaign.unchanged
