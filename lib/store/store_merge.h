@@ -1,8 +1,10 @@
 // `merge`: joins the shard stores of one sharded generate run into one ordinary hint store with
 // the rows of the whole split list, in split order. Compressed chunks are copied as they are
 // (H5Dread_chunk -> H5Dwrite_chunk, nothing decoded) unless another codec or a deflate level is
-// asked for: the result is self-contained and equals, image by image, the store of a
-// single-process run of the same split (with that codec and level).
+// asked for, or a shard stores its chunks otherwise than the output (another chunk shape or
+// filter pipeline, as after h5repack): then its images are decoded and encoded again. The result
+// is self-contained and equals, image by image, the store of a single-process run of the same
+// split (with that codec and level). Shards are opened one at a time.
 #pragma once
 
 #include <cstdint>
@@ -24,7 +26,7 @@ struct MergeCoding {
 struct MergeSummary {
   size_t shards = 0, rows = 0, done = 0, failed = 0;
   uint64_t store_bytes = 0;
-  bool reencoded = false;  // the chunks were encoded again (MergeCoding), not copied
+  bool reencoded = false;  // chunks were encoded again (MergeCoding, or a shard stored otherwise)
 };
 
 // Refuses, with a StoreError naming the shard file and the problem, unless `shard_paths` are
