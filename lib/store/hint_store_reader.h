@@ -18,8 +18,8 @@ namespace depth_hints {
 class HintStoreReader {
  public:
   // Opens read-only and loads the index. Throws StoreError naming the path on a missing file,
-  // a file that is not a hint store (a hint size beyond WithinImageLimits, a dataset linked to
-  // another file, an index larger than the file holds), or an unknown schema version.
+  // a file that is not a hint store, or any damage the checks every reader shares find (digests,
+  // checksums, types, links, camera, row cap: OpenStore in store_open.h, and the index's own).
   // With `min_confidence` > 0, every Read* below (and ReadHint) treats a pixel whose stored
   // confidence is below it as without a hint; the store must then have /hints/confidence
   // (else StoreError saying so).
