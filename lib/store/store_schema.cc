@@ -421,7 +421,9 @@ void CheckIndexStorage(const IndexDatasets& index, const std::string& path) {
   }
   if (stored != computed) {
     throw StoreError(path, fmt::format("damaged store: the string columns of /{} are not stored "
-                                       "as they were written (their SHA-256 '{}' differs)",
+                                       "as they were written (their SHA-256 '{}' differs: the "
+                                       "file is damaged, or was rewritten by a tool such as "
+                                       "h5repack)",
                                        kIndexGroup, kIndexStorageDigest));
   }
 }

@@ -364,7 +364,8 @@ def _check_index_storage(path, index, sealed):
             digest.update(file.read(index[name].id.get_storage_size()))
     if digest is None or stored != digest.hexdigest():
         raise HintStoreError(f"{path}: damaged store: the string columns of /index are not stored "
-                             f"as they were written (their SHA-256 '{_STORAGE_DIGEST}' differs)")
+                             f"as they were written (their SHA-256 '{_STORAGE_DIGEST}' differs: "
+                             "the file is damaged, or was rewritten by a tool such as h5repack)")
 
 
 def _check_index_text(path, index, sequences, sealed):
