@@ -26,6 +26,7 @@ set(system_tests
   VerifyTest.ACorruptChunkNamesItsImage VerifyTest.AnIndexThatDisagreesWithTheDataNamesEachImage
   VerifyTest.AMissingChunkOrAMissingAttributeIsDamage VerifyTest.AFileThatIsNotAStoreIsDamaged
   VerifyTest.FailedImagesAreListedWithTheirReason VerifyTest.APartialStoreWithPendingRowsIsIncomplete
+  VerifyTest.EveryCommandThatReadsAStoreRefusesAFlippedAttributeOrIndexBit
   Merge.NegativeShardRowRangesAreRefused
 )
 set(integration_tests

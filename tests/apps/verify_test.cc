@@ -291,6 +291,42 @@ TEST_F(VerifyTest, AStoreOfNoRowsIsNamedByEveryCommandThatReadsOne) {
   EXPECT_FALSE(fs::exists(dir_ / "merged.h5"));
 }
 
+// Findings 7 and 13 of issue 25: a one-bit flip of the camera's fx (exported depths 1.35 % off)
+// or of an index frame (a hint exported under another frame) passed verify and every reader.
+TEST_F(VerifyTest, EveryCommandThatReadsAStoreRefusesAFlippedAttributeOrIndexBit) {
+  const std::string flip_fx =
+      "a = np.array(f.attrs['fx'], dtype='<f4').view('<u4') ^ np.uint32(1 << 17)\n"
+      "f.attrs.modify('fx', a.view('<f4'))";
+  // Bit 0 of row 1's frame, in the file's bytes (HDF5 would recompute the checksum).
+  const std::string flip_frame =
+      "offset = f['index/frame'].id.get_chunk_info(0).byte_offset + 4\n"
+      "f.close()\n"
+      "with open('" +
+      copy_.string() +
+      "', 'r+b') as raw:\n"
+      "    raw.seek(offset); byte = raw.read(1)[0]\n"
+      "    raw.seek(offset); raw.write(bytes([byte ^ 1]))\n"
+      "f = h5py.File('" +
+      copy_.string() + "', 'r')";
+  for (const auto& [edit, refusal] :
+       {std::pair{flip_fx, std::string(": bad hint store: its camera fx is")},
+        std::pair{flip_frame, std::string(": cannot read the index")}}) {
+    fs::copy_file(Store(), copy_, fs::copy_options::overwrite_existing);
+    EditCopy(edit);
+    EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
+    const std::string store = " " + copy_.string();
+    for (const std::string& command :
+         {"inspect --quiet" + store, "export --format npy" + store + " " + (dir_ / "npy").string(),
+          "evaluate --quiet" + store,
+          "picture" + store + " --image '" + std::string(kSequence) + " 0 l' --out " +
+              (dir_ / "x.png").string()}) {
+      EXPECT_EQ(testing::RunDepthHints(command, &output_), 1) << command << "\n" << output_;
+      EXPECT_NE(output_.find(copy_.string() + refusal), std::string::npos) << command << output_;
+    }
+    EXPECT_FALSE(fs::exists(dir_ / "npy")) << "export wrote from a damaged store";
+  }
+}
+
 TEST_F(VerifyTest, AFileThatIsNotAStoreIsDamaged) {
   EditCopy("del f.attrs['schema_version']");
   EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
