@@ -87,6 +87,11 @@ std::vector<std::string> TakeStrings(std::vector<char*>& strings, hid_t type, hi
   return result;
 }
 
+// No HDF5 clean-up at exit: a file whose close failed (a full disk) stays open in the library,
+// and closing it again at exit crashed HDF5 1.10 after the error had been reported. Every file
+// the store writes is closed (or removed) by its owner; set before main, before any HDF5 call.
+const bool kNoCleanUpAtExit = H5dont_atexit() >= 0;
+
 }  // namespace
 
 void DisableErrorPrinting() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }

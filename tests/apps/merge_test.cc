@@ -186,6 +186,32 @@ TEST(Merge, NegativeShardRowRangesAreRefused) {
   }
 }
 
+// Finding 14 of issue 25: a full disk during merge ended in a segfault (exit 139) after the
+// error. Here the file size limit stands in for the disk (SIGXFSZ ignored: writes fail EFBIG).
+TEST(Merge, AFullDiskExitsOneNamingTheFile) {
+  const ShardedRun run = MakeRun("merge_full");
+  std::string output;
+  std::string shards;
+  for (int index : {0, 1}) {
+    const int status = testing::RunDepthHints(ShardArgs(run, index, 2), &output);
+    ASSERT_TRUE(status == 0 || status == 3) << output;  // 3: the shard with the bad line
+    shards += " " + (run.dir / ("sharded.shard-" + std::to_string(index) + "-of-2.h5")).string();
+  }
+  const fs::path merged = run.dir / "merged.h5";
+  const uintmax_t store_kilobytes = fs::file_size(run.reference) / 1024;
+  for (const uintmax_t limit : {store_kilobytes / 8, store_kilobytes / 2}) {
+    EXPECT_EQ(testing::RunShell("trap '' XFSZ; ulimit -f " + std::to_string(limit) + "; " +
+                                    testing::DepthHintsBinary() + " merge --out " +
+                                    merged.string() + shards,
+                                &output),
+              1)
+        << limit << " KB: " << output;
+    EXPECT_NE(output.find(merged.string() + ".partial: "), std::string::npos) << output;
+    EXPECT_FALSE(fs::exists(merged)) << limit;
+    EXPECT_FALSE(fs::exists(merged.string() + ".partial")) << limit;
+  }
+}
+
 TEST(Merge, AShardCountBeyondAnyRunIsNamed) {
   const fs::path dir = testing::MakeScratchDir("merge_count");
   const fs::path odd = dir / "x.shard-0-of-99999999999.h5";
