@@ -26,6 +26,7 @@ set(system_tests
   VerifyTest.ACorruptChunkNamesItsImage VerifyTest.AnIndexThatDisagreesWithTheDataNamesEachImage
   VerifyTest.AMissingChunkOrAMissingAttributeIsDamage VerifyTest.AFileThatIsNotAStoreIsDamaged
   VerifyTest.FailedImagesAreListedWithTheirReason VerifyTest.APartialStoreWithPendingRowsIsIncomplete
+  VerifyTest.EveryCommandThatReadsAStoreRefusesAFlippedAttributeOrIndexBit
   Merge.NegativeShardRowRangesAreRefused
 )
 set(integration_tests
@@ -66,6 +67,7 @@ set(fusion_test_links dh_stereo dh_image dh_synthetic)
 set(stereo_test_links dh_image dh_synthetic)
 set(synthetic_test_links dh_eval)  # reads the written disparity back with eval's KITTI reader
 set(eval_test_links dh_pipeline)
+set(store_test_links hdf5::hdf5)  # the integrity tests damage stores through HDF5 itself
 foreach(stage util dataset synthetic image stereo fusion store pipeline report eval apps)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cc)
   if(NOT stage_sources)
@@ -151,7 +153,7 @@ add_test(NAME python_reader.make_store
     ${PROJECT_SOURCE_DIR}/data_manifests/kitti_raw_reference_hints.txt ${python_reader_dir})
 set_tests_properties(python_reader.make_store PROPERTIES
   FIXTURES_SETUP python_reader_store SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS system)
-foreach(script reader_parity_test reader_dataloader_test)
+foreach(script reader_parity_test reader_dataloader_test reader_flip_campaign_test)
   add_test(NAME python_reader.${script}
     COMMAND ${python_reader_venv}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}.py
       ${python_reader_dir})
@@ -159,11 +161,13 @@ foreach(script reader_parity_test reader_dataloader_test)
     FIXTURES_REQUIRED "python_reader_store;python_reader_package" SKIP_RETURN_CODE 77
     TIMEOUT 600 LABELS system)
 endforeach()
-add_test(NAME python_reader.reader_confidence_test
-  COMMAND ${python_reader_venv}/bin/python
-    ${CMAKE_CURRENT_SOURCE_DIR}/python/reader_confidence_test.py)
-set_tests_properties(python_reader.reader_confidence_test PROPERTIES
-  FIXTURES_REQUIRED python_reader_package TIMEOUT 300 LABELS system)
+# Stores made with h5py in the test itself: confidence, and the checks of the reader.
+foreach(script reader_confidence_test reader_integrity_test)
+  add_test(NAME python_reader.${script}
+    COMMAND ${python_reader_venv}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}.py)
+  set_tests_properties(python_reader.${script} PROPERTIES
+    FIXTURES_REQUIRED python_reader_package TIMEOUT 300 LABELS system)
+endforeach()
 # The speed script runs (one pass, so it is quick) and reports; its figures are not asserted.
 add_test(NAME python_reader.benchmark_script
   COMMAND ${python_reader_venv}/bin/python ${PROJECT_SOURCE_DIR}/pipelines/python/benchmark_reader.py

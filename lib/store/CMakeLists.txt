@@ -3,6 +3,7 @@ find_library(SZIP_LIBRARY NAMES sz REQUIRED)
 find_path(SZIP_INCLUDE_DIR szlib.h REQUIRED)
 
 add_library(dh_store STATIC
+  attribute_digest.cc
   hdf5_util.cc
   hint_consistency.cc
   hint_encoding.cc
@@ -13,6 +14,7 @@ add_library(dh_store STATIC
   split_comparison.cc
   store_identity.cc
   store_merge.cc
+  store_open.cc
   store_schema.cc
   store_verify.cc
 )

@@ -1,8 +1,10 @@
 #include "store/hdf5_util.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
+#include <fstream>
 #include <utility>
 
 #include "store/hint_store.h"
@@ -84,6 +86,11 @@ std::vector<std::string> TakeStrings(std::vector<char*>& strings, hid_t type, hi
         "cannot free variable-length strings");
   return result;
 }
+
+// No HDF5 clean-up at exit: a file whose close failed (a full disk) stays open in the library,
+// and closing it again at exit crashed HDF5 1.10 after the error had been reported. Every file
+// the store writes is closed (or removed) by its owner; set before main, before any HDF5 call.
+const bool kNoCleanUpAtExit = H5dont_atexit() >= 0;
 
 }  // namespace
 
@@ -206,11 +213,18 @@ std::vector<int32_t> ReadIntArrayAttribute(hid_t object, const char* name,
 
 Handle CreateColumn(hid_t parent, const char* name, hid_t file_type, hsize_t rows,
                     const std::string& path) {
+  const std::string what = fmt::format("cannot create dataset '{}'", name);
   const Handle space(H5Screate_simple(1, &rows, nullptr), H5Sclose, path,
                      "cannot create a dataspace");
+  const Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, path, what);
+  if (H5Tis_variable_str(file_type) == 0) {  // HDF5 filters no variable-length data
+    const hsize_t chunk = std::clamp<hsize_t>(rows, 1, kColumnChunkRows);
+    Check(H5Pset_chunk(properties.get(), 1, &chunk), path, what);
+    Check(H5Pset_fletcher32(properties.get()), path, what);
+  }
   return Handle(
-      H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-      H5Dclose, path, fmt::format("cannot create dataset '{}'", name));
+      H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, properties.get(), H5P_DEFAULT),
+      H5Dclose, path, what);
 }
 
 Handle OpenDataset(hid_t parent, const char* name, const std::string& path) {
@@ -258,6 +272,45 @@ void CheckStorage(hid_t dataset, hsize_t elements, const std::string& path, cons
             "only {} bytes of it",
             name, elements, static_cast<double>(needed), stored));
   }
+}
+
+std::string ChunkLayout(hid_t dataset, const std::string& path) {
+  const std::string what = "cannot inspect how a dataset is stored";
+  const Handle properties(H5Dget_create_plist(dataset), H5Pclose, path, what);
+  if (H5Pget_layout(properties.get()) != H5D_CHUNKED) return "contiguous";
+  const int rank = H5Pget_chunk(properties.get(), 0, nullptr);
+  if (rank < 0) Fail(path, what);
+  std::vector<hsize_t> chunk(static_cast<size_t>(rank));
+  if (H5Pget_chunk(properties.get(), rank, chunk.data()) < 0) Fail(path, what);
+  std::string layout = fmt::format("chunk {}", fmt::join(chunk, "x"));
+  const int filters = H5Pget_nfilters(properties.get());
+  if (filters < 0) Fail(path, what);
+  for (int k = 0; k < filters; ++k) {
+    unsigned flags = 0, config = 0;
+    size_t count = 16;
+    std::vector<unsigned> parameters(count);
+    const H5Z_filter_t id = H5Pget_filter2(properties.get(), static_cast<unsigned>(k), &flags,
+                                           &count, parameters.data(), 0, nullptr, &config);
+    if (id < 0) Fail(path, what);
+    parameters.resize(std::min<size_t>(count, parameters.size()));
+    layout += fmt::format("; filter {} flags {} ({})", id, flags, fmt::join(parameters, " "));
+  }
+  return layout;
+}
+
+std::string ContiguousBytes(hid_t dataset, const std::string& path) {
+  const haddr_t offset = H5Dget_offset(dataset);
+  const hsize_t size = H5Dget_storage_size(dataset);
+  if (offset == HADDR_UNDEF) {
+    H5Eclear2(H5E_DEFAULT);
+    throw StoreError(path, "a variable-length string column is not stored contiguously");
+  }
+  std::ifstream file(path, std::ios::binary);
+  std::string bytes(size, '\0');
+  file.seekg(static_cast<std::streamoff>(offset));
+  file.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (!file) throw StoreError(path, "cannot read the stored bytes of an index column");
+  return bytes;
 }
 
 bool HasChunk(hid_t dataset, hsize_t row) {

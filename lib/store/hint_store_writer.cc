@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <utility>
 
+#include "store/attribute_digest.h"
 #include "store/hdf5_util.h"
 #include "store/store_schema.h"
 
@@ -33,8 +34,9 @@ void CheckSzipParameters(hid_t dataset, const HintCamera& camera, int bits, cons
   }
 }
 
-// A [rows, H, W] dataset in chunks of one image, shuffled then deflated (with `szip`, SZIP
-// instead), allocated chunk by chunk as images are written; unwritten images read as `fill`.
+// A [rows, H, W] dataset in chunks of one image, shuffled then deflated (with `szip`, SZIP then
+// Fletcher-32 instead), allocated chunk by chunk as images are written; unwritten images read as
+// `fill`.
 template <typename T>
 hdf5::Handle CreateHintDataset(hid_t group, const char* name, T fill, size_t rows,
                                const HintCamera& camera, const std::string& path,
@@ -50,6 +52,7 @@ hdf5::Handle CreateHintDataset(hid_t group, const char* name, T fill, size_t row
   if (szip) {
     hdf5::Check(H5Pset_szip(properties.get(), H5_SZIP_NN_OPTION_MASK, kSzipPixelsPerBlock), path,
                 what);
+    hdf5::Check(H5Pset_fletcher32(properties.get()), path, what);
   } else {
     hdf5::Check(H5Pset_shuffle(properties.get()), path, what);
     hdf5::Check(H5Pset_deflate(properties.get(), kDefaultDeflateLevel), path, what);
@@ -81,8 +84,6 @@ std::string StoreCodecUnavailable(StoreCodec codec) {
   }
   return "";
 }
-
-namespace {}  // namespace
 
 struct HintStoreWriter::Impl {
   std::string path;
@@ -128,11 +129,13 @@ HintStoreWriter::HintStoreWriter(const std::string& path, const StoreAttributes&
       !unavailable.empty()) {
     throw StoreError(path, unavailable);
   }
-  if (rows.empty() || attributes.camera.width <= 0 || attributes.camera.height <= 0) {
+  if (rows.empty() || rows.size() > kMaxStoreRows || attributes.camera.width <= 0 ||
+      attributes.camera.height <= 0) {
     throw StoreError(
-        path, fmt::format("cannot create a hint store of {} rows of {}x{} hints: it needs rows and "
-                          "a size",
-                          rows.size(), attributes.camera.width, attributes.camera.height));
+        path,
+        fmt::format("cannot create a hint store of {} rows of {}x{} hints: it needs rows and "
+                    "a size (and at most {} rows)",
+                    rows.size(), attributes.camera.width, attributes.camera.height, kMaxStoreRows));
   }
   Impl& impl = *impl_;
   impl.path = path;
@@ -151,6 +154,7 @@ HintStoreWriter::HintStoreWriter(const std::string& path, const StoreAttributes&
       hdf5::WriteAttribute(impl.file.get(), name, int32_t{value}, path);
     }
   }
+  WriteAttributesDigest(impl.file.get(), path);  // after the last root attribute
 
   const hdf5::Handle hints(
       H5Gcreate2(impl.file.get(), store_schema::kHintsGroup, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
@@ -175,6 +179,7 @@ HintStoreWriter::HintStoreWriter(const std::string& path, const StoreAttributes&
     record.error.clear();
   }
   store_schema::WriteIndexIds(impl.index, 0, pending.data(), pending.size(), path);
+  store_schema::SealIndexText(impl.index, path);
   store_schema::WriteIndexCalibration(impl.index, 0, pending.data(), pending.size(), path);
   store_schema::WriteIndexOutcomes(impl.index, 0, pending.data(), pending.size(), true, path);
 }
@@ -217,6 +222,15 @@ void HintStoreWriter::WriteFailure(size_t row, const ImageRecord& record) {
   impl_->WriteOutcome(row, failed);
 }
 
+std::array<std::string, 3> HintStoreWriter::HintLayouts() const {
+  const Impl& impl = *impl_;
+  return {hdf5::ChunkLayout(impl.disparity.get(), impl.path),
+          hdf5::ChunkLayout(impl.setting.get(), impl.path),
+          impl.confidence.get() == H5I_INVALID_HID
+              ? std::string()
+              : hdf5::ChunkLayout(impl.confidence.get(), impl.path)};
+}
+
 void HintStoreWriter::Flush() {
   hdf5::Check(H5Fflush(impl_->file.get(), H5F_SCOPE_LOCAL), impl_->path,
               "cannot flush the hint store");
@@ -225,6 +239,7 @@ void HintStoreWriter::Flush() {
 void HintStoreWriter::Close() {
   Impl& impl = *impl_;
   store_schema::IndexDatasets& index = impl.index;
+  store_schema::SealIndexStorage(impl.file.get(), index, impl.path);
   if (impl.confidence.get() != H5I_INVALID_HID) {
     hdf5::Check(impl.confidence.Close(), impl.path, "cannot close a dataset of the hint store");
   }

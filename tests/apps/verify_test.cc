@@ -58,6 +58,12 @@ class VerifyTest : public ::testing::Test {
         << output;
   }
 
+  // Python that makes the store one of schema 3, without the digests of schema 4, so that the
+  // strings an edit changes are checked one by one rather than refused as a whole.
+  static constexpr char kUnseal[] =
+      "for name in ('text_sha256', 'text_storage_sha256'): del f['index/sequence'].attrs[name]\n"
+      "del f.attrs['attributes_sha256']; f.attrs['schema_version'] = np.int32(3)\n";
+
   static fs::path* root_;
   fs::path dir_, copy_;
   std::string output_;
@@ -134,14 +140,14 @@ TEST_F(VerifyTest, AMissingChunkOrAMissingAttributeIsDamage) {
 // verify names row by row, and export refuses before it writes anything.
 TEST_F(VerifyTest, NamesThatLeaveTheFolderOrRepeatAreDamageExportRefuses) {
   const fs::path outside = dir_ / "outside";
-  EditCopy(
-      "s = f['index/sequence']\n"
-      "s[1] = '../../esc'\n"
-      "s[2] = '" +
-      outside.string() +
-      "'\n"
-      "s[5] = s[4]; f['index/frame'][5] = f['index/frame'][4]; "
-      "f['index/side'][5] = f['index/side'][4]");
+  EditCopy(std::string(kUnseal) +
+           "s = f['index/sequence']\n"
+           "s[1] = '../../esc'\n"
+           "s[2] = '" +
+           outside.string() +
+           "'\n"
+           "s[5] = s[4]; f['index/frame'][5] = f['index/frame'][4]; "
+           "f['index/side'][5] = f['index/side'][4]");
   EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
   for (const std::string& expected :
        {std::string("row 1: its sequence '../../esc' cannot be a folder name: it has a '..' "
@@ -268,7 +274,7 @@ TEST_F(VerifyTest, AStoreOfNoRowsIsNamedByEveryCommandThatReadsOne) {
       "f.attrs['shard_first_row'] = np.int32(0); f.attrs['split_rows'] = np.int32(0)");
   const std::string message = copy_.string() + ": bad hint store: it holds no images";
   EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
-  EXPECT_NE(output_.find("the store holds no images"), std::string::npos) << output_;
+  EXPECT_NE(output_.find("bad hint store: it holds no images"), std::string::npos) << output_;
   const std::string store = " " + copy_.string();
   for (const std::string& command :
        {"inspect --quiet" + store, "inspect --quiet --json" + store,
@@ -283,6 +289,42 @@ TEST_F(VerifyTest, AStoreOfNoRowsIsNamedByEveryCommandThatReadsOne) {
   }
   EXPECT_FALSE(fs::exists(dir_ / "npy")) << "export made its folder for nothing";
   EXPECT_FALSE(fs::exists(dir_ / "merged.h5"));
+}
+
+// Findings 7 and 13 of issue 25: a one-bit flip of the camera's fx (exported depths 1.35 % off)
+// or of an index frame (a hint exported under another frame) passed verify and every reader.
+TEST_F(VerifyTest, EveryCommandThatReadsAStoreRefusesAFlippedAttributeOrIndexBit) {
+  const std::string flip_fx =
+      "a = np.array(f.attrs['fx'], dtype='<f4').view('<u4') ^ np.uint32(1 << 17)\n"
+      "f.attrs.modify('fx', a.view('<f4'))";
+  // Bit 0 of row 1's frame, in the file's bytes (HDF5 would recompute the checksum).
+  const std::string flip_frame =
+      "offset = f['index/frame'].id.get_chunk_info(0).byte_offset + 4\n"
+      "f.close()\n"
+      "with open('" +
+      copy_.string() +
+      "', 'r+b') as raw:\n"
+      "    raw.seek(offset); byte = raw.read(1)[0]\n"
+      "    raw.seek(offset); raw.write(bytes([byte ^ 1]))\n"
+      "f = h5py.File('" +
+      copy_.string() + "', 'r')";
+  for (const auto& [edit, refusal] :
+       {std::pair{flip_fx, std::string(": bad hint store: its camera fx is")},
+        std::pair{flip_frame, std::string(": cannot read the index")}}) {
+    fs::copy_file(Store(), copy_, fs::copy_options::overwrite_existing);
+    EditCopy(edit);
+    EXPECT_EQ(Verify(copy_.string()), kDamaged) << output_;
+    const std::string store = " " + copy_.string();
+    for (const std::string& command :
+         {"inspect --quiet" + store, "export --format npy" + store + " " + (dir_ / "npy").string(),
+          "evaluate --quiet" + store,
+          "picture" + store + " --image '" + std::string(kSequence) + " 0 l' --out " +
+              (dir_ / "x.png").string()}) {
+      EXPECT_EQ(testing::RunDepthHints(command, &output_), 1) << command << "\n" << output_;
+      EXPECT_NE(output_.find(copy_.string() + refusal), std::string::npos) << command << output_;
+    }
+    EXPECT_FALSE(fs::exists(dir_ / "npy")) << "export wrote from a damaged store";
+  }
 }
 
 TEST_F(VerifyTest, AFileThatIsNotAStoreIsDamaged) {
@@ -314,7 +356,8 @@ TEST_F(VerifyTest, AnotherSplitOrOrderDoesNotMatch) {
 }
 
 TEST_F(VerifyTest, FailedImagesAreListedWithTheirReason) {
-  EditCopy("f['index/status'][4] = 2\nf['index/error'][4] = 'image_02/x.png: missing'");
+  EditCopy(std::string(kUnseal) +
+           "f['index/status'][4] = 2\nf['index/error'][4] = 'image_02/x.png: missing'");
   EXPECT_EQ(Verify(copy_.string()), kSomeFailed) << output_;
   EXPECT_NE(output_.find(std::string(kSequence) + " 2 l: failed: image_02/x.png: missing"),
             std::string::npos)
