@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <string>
@@ -71,50 +72,61 @@ std::vector<std::string> Names(const fs::path& dir) {
                  << "): this test needs root or CAP_SYS_ADMIN";      \
   }
 
-TEST(OutputFaults, PictureOnAFullDiskKeepsThePreviousPng) {
-  const Made made = MakeStore("faults_picture_disk");
-  const fs::path disk_dir = made.dir / "disk";
-  fs::create_directories(disk_dir);
-  SmallDisk disk(disk_dir, "1m");
-  MOUNT_OR_SKIP(disk);
-  const fs::path png = disk_dir / "hint.png";
-  const std::string command = "picture " + made.store.string() + " --out " + png.string();
+// The folder beside the store where a test mounts its small disk.
+fs::path DiskFolder(const Made& made) {
+  const fs::path dir = made.dir / "disk";
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Runs `command`, which writes onto the small disk at `disk_dir`, calls `after_first`, fills the
+// disk and runs it again: the second run must exit 1 saying that the disk is full and leave no
+// temporary behind. Returns the second run's output.
+std::string RunAgainOnAFullDisk(const std::string& command, const fs::path& disk_dir,
+                                const std::function<void()>& after_first) {
   std::string output;
-  ASSERT_EQ(RunDepthHints(command, &output), 0) << output;
-  const std::string before = ReadText(png);
+  EXPECT_EQ(RunDepthHints(command, &output), 0) << output;
+  after_first();
   const std::vector<std::string> names = Names(disk_dir);
   FillDisk(disk_dir);
   EXPECT_EQ(RunDepthHints(command, &output), 1) << output;
-  EXPECT_NE(output.find(png.string()), std::string::npos) << output;
   EXPECT_NE(output.find("No space left on device"), std::string::npos) << output;
-  EXPECT_TRUE(ReadText(png) == before) << "the previous picture was not kept whole";
   EXPECT_EQ(Names(disk_dir), names) << "a temporary was left";
+  return output;
+}
+
+TEST(OutputFaults, PictureOnAFullDiskKeepsThePreviousPng) {
+  const Made made = MakeStore("faults_picture_disk");
+  const fs::path disk_dir = DiskFolder(made);
+  SmallDisk disk(disk_dir, "1m");
+  MOUNT_OR_SKIP(disk);
+  const fs::path png = disk_dir / "hint.png";
+  std::string before;
+  const std::string output =
+      RunAgainOnAFullDisk("picture " + made.store.string() + " --out " + png.string(), disk_dir,
+                          [&] { before = ReadText(png); });
+  EXPECT_NE(output.find(png.string()), std::string::npos) << output;
+  EXPECT_TRUE(ReadText(png) == before) << "the previous picture was not kept whole";
 }
 
 TEST(OutputFaults, ExportOnAFullDiskKeepsEveryPreviousFile) {
   const Made made = MakeStore("faults_export_disk");
-  const fs::path disk_dir = made.dir / "disk";
-  fs::create_directories(disk_dir);
+  const fs::path disk_dir = DiskFolder(made);
   SmallDisk disk(disk_dir, "2m");
   MOUNT_OR_SKIP(disk);
   const fs::path out = disk_dir / "npy";
-  const std::string command = "export " + made.store.string() + " " + out.string();
-  std::string output;
-  ASSERT_EQ(RunDepthHints(command, &output), 0) << output;
   std::map<std::string, std::string> before;
-  for (const auto& entry : fs::recursive_directory_iterator(out)) {
-    if (entry.is_regular_file()) before[entry.path().string()] = ReadText(entry.path());
-  }
-  ASSERT_EQ(before.size(), 5u) << "4 .npy files and the folder's marker";
-  const std::vector<std::string> names = Names(disk_dir);
-  FillDisk(disk_dir);
-  EXPECT_EQ(RunDepthHints(command, &output), 1) << output;
-  EXPECT_NE(output.find("No space left on device"), std::string::npos) << output;
+  const std::string output =
+      RunAgainOnAFullDisk("export " + made.store.string() + " " + out.string(), disk_dir, [&] {
+        for (const auto& entry : fs::recursive_directory_iterator(out)) {
+          if (entry.is_regular_file()) before[entry.path().string()] = ReadText(entry.path());
+        }
+      });
   EXPECT_NE(output.find(".npy"), std::string::npos) << output;
+  EXPECT_EQ(before.size(), 5u) << "4 .npy files and the folder's marker";
   for (const auto& [path, bytes] : before) {
     EXPECT_TRUE(ReadText(path) == bytes) << path << " was not kept whole";
   }
-  EXPECT_EQ(Names(disk_dir), names) << "a temporary was left";
 }
 
 TEST(OutputFaults, PictureNeverWritesOverItsInputImage) {
@@ -244,8 +256,7 @@ TEST(OutputFaults, TrainOnAFullDiskLeavesNoEmptySummary) {
   const auto pages = [](const fs::path& path) { return (fs::file_size(path) + 4095) / 4096; };
   const uintmax_t pages_needed =
       pages(made.dir / "measure" / "last.pt") + pages(made.dir / "measure" / "train_log.jsonl");
-  const fs::path disk_dir = made.dir / "disk";
-  fs::create_directories(disk_dir);
+  const fs::path disk_dir = DiskFolder(made);
   SmallDisk disk(disk_dir, std::to_string(pages_needed * 4) + "k");
   MOUNT_OR_SKIP(disk);
   const fs::path run = disk_dir / "run";
@@ -259,8 +270,7 @@ TEST(OutputFaults, TrainOnAFullDiskLeavesNoEmptySummary) {
 TEST(OutputFaults, TrainCheckpointOnAFullDiskExits1NamingIt) {
   if (!testing::TrainerBuilt()) GTEST_SKIP() << "depth-hints-train is not built (no LibTorch)";
   const Made made = MakeStore("faults_train_checkpoint_disk");
-  const fs::path disk_dir = made.dir / "disk";
-  fs::create_directories(disk_dir);
+  const fs::path disk_dir = DiskFolder(made);
   SmallDisk disk(disk_dir, "4m");
   MOUNT_OR_SKIP(disk);
   const fs::path run = disk_dir / "run";
