@@ -46,8 +46,9 @@ class Trainer {
   static std::unique_ptr<Trainer> FromCheckpoint(const std::string& path);
 
   StepResult Step(const TrainingBatch& batch);
-  // Writes the weights, the optimiser state, the config and the position, durably: to
-  // <path>.partial, synced, renamed to `path`, the folder synced (PublishFile).
+  // Writes the weights, the optimiser state, the config and the position, durably (the output
+  // rule, WriteOutputFile): serialised in memory, written beside `path`, synced, renamed into
+  // place, the folder synced. Throws naming `path` on a full disk or another write error.
   void Save(const std::string& path) const;
 
   const TrainerConfig& config() const { return config_; }
