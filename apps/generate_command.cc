@@ -173,6 +173,12 @@ void PrintSummary(const GenerateSummary& s) {
         "makes it again)\n",
         s.store_path);
   }
+  if (s.journal_entries_dropped > 0) {
+    fmt::print(
+        "generate: {} damaged entries of {} were dropped and their images made again; its {} "
+        "whole entries, those after them too, were kept\n",
+        s.journal_entries_dropped, s.journal_path, s.images_resumed);
+  }
   if (s.interrupted_by) {
     fmt::print(
         "generate: stopped by {}: the {} images made so far are kept in {}; {} are not "
@@ -198,9 +204,11 @@ void PrintSummary(const GenerateSummary& s) {
     fmt::print("  failed: {}: {}\n", ShortText(s.failures[i].image),
                ShortText(s.failures[i].reason, 500));
   }
-  if (s.failures.size() > kListed) {
-    fmt::print("  ... and {} more failures, all listed in the summary JSON\n",
-               s.failures.size() - kListed);
+  if (s.images_failed > kListed) {
+    fmt::print(
+        "  ... and {} more failures: the store's index holds all, the summary JSON the first "
+        "{}\n",
+        s.images_failed - kListed, std::min(s.images_failed, kListedFailures));
   }
 }
 

@@ -145,7 +145,13 @@ void AddTrainCommand(CLI::App& app, int* status) {
   command->add_flag("--quiet", o.quiet, "no progress bar");
   command->add_option("--bench-steps", args->bench_steps,
                       "benchmark: time this many steps on random batches, then exit");
-  command->callback([args, status] { *status = Run(*args); });
+  command->callback([args, status, command] {
+    for (const char* name : {"--size", "--batch", "--loss", "--mask", "--lr", "--lr-step",
+                             "--lr-gamma", "--seed", "--smoothness", "--no-automask"}) {
+      if (command->count(name) > 0) args->options.given_options.push_back(name);
+    }
+    *status = Run(*args);
+  });
 }
 
 }  // namespace depth_hints::cli

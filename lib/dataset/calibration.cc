@@ -9,6 +9,8 @@
 #include <map>
 #include <vector>
 
+#include "dataset/input_text.h"
+
 namespace depth_hints {
 namespace {
 
@@ -35,13 +37,18 @@ class CalibrationFile {
     std::ifstream file(path);
     if (!file) throw CalibrationError(fmt::format("{}: cannot open the calibration file", path));
     std::string line;
-    while (std::getline(file, line)) {
+    std::map<std::string, size_t> line_of_key;
+    for (size_t number = 1; std::getline(file, line); ++number) {
       const size_t colon = line.find(':');
       if (colon == std::string::npos) continue;
-      std::vector<double> numbers;
-      if (ParseNumbers(line.substr(colon + 1), &numbers)) {
-        values_[line.substr(0, colon)] = std::move(numbers);
+      const std::string key = line.substr(0, colon);
+      // Which of two values is meant cannot be told: neither is taken.
+      if (const auto [first, is_new] = line_of_key.try_emplace(key, number); !is_new) {
+        throw CalibrationError(fmt::format("{}:{}: key '{}' is given again (first on line {})",
+                                           path, number, ShortText(key, 80), first->second));
       }
+      std::vector<double> numbers;
+      if (ParseNumbers(line.substr(colon + 1), &numbers)) values_[key] = std::move(numbers);
     }
     if (file.bad()) throw CalibrationError(fmt::format("{}: read error", path));
   }

@@ -21,6 +21,12 @@ cv::Mat ReadVelodyneScan(const std::string& path) {
         "{}: not a Velodyne scan: {} bytes is not a positive multiple of {} (x, y, z, r float32)",
         path, bytes, kPointBytes));
   }
+  if (bytes / kPointBytes > kMaxVelodynePoints) {
+    throw GroundTruthError(fmt::format(
+        "{}: not a Velodyne scan: {} bytes hold {} points, at most {} are read (a KITTI scan has "
+        "about 120000)",
+        path, bytes, bytes / kPointBytes, kMaxVelodynePoints));
+  }
   cv::Mat scan(static_cast<int>(bytes / kPointBytes), 1, CV_32FC4);
   file.seekg(0);
   if (!file.read(reinterpret_cast<char*>(scan.data), bytes)) {

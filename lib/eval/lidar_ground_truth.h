@@ -31,9 +31,13 @@ struct LidarProjection {
   static LidarProjection KittiDepthCompletion() { return {0, false}; }
 };
 
+// The most points a scan may hold (16 MB): eight times the largest KITTI scan (about 120000
+// points, 1.9 MB), checked from the file size before anything is allocated.
+constexpr long kMaxVelodynePoints = 1000000;
+
 // A Velodyne scan: float32 (x, y, z, reflectance) per point, as CV_32FC4 N x 1.
-// Throws GroundTruthError naming the file when it is missing, unreadable or not a whole number
-// of 16-byte points.
+// Throws GroundTruthError naming the file when it is missing, unreadable, not a whole number
+// of 16-byte points or more than kMaxVelodynePoints.
 cv::Mat ReadVelodyneScan(const std::string& path);
 
 // Depth map (CV_32FC1 metres, 0 = no point) of a scan seen by camera `side` at `size`.

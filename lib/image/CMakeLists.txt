@@ -3,6 +3,8 @@
 depth_hints_isa_objects(resample_kernels resample_kernels.cc DEPTH_HINTS_RESAMPLE_ISA
   image_kernel_objects)
 
+find_package(JPEG REQUIRED)  # the entropy-coded data of JPEGs is checked before OpenCV decodes
+
 add_library(dh_image STATIC
   image_header.cc
   image_io.cc
@@ -11,4 +13,4 @@ add_library(dh_image STATIC
   ${image_kernel_objects}
 )
 target_include_directories(dh_image PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(dh_image PUBLIC dh_dataset dh_util ${OpenCV_LIBS} PRIVATE fmt::fmt)
+target_link_libraries(dh_image PUBLIC dh_dataset dh_util ${OpenCV_LIBS} PRIVATE fmt::fmt JPEG::JPEG)

@@ -1,8 +1,10 @@
 #include "image/image_io.h"
 
 #include <fmt/format.h>
+#include <jpeglib.h>
 
 #include <cerrno>
+#include <csetjmp>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -141,6 +143,46 @@ void CheckJpegStructure(const std::string& path, const Bytes& b) {
   Fail(path, "truncated JPEG (file ends before the end-of-image marker)");
 }
 
+// libjpeg's error handler: the text of the first error or warning, then back to setjmp.
+struct JpegErrors {
+  jpeg_error_mgr manager;
+  std::jmp_buf jump;
+  char message[JMSG_LENGTH_MAX];
+};
+
+void StopOnJpegError(j_common_ptr decoder) {
+  auto* errors = reinterpret_cast<JpegErrors*>(decoder->err);
+  (*decoder->err->format_message)(decoder, errors->message);
+  std::longjmp(errors->jump, 1);
+}
+
+// Every libjpeg warning is a guess about damaged data ("premature end of data segment": the
+// rest of the image made up as gray), which OpenCV would print without the file's name and
+// accept; here it fails the image.
+void StopOnJpegWarning(j_common_ptr decoder, int level) {
+  if (level < 0) StopOnJpegError(decoder);
+}
+
+// Decodes the entropy-coded data (not the pixels) of a JPEG whose markers are whole, so that
+// data cut short inside a scan is found even when an end-of-image marker follows it.
+void CheckJpegData(const std::string& path, const Bytes& b) {
+  jpeg_decompress_struct decoder{};
+  JpegErrors errors{};
+  decoder.err = jpeg_std_error(&errors.manager);
+  errors.manager.error_exit = StopOnJpegError;
+  errors.manager.emit_message = StopOnJpegWarning;
+  if (setjmp(errors.jump) != 0) {
+    jpeg_destroy_decompress(&decoder);
+    Fail(path, std::string("corrupt JPEG (") + errors.message + ")");
+  }
+  jpeg_create_decompress(&decoder);
+  jpeg_mem_src(&decoder, b.data(), static_cast<unsigned long>(b.size()));
+  jpeg_read_header(&decoder, TRUE);
+  jpeg_read_coefficients(&decoder);
+  jpeg_finish_decompress(&decoder);
+  jpeg_destroy_decompress(&decoder);
+}
+
 }  // namespace
 
 cv::Mat ReadRgbImage(const std::string& path) {
@@ -152,6 +194,7 @@ cv::Mat ReadRgbImage(const std::string& path) {
   } else if (IsJpeg(bytes)) {
     format = "JPEG";
     CheckJpegStructure(path, bytes);
+    CheckJpegData(path, bytes);
   } else {
     Fail(path, "not a PNG or JPEG image");
   }

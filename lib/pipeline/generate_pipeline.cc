@@ -63,6 +63,12 @@ struct ImageTask {
   StageSeconds seconds;
 };
 
+// An image that failed in this run: its row and, unless its row holds it already, the reason.
+struct FailedRow {
+  size_t row = 0;
+  std::string error;
+};
+
 // Checks what can be checked before anything is read; the sweep against the hint width is
 // checked by PlanJob once that width is known.
 void ValidateOptions(const GenerateOptions& options) {
@@ -427,10 +433,11 @@ std::string JobText(const Job& job, const GenerateOptions& options) {
   return text.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-// The rows a journal already holds; throws StoreError if an entry does not match its row.
+// The rows a journal holds (resumed, or journaled by --retry-failed); throws StoreError if an
+// entry does not match its row.
 std::vector<bool> JournaledRows(const HintJournal& journal, const Job& job) {
   std::vector<bool> journaled(job.rows.size(), false);
-  for (const JournalEntry& entry : journal.loaded()) {
+  for (const JournalEntry& entry : journal.entries()) {
     if (entry.row >= job.rows.size() || entry.image != SplitLineText(job.rows[entry.row].id)) {
       throw StoreError(fmt::format("{}: its entry for row {} ({}) does not match the split list",
                                    journal.path(), entry.row, entry.image));
@@ -446,7 +453,7 @@ std::vector<bool> JournaledRows(const HintJournal& journal, const Job& job) {
 void CheckRoomForStore(const Job& job, const HintJournal& journal) {
   uint64_t needed = (uint64_t{1} << 20) + job.rows.size() * 256;
   for (const JournalEntry& entry : journal.entries()) {
-    needed += entry.disparity_bytes + entry.setting_bytes;
+    needed += uint64_t{entry.disparity_bytes} + entry.setting_bytes + entry.confidence_bytes;
   }
   needed += needed / 50;
   const fs::path folder = fs::absolute(job.store_path).parent_path();
@@ -463,7 +470,7 @@ void CheckRoomForStore(const Job& job, const HintJournal& journal) {
 
 // Writes the store from the journal and the failures, then renames it into place.
 void AssembleStore(const Job& job, const HintJournal& journal,
-                   const std::vector<ImageTask>& failures) {
+                   const std::vector<FailedRow>& failures) {
   try {
     CheckRoomForStore(job, journal);
     HintStoreWriter writer(job.partial_path, job.attributes, job.rows, job.placement);
@@ -474,7 +481,12 @@ void AssembleStore(const Job& job, const HintJournal& journal,
       record.coverage = entry.coverage;
       writer.WriteHint(entry.row, journal.ReadHint(entry), record);
     }
-    for (const ImageTask& failure : failures) writer.WriteFailure(failure.row, failure.record);
+    for (const FailedRow& failure : failures) {
+      ImageRecord record = job.rows[failure.row];
+      record.status = ImageStatus::kFailed;
+      if (!failure.error.empty()) record.error = failure.error;
+      writer.WriteFailure(failure.row, record);
+    }
     writer.Close();
     CommitFile(job.partial_path, job.store_path);
   } catch (const StoreError& error) {
@@ -543,12 +555,11 @@ std::optional<std::string> NearbyKittiRoot(const std::string& root,
   return std::nullopt;
 }
 
-// --retry-failed on a complete store of this job: its done rows become a journal, their chunks
+// --retry-failed on a complete store of this job: its done rows go to the new `journal`, chunks
 // encoded again from the store's hints (the same bytes: the same data at the same deflate
 // level), so that the run makes only the failed rows and the done ones stay as they are.
-void JournalDoneRows(const Job& job, const GenerateOptions& options) {
+void JournalDoneRows(const Job& job, const GenerateOptions& options, HintJournal& journal) {
   const HintStoreReader store(job.store_path);
-  HintJournal journal(job.journal_path, JobText(job, options));
   for (size_t row = 0; row < store.size(); ++row) {
     const ImageRecord& record = store.record(row);
     if (record.status != ImageStatus::kDone) continue;
@@ -583,8 +594,7 @@ std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
         ++summary.images_done;
         coverage_sum += record.coverage;
       } else {
-        ++summary.images_failed;
-        summary.failures.push_back({SplitLineText(record.id), record.error});
+        AddFailure(&summary, {SplitLineText(record.id), record.error});
       }
     }
     summary.store_path = job.store_path;
@@ -676,13 +686,16 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   const auto start = Clock::now();
   ValidateOptions(options);
   const Job job = PlanJob(options);
-  CheckStoreIsOurs(job, options.restart);
   std::error_code error;
-  if (options.restart) {
-    fs::remove(job.journal_path, error);
-  } else if (!fs::exists(job.journal_path, error)) {
+  // A journal there is resumed (or refused as another job's): the store beside it may be the one
+  // a --restart run that was stopped is replacing.
+  CheckStoreIsOurs(job, options.restart || fs::exists(job.journal_path, error));
+  // Locked before anything is written or removed: a second run of the job stops here.
+  HintJournal journal(job.journal_path, JobText(job, options), options.restart);
+  if (journal.created() && !options.restart) {
     std::optional<GenerateSummary> complete = CompleteStoreOf(job);
     if (complete && (!options.retry_failed || complete->images_failed == 0)) {
+      journal.Remove();
       complete->shard = options.shard;
       complete->wall_seconds = SecondsSince(start);
       complete->peak_memory_mib = PeakMemoryMiB();
@@ -690,18 +703,18 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
     }
     if (options.retry_failed) {
       if (!complete) {
+        journal.Remove();
         throw std::invalid_argument(fmt::format(
             "--retry-failed: {} is not a complete store of this job, and there is no journal "
             "{} of it: there are no failed rows to retry (run without --retry-failed)",
             job.store_path, job.journal_path));
       }
-      JournalDoneRows(job, options);
+      JournalDoneRows(job, options, journal);
     }
   }
-  HintJournal journal(job.journal_path, JobText(job, options));
   const std::vector<bool> journaled = JournaledRows(journal, job);
-  // While the run goes on, nothing under the store's name looks finished.
-  fs::remove(job.store_path, error);
+  // The store at --out (complete, of this job or, with --restart, of another) stays until the
+  // new one replaces it whole; a .partial of an assembly that was cut short is ours to remove.
   fs::remove(job.partial_path, error);
 
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
@@ -716,12 +729,13 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   summary.journal_path = job.journal_path;
   summary.shard = options.shard;
   summary.images_total = job.rows.size();
-  summary.images_resumed = journal.loaded().size();
+  summary.images_resumed = journal.entries().size();
+  summary.journal_entries_dropped = journal.dropped();
   summary.images_done = summary.images_resumed;
   double coverage_sum = 0;
-  for (const JournalEntry& entry : journal.loaded()) coverage_sum += entry.coverage;
+  for (const JournalEntry& entry : journal.entries()) coverage_sum += entry.coverage;
   const auto stop_signal = [&stop] { return stop ? stop() : 0; };
-  std::vector<ImageTask> failures;
+  std::vector<FailedRow> failures;
   const std::vector<std::vector<size_t>> pairs = PairsToMake(job, journaled);
   size_t next_pair = 0;
   if (progress) progress(summary.images_done, 0, summary.images_total);
@@ -739,9 +753,11 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
       ++summary.images_done;
       coverage_sum += task.record.coverage;
     } else {
-      summary.failures.push_back({SplitLineText(task.record.id), task.record.error});
-      ++summary.images_failed;
-      failures.push_back(std::move(task));
+      AddFailure(&summary, {SplitLineText(task.record.id), task.record.error});
+      // A bad line's row holds its error already: only the row number is kept for it.
+      failures.push_back({task.row, task.record.error == job.rows[task.row].error
+                                        ? std::string()
+                                        : std::move(task.record.error)});
     }
     if (SecondsSince(last_sync) > kJournalSyncSeconds) {
       journal.Sync();
@@ -778,8 +794,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
                           if (stop_signal() != 0) return nullptr;  // dropped: a re-run makes it
                           const int images = static_cast<int>(task->images.size());
                           if (in_flight) *in_flight += images;
-                          ComputePair(options, matcher, job.attributes.camera, &workspaces,
-                                      *task);
+                          ComputePair(options, matcher, job.attributes.camera, &workspaces, *task);
                           if (in_flight) *in_flight -= images;
                           return task;
                         }) &
@@ -801,7 +816,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
     summary.interrupted_by = stop_signal();
   } else {
     AssembleStore(job, journal, failures);
-    fs::remove(job.journal_path, error);
+    journal.Remove();
   }
   summary.wall_seconds = SecondsSince(start);
   const size_t finished = summary.images_done - summary.images_resumed + summary.images_failed;
@@ -811,6 +826,11 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   summary.peak_memory_mib = PeakMemoryMiB();
   WriteSummary(summary);
   return summary;
+}
+
+void AddFailure(GenerateSummary* summary, ImageFailure failure) {
+  ++summary->images_failed;
+  if (summary->failures.size() < kListedFailures) summary->failures.push_back(std::move(failure));
 }
 
 std::string SummaryToJson(const GenerateSummary& summary) {
@@ -843,6 +863,8 @@ std::string SummaryToJson(const GenerateSummary& summary) {
   json["store_bytes_per_image"] =
       summary.images_done > 0 ? summary.store_bytes / summary.images_done : 0;
   json["peak_memory_mib"] = summary.peak_memory_mib;
+  json["journal_entries_dropped"] = summary.journal_entries_dropped;
+  json["failures_not_listed"] = summary.images_failed - summary.failures.size();
   json["failures"] = nlohmann::json::array();
   for (const ImageFailure& failure : summary.failures) {
     json["failures"].push_back(

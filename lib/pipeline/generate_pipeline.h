@@ -56,7 +56,7 @@ struct GenerateOptions {
   // Scale the sweep's disparity counts by hint width / 1024 (the width the reference sweep is
   // made for), rounded to multiples of 16; for a sweep that was not given explicitly.
   bool scale_sweep = false;
-  int threads = 0;           // 0: all cores
+  int threads = 0;          // 0: all cores
   int pairs_in_flight = 0;  // stereo pairs in memory at once; 0: 2 per thread
   int deflate_level = kDefaultDeflateLevel;
   StoreCodec codec = StoreCodec::kDeflate;  // how the store's chunks are compressed
@@ -89,9 +89,16 @@ struct GenerateSummary {
   double images_per_second = 0;
   StageSeconds stage_seconds;
   uint64_t store_bytes = 0;
-  double peak_memory_mib = 0;  // peak resident set of the process
+  double peak_memory_mib = 0;          // peak resident set of the process
+  size_t journal_entries_dropped = 0;  // damaged entries of the resumed journal, made again
+  // The first kListedFailures failed images (images_failed counts them all; the store's index
+  // holds every one), so that a job of a million bad lines keeps a small summary.
   std::vector<ImageFailure> failures;
 };
+inline constexpr size_t kListedFailures = 1000;
+
+// Counts a failed image in `summary`, listing it while fewer than kListedFailures are.
+void AddFailure(GenerateSummary* summary, ImageFailure failure);
 
 // Called once before the first image (done = the images of an earlier run, resumed), then
 // from the writing thread after each image, in split order but that the second side of a frame

@@ -7,10 +7,10 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
-
-#include "store/file_commit.h"
+#include <optional>
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the journal stores numbers as in memory");
 
@@ -121,95 +121,151 @@ int OpenJournal(const std::string& path, int mode) {
   return fd;
 }
 
-// Creates the journal under a temporary name and renames it into place, so that a journal
-// either does not exist or has a whole header.
-void CreateJournal(const std::string& path, const std::string& job) {
-  const std::string temporary = path + ".new";
-  const int fd = open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) FailSystem(temporary, "cannot create the journal", errno);
-  const int error = WriteAt(fd, 0, FileHeader(job));
-  const int sync_error = error == 0 && fdatasync(fd) != 0 ? errno : 0;
-  close(fd);
-  if (error != 0 || sync_error != 0) {
-    unlink(temporary.c_str());
-    FailSystem(temporary, "cannot write the journal", error != 0 ? error : sync_error);
+// The entry at `offset` if it is whole and its CRC matches, and its size in the file.
+std::optional<JournalEntry> EntryAt(int fd, const std::string& path, uint64_t offset,
+                                    uint64_t file_size, std::string* payload, uint64_t* size) {
+  uint32_t head[3];
+  // An entry longer than the rest of the file is torn or damaged: it is not allocated.
+  if (!ReadAt(fd, offset, head, kEntryHeadSize, path) || head[0] != kEntryMagic ||
+      head[1] < kPayloadFixedSize || offset + kEntryHeadSize + head[1] > file_size) {
+    return std::nullopt;
   }
-  CommitFile(temporary, path);
+  payload->resize(head[1]);
+  if (!ReadAt(fd, offset + kEntryHeadSize, payload->data(), payload->size(), path) ||
+      Crc32(payload->data(), payload->size()) != head[2]) {
+    return std::nullopt;
+  }
+  const char* in = payload->data();
+  JournalEntry entry;
+  entry.row = Get<uint64_t>(in);
+  entry.source_width = Get<int32_t>(in);
+  entry.source_height = Get<int32_t>(in);
+  entry.coverage = Get<float>(in);
+  entry.hint_size.width = Get<int32_t>(in);
+  entry.hint_size.height = Get<int32_t>(in);
+  const uint32_t image_bytes = Get<uint32_t>(in);
+  entry.disparity_bytes = Get<uint32_t>(in);
+  entry.setting_bytes = Get<uint32_t>(in);
+  const uint64_t known =
+      uint64_t{kPayloadFixedSize} + image_bytes + entry.disparity_bytes + entry.setting_bytes;
+  if (known > payload->size()) return std::nullopt;
+  entry.confidence_bytes = static_cast<uint32_t>(payload->size() - known);
+  entry.image.assign(in, image_bytes);
+  entry.chunks_offset = offset + kEntryHeadSize + kPayloadFixedSize + image_bytes;
+  *size = kEntryHeadSize + payload->size();
+  return entry;
 }
 
-// The whole, checked entries of the journal open as `fd`, from `offset` on; the first torn or
-// damaged entry ends them. Sets `*end` to the offset after the last whole entry.
+// The first offset after `from` at which an entry's magic number is, or `file_size`.
+uint64_t NextEntryMagic(int fd, const std::string& path, uint64_t from, uint64_t file_size) {
+  constexpr size_t kBlock = size_t{1} << 20;
+  std::string block;
+  const std::string magic(reinterpret_cast<const char*>(&kEntryMagic), sizeof(kEntryMagic));
+  for (uint64_t start = from + 1; start + magic.size() <= file_size;
+       start += kBlock - (magic.size() - 1)) {
+    block.resize(static_cast<size_t>(std::min<uint64_t>(kBlock, file_size - start)));
+    if (!ReadAt(fd, start, block.data(), block.size(), path)) break;
+    const size_t found = block.find(magic);
+    if (found != std::string::npos) return start + found;
+  }
+  return file_size;
+}
+
+// The whole, checked entries of the journal open as `fd`, from `offset` on. Bytes that are no
+// whole entry (a damaged one) are skipped up to the next whole entry and counted in `*dropped`;
+// at the end of the file they are a torn tail. Sets `*end` to the offset after the last whole
+// entry.
 std::vector<JournalEntry> LoadEntries(int fd, const std::string& path, uint64_t offset,
-                                      uint64_t* end) {
+                                      uint64_t* end, size_t* dropped) {
   std::vector<JournalEntry> entries;
   std::string payload;
   const uint64_t file_size = FileSize(fd);
-  while (true) {
-    uint32_t head[3];
-    // An entry longer than the rest of the file is torn: it ends the entries unallocated.
-    if (!ReadAt(fd, offset, head, kEntryHeadSize, path) || head[0] != kEntryMagic ||
-        head[1] < kPayloadFixedSize || offset + kEntryHeadSize + head[1] > file_size) {
-      break;
-    }
-    payload.resize(head[1]);
-    if (!ReadAt(fd, offset + kEntryHeadSize, payload.data(), payload.size(), path) ||
-        Crc32(payload.data(), payload.size()) != head[2]) {
-      break;
-    }
-    const char* in = payload.data();
-    JournalEntry entry;
-    entry.row = Get<uint64_t>(in);
-    entry.source_width = Get<int32_t>(in);
-    entry.source_height = Get<int32_t>(in);
-    entry.coverage = Get<float>(in);
-    entry.hint_size.width = Get<int32_t>(in);
-    entry.hint_size.height = Get<int32_t>(in);
-    const uint32_t image_bytes = Get<uint32_t>(in);
-    entry.disparity_bytes = Get<uint32_t>(in);
-    entry.setting_bytes = Get<uint32_t>(in);
-    const uint64_t known =
-        uint64_t{kPayloadFixedSize} + image_bytes + entry.disparity_bytes + entry.setting_bytes;
-    if (known > payload.size()) break;
-    entry.confidence_bytes = static_cast<uint32_t>(payload.size() - known);
-    entry.image.assign(in, image_bytes);
-    entry.chunks_offset = offset + kEntryHeadSize + kPayloadFixedSize + image_bytes;
-    entries.push_back(std::move(entry));
-    offset += kEntryHeadSize + payload.size();
-  }
+  bool skipping = false;
   *end = offset;
+  *dropped = 0;
+  while (offset < file_size) {
+    uint64_t size = 0;
+    std::optional<JournalEntry> entry = EntryAt(fd, path, offset, file_size, &payload, &size);
+    if (!entry) {
+      skipping = true;
+      offset = NextEntryMagic(fd, path, offset, file_size);
+      continue;
+    }
+    if (skipping) ++*dropped;
+    skipping = false;
+    entries.push_back(std::move(*entry));
+    offset += size;
+    *end = offset;
+  }
   return entries;
+}
+
+// Whether the `size` bytes of the file are the start of `header`: the journal's creation was cut
+// short before its header was whole.
+bool IsStartOf(int fd, const std::string& path, uint64_t size, const std::string& header) {
+  if (size >= header.size()) return false;
+  std::string start(static_cast<size_t>(size), '\0');
+  return ReadAt(fd, 0, start.data(), start.size(), path) &&
+         header.compare(0, start.size(), start) == 0;
+}
+
+// Opens the journal at `path`, creating it with O_EXCL when there is none, and locks it. Returns
+// a descriptor of the file that is at `path` while it is locked (one removed or replaced by the
+// run that held it before is let go and opened again).
+int OpenLocked(const std::string& path) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    int fd = open(path.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && errno == EEXIST) fd = open(path.c_str(), O_RDWR | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0 && errno == ENOENT) continue;  // removed in between: created on the next try
+    if (fd < 0) FailSystem(path, "cannot open the journal", errno);
+    // The lock goes with the process, so a killed run never leaves it behind.
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      close(fd);
+      if (error != EWOULDBLOCK) FailSystem(path, "cannot lock the journal", error);
+      throw StoreError(
+          path,
+          "another depth-hints run is making this store and writing this journal; wait for it "
+          "to end or stop it (it resumes from what it journaled)");
+    }
+    struct stat opened {
+    }, named{};
+    if (fstat(fd, &opened) == 0 && stat(path.c_str(), &named) == 0 &&
+        opened.st_dev == named.st_dev && opened.st_ino == named.st_ino) {
+      return fd;
+    }
+    close(fd);
+  }
+  throw StoreError(path, "cannot open the journal: it is removed and made again as it is opened");
 }
 
 }  // namespace
 
-HintJournal::HintJournal(const std::string& path, const std::string& job) : path_(path) {
-  struct stat info {};
-  if (stat(path.c_str(), &info) != 0) {
-    if (errno != ENOENT) FailSystem(path, "cannot open the journal", errno);
-    CreateJournal(path, job);
-  }
-  fd_ = OpenJournal(path, O_RDWR);
+HintJournal::HintJournal(const std::string& path, const std::string& job, bool start_over)
+    : path_(path), fd_(OpenLocked(path)) {
   try {
-    // The lock goes with the process, so a killed run never leaves it behind.
-    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      if (errno != EWOULDBLOCK) FailSystem(path, "cannot lock the journal", errno);
-      throw StoreError(
-          path,
-          "another depth-hints run is writing this journal; wait for it to end or stop it "
-          "(it resumes from what it journaled)");
-    }
-    const std::string stored_job = ReadHeader(fd_, path, &end_);
-    if (stored_job != job) {
-      throw StoreError(
-          path,
-          fmt::format(
-              "this journal belongs to another job; delete it to start over, or resume with the "
-              "options of that job:\n  journal: {}\n  now:     {}",
-              stored_job, job));
-    }
-    loaded_ = LoadEntries(fd_, path, end_, &end_);
-    if (ftruncate(fd_, static_cast<off_t>(end_)) != 0) {
-      FailSystem(path, "cannot cut the torn end off the journal", errno);
+    const std::string header = FileHeader(job);
+    const uint64_t size = FileSize(fd_);
+    created_ = start_over || size == 0 || IsStartOf(fd_, path, size, header);
+    if (created_) {
+      const int error = ftruncate(fd_, 0) != 0 ? errno : WriteAt(fd_, 0, header);
+      if (error != 0 || fdatasync(fd_) != 0) {
+        FailSystem(path, "cannot write the journal", error != 0 ? error : errno);
+      }
+      end_ = header.size();
+    } else {
+      const std::string stored_job = ReadHeader(fd_, path, &end_);
+      if (stored_job != job) {
+        throw StoreError(
+            path,
+            fmt::format("this journal belongs to another job; delete it to start over, or resume "
+                        "with the options of that job:\n  journal: {}\n  now:     {}",
+                        stored_job, job));
+      }
+      loaded_ = LoadEntries(fd_, path, end_, &end_, &dropped_);
+      if (ftruncate(fd_, static_cast<off_t>(end_)) != 0) {
+        FailSystem(path, "cannot cut the torn end off the journal", errno);
+      }
     }
   } catch (...) {
     close(fd_);
@@ -222,12 +278,19 @@ HintJournal::~HintJournal() {
   if (fd_ >= 0) close(fd_);
 }
 
+void HintJournal::Remove() {
+  if (unlink(path_.c_str()) != 0 && errno != ENOENT) {
+    FailSystem(path_, "cannot remove the journal", errno);
+  }
+}
+
 std::vector<JournalEntry> HintJournal::ReadEntries(const std::string& path) {
   const int fd = OpenJournal(path, O_RDONLY);
   try {
     uint64_t end = 0;
     ReadHeader(fd, path, &end);
-    std::vector<JournalEntry> entries = LoadEntries(fd, path, end, &end);
+    size_t dropped = 0;
+    std::vector<JournalEntry> entries = LoadEntries(fd, path, end, &end, &dropped);
     close(fd);
     return entries;
   } catch (...) {

@@ -1,8 +1,9 @@
 // The crash-safe record of a generate run in progress: an append-only file of finished images
 // (index entry + encoded hint chunks), each entry closed by a CRC-32. A kill or a full disk in
 // the middle of an append leaves a torn last entry, which reopening drops, so every entry read
-// back was written whole. HDF5 is not involved: a killed HDF5 1.10 writer can leave a file that
-// no longer opens, while this file only ever grows by whole, checked entries.
+// back was written whole; an entry damaged later is skipped alone. HDF5 is not involved: a killed
+// HDF5 1.10 writer can leave a file that no longer opens, while this file only ever grows by whole,
+// checked entries.
 #pragma once
 
 #include <cstdint>
@@ -27,12 +28,14 @@ struct JournalEntry {
 
 class HintJournal {
  public:
-  // Opens `path`, creating it for `job` (text naming everything its entries depend on) when it
-  // does not exist. An existing journal must have been created for the same `job` (else
-  // StoreError naming the path); its whole entries are loaded, a torn tail is cut off. Holds an
-  // exclusive lock on the file while open: a second writer gets StoreError saying so. Throws
-  // StoreError naming the path on I/O errors.
-  HintJournal(const std::string& path, const std::string& job);
+  // Opens `path` for `job` (text naming everything its entries depend on) and takes an exclusive
+  // lock on it before anything else: the file is created with O_EXCL when missing, and a second
+  // run finds it locked (StoreError saying so) and changes nothing. An existing journal must have
+  // been created for the same `job` (else StoreError naming the path); its whole entries are
+  // loaded, a torn tail is cut off, and a damaged entry costs only itself (dropped(), the
+  // entries after it are kept). `start_over`: its entries, of whatever job, are discarded once it
+  // is locked. Throws StoreError naming the path on I/O errors.
+  HintJournal(const std::string& path, const std::string& job, bool start_over = false);
   ~HintJournal();
   HintJournal(const HintJournal&) = delete;
   HintJournal& operator=(const HintJournal&) = delete;
@@ -42,6 +45,14 @@ class HintJournal {
   static std::vector<JournalEntry> ReadEntries(const std::string& path);
 
   const std::string& path() const { return path_; }
+  // Whether this open made the journal (none was there, or start_over): it holds no entry of an
+  // earlier run.
+  bool created() const { return created_; }
+  // Damaged entries skipped when it was opened (entries after them were kept).
+  size_t dropped() const { return dropped_; }
+  // Removes the journal's file; the lock is held until this object is destroyed, so a run
+  // waiting for it never takes over a removed file.
+  void Remove();
   // The entries found when the journal was opened, in file order (appended ones not included).
   const std::vector<JournalEntry>& loaded() const { return loaded_; }
 
@@ -60,6 +71,8 @@ class HintJournal {
   std::string path_;
   int fd_ = -1;
   uint64_t end_ = 0;  // file offset after the last whole entry
+  bool created_ = false;
+  size_t dropped_ = 0;
   std::vector<JournalEntry> loaded_, entries_;
 };
 

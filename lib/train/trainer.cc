@@ -1,6 +1,7 @@
 #include "train/trainer.h"
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -12,7 +13,9 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
+#include "dataset/input_text.h"
 #include "store/file_commit.h"
 #include "util/progress.h"
 #include "util/timing.h"
@@ -63,7 +66,151 @@ TrainerConfig ReadConfig(torch::serialize::InputArchive& archive) {
   return c;
 }
 
+[[noreturn]] void FailCheckpoint(const std::string& path, const std::string& problem) {
+  throw std::runtime_error(fmt::format("{}: {}; resume from another checkpoint", path, problem));
+}
+
+template <typename T>
+T LittleEndian(const unsigned char* bytes) {
+  T value = 0;
+  for (size_t i = 0; i < sizeof(T); ++i) value |= static_cast<T>(bytes[i]) << (8 * i);
+  return value;
+}
+
+// A checkpoint is a zip archive of stored (and a few deflated) records, each with the CRC-32 the
+// writer computed; LibTorch does not check them when it loads one, so a flipped bit would be
+// trained on. Checks every record against its CRC, reading 1 MiB at a time.
+void CheckCheckpointCrcs(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) FailCheckpoint(path, "cannot open the checkpoint");
+  file.seekg(0, std::ios::end);
+  const auto file_size = static_cast<uint64_t>(std::max<std::streamoff>(file.tellg(), 0));
+  const auto read_at = [&](uint64_t offset, void* out, size_t size) {
+    file.seekg(static_cast<std::streamoff>(offset));
+    file.read(static_cast<char*>(out), static_cast<std::streamsize>(size));
+    return static_cast<bool>(file);
+  };
+  // The end-of-central-directory record: 22 bytes and a comment of at most 64 KiB.
+  const uint64_t tail_size = std::min<uint64_t>(file_size, 22 + 65535);
+  std::vector<unsigned char> tail(tail_size);
+  if (tail_size < 22 || !read_at(file_size - tail_size, tail.data(), tail.size())) {
+    FailCheckpoint(path, "not a checkpoint (too short for a zip archive)");
+  }
+  size_t end = tail_size - 22 + 1;
+  while (end-- > 0 && LittleEndian<uint32_t>(&tail[end]) != 0x06054b50u) {
+  }
+  if (end == static_cast<size_t>(-1)) FailCheckpoint(path, "not a checkpoint (no zip directory)");
+  const auto records = LittleEndian<uint16_t>(&tail[end + 10]);
+  const auto directory_size = LittleEndian<uint32_t>(&tail[end + 12]);
+  const auto directory_offset = LittleEndian<uint32_t>(&tail[end + 16]);
+  if (uint64_t{directory_offset} + directory_size > file_size) {
+    FailCheckpoint(path, "damaged checkpoint (its zip directory lies beyond the end of the file)");
+  }
+  std::vector<unsigned char> directory(directory_size);
+  if (!read_at(directory_offset, directory.data(), directory.size())) {
+    FailCheckpoint(path, "cannot read the checkpoint's zip directory");
+  }
+  std::vector<char> block(size_t{1} << 20), plain(size_t{1} << 16);
+  size_t at = 0;
+  for (uint32_t record = 0; record < records; ++record) {
+    if (at + 46 > directory.size() || LittleEndian<uint32_t>(&directory[at]) != 0x02014b50u) {
+      FailCheckpoint(path, "damaged checkpoint (a zip directory entry is broken)");
+    }
+    const unsigned char* entry = &directory[at];
+    const auto method = LittleEndian<uint16_t>(entry + 10);
+    const auto crc = LittleEndian<uint32_t>(entry + 16);
+    const auto stored_size = LittleEndian<uint32_t>(entry + 20);
+    const auto plain_size = LittleEndian<uint32_t>(entry + 24);
+    const size_t name_size = LittleEndian<uint16_t>(entry + 28);
+    const size_t extra_size = LittleEndian<uint16_t>(entry + 30);
+    const size_t comment_size = LittleEndian<uint16_t>(entry + 32);
+    const auto header_offset = LittleEndian<uint32_t>(entry + 42);
+    if (at + 46 + name_size > directory.size()) {
+      FailCheckpoint(path, "damaged checkpoint (a zip directory entry is broken)");
+    }
+    const std::string name(reinterpret_cast<const char*>(entry + 46), name_size);
+    unsigned char header[30];
+    if ((method != 0 && method != 8) || !read_at(header_offset, header, sizeof(header)) ||
+        LittleEndian<uint32_t>(header) != 0x04034b50u) {
+      FailCheckpoint(path, fmt::format("damaged checkpoint (record {} is not where its zip "
+                                       "directory says, or of an unknown compression)",
+                                       ShortText(name, 80)));
+    }
+    uint64_t offset = uint64_t{header_offset} + 30 + LittleEndian<uint16_t>(header + 26) +
+                      LittleEndian<uint16_t>(header + 28);
+    if (offset + stored_size > file_size) {
+      FailCheckpoint(path, fmt::format("truncated checkpoint (record {} ends beyond the file)",
+                                       ShortText(name, 80)));
+    }
+    // Stored records are checked as they are; deflated ones (LibTorch's code records) inflated.
+    z_stream inflater{};
+    if (method == 8 && inflateInit2(&inflater, -MAX_WBITS) != Z_OK) {
+      FailCheckpoint(path, "cannot inflate a record of the checkpoint");
+    }
+    uLong actual = crc32(0L, Z_NULL, 0);
+    uint64_t inflated_size = 0;
+    bool inflated_whole = method == 0;
+    for (uint64_t left = stored_size; left > 0;) {
+      const size_t size = static_cast<size_t>(std::min<uint64_t>(left, block.size()));
+      if (!read_at(offset, block.data(), size)) FailCheckpoint(path, "cannot read the checkpoint");
+      offset += size;
+      left -= size;
+      if (method == 0) {
+        actual =
+            crc32(actual, reinterpret_cast<const Bytef*>(block.data()), static_cast<uInt>(size));
+        continue;
+      }
+      inflater.next_in = reinterpret_cast<Bytef*>(block.data());
+      inflater.avail_in = static_cast<uInt>(size);
+      int status = Z_OK;
+      while (inflater.avail_in > 0 && status == Z_OK) {
+        inflater.next_out = reinterpret_cast<Bytef*>(plain.data());
+        inflater.avail_out = static_cast<uInt>(plain.size());
+        status = inflate(&inflater, Z_NO_FLUSH);
+        const size_t produced = plain.size() - inflater.avail_out;
+        actual = crc32(actual, reinterpret_cast<const Bytef*>(plain.data()),
+                       static_cast<uInt>(produced));
+        inflated_size += produced;
+      }
+      if (status == Z_STREAM_END) inflated_whole = true;
+      if (status != Z_OK && status != Z_STREAM_END) break;
+    }
+    if (method == 8) inflateEnd(&inflater);
+    if (!inflated_whole || (method == 8 && inflated_size != plain_size)) {
+      FailCheckpoint(path, fmt::format("damaged checkpoint (record {} does not inflate)",
+                                       ShortText(name, 80)));
+    }
+    if (actual != crc) {
+      FailCheckpoint(path, fmt::format("damaged checkpoint (record {} does not match its CRC-32)",
+                                       ShortText(name, 80)));
+    }
+    at += 46 + name_size + extra_size + comment_size;
+  }
+}
+
+// Throws unless every weight of `network` and every moment of `optimizer` (when given) is
+// finite: NaN or infinite weights would crash LibTorch or train on nothing.
+void CheckFiniteWeights(const std::string& path, DepthNetwork& network,
+                        const torch::optim::Adam* optimizer) {
+  torch::NoGradGuard no_grad;
+  const auto check = [&](const torch::Tensor& tensor, const std::string& name) {
+    if (tensor.defined() && tensor.is_floating_point() &&
+        !torch::isfinite(tensor).all().item<bool>()) {
+      FailCheckpoint(path, fmt::format("its {} holds NaN or infinite values", name));
+    }
+  };
+  for (const auto& item : network->named_parameters()) check(item.value(), "weight " + item.key());
+  for (const auto& item : network->named_buffers()) check(item.value(), "buffer " + item.key());
+  if (optimizer == nullptr) return;
+  for (const auto& [key, state] : optimizer->state()) {
+    const auto& adam = static_cast<const torch::optim::AdamParamState&>(*state);
+    check(adam.exp_avg(), "optimiser moment");
+    check(adam.exp_avg_sq(), "optimiser moment");
+  }
+}
+
 torch::serialize::InputArchive OpenCheckpoint(const std::string& path) {
+  CheckCheckpointCrcs(path);
   torch::serialize::InputArchive archive;
   try {
     archive.load_from(path);
@@ -81,6 +228,34 @@ auto CheckpointPart(const std::string& path, Action action) {
   } catch (const c10::Error& error) {
     throw std::runtime_error(
         fmt::format("{}: not a depth-hints checkpoint ({})", path, error.what_without_backtrace()));
+  }
+}
+
+// Throws when an option in `given` (as TrainOptions::given_options names them) has a value in
+// `wanted` other than the one the checkpoint at `path` was trained with (`trained`).
+void CheckResumedOptions(const std::string& path, const TrainerConfig& trained,
+                         const TrainerConfig& wanted, const std::vector<std::string>& given) {
+  const auto text = [](const TrainerConfig& c, const std::string& option) -> std::string {
+    if (option == "--size") return fmt::format("{}x{}", c.size.width, c.size.height);
+    if (option == "--batch") return std::to_string(c.batch_size);
+    if (option == "--loss") return LossKindName(c.loss.kind);
+    if (option == "--mask") return HintMaskRuleName(c.loss.mask);
+    if (option == "--lr") return fmt::format("{}", c.learning_rate);
+    if (option == "--lr-step") return std::to_string(c.lr_step_epochs);
+    if (option == "--lr-gamma") return fmt::format("{}", c.lr_gamma);
+    if (option == "--seed") return std::to_string(c.seed);
+    if (option == "--smoothness") return fmt::format("{}", c.loss.smoothness);
+    if (option == "--no-automask") return c.loss.automask ? "automasking" : "no automasking";
+    throw std::logic_error("no trainer option " + option);
+  };
+  for (const std::string& option : given) {
+    const std::string now = text(wanted, option), then = text(trained, option);
+    if (now != then) {
+      throw std::runtime_error(fmt::format(
+          "{}: {} gives {}, but this checkpoint was trained with {}: a resumed run keeps the "
+          "options it started with; drop {} to resume, or train afresh into another folder",
+          path, option, now, then, option));
+    }
   }
 }
 
@@ -142,6 +317,7 @@ std::unique_ptr<Trainer> Trainer::FromCheckpoint(const std::string& path) {
     trainer->SetPosition(static_cast<int>(ReadValue(archive, "epoch").toInt()),
                          ReadValue(archive, "next_batch").toInt());
     trainer->config_.encoder_weights = ReadConfig(config_archive).encoder_weights;
+    CheckFiniteWeights(path, trainer->network_, trainer->optimizer_.get());
     return trainer;
   });
 }
@@ -217,6 +393,7 @@ DepthNetwork LoadCheckpointNetwork(const std::string& path, cv::Size* size) {
     archive.read("network", network_archive);
     network->load(network_archive);
     network->eval();
+    CheckFiniteWeights(path, network, nullptr);
     return network;
   });
 }
@@ -226,6 +403,9 @@ TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop
   std::unique_ptr<Trainer> trainer = options.resume.empty()
                                          ? std::make_unique<Trainer>(options.trainer)
                                          : Trainer::FromCheckpoint(options.resume);
+  if (!options.resume.empty()) {
+    CheckResumedOptions(options.resume, trainer->config(), options.trainer, options.given_options);
+  }
   const TrainerConfig& config = trainer->config();
   TrainingDataOptions data_options = options.data;
   data_options.size = config.size;

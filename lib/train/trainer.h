@@ -84,11 +84,15 @@ struct EpochLog {
 
 struct TrainOptions {
   TrainingDataOptions data;
-  TrainerConfig trainer;  // ignored when resuming: the checkpoint's config is used
+  TrainerConfig trainer;  // resuming uses the checkpoint's (see given_options)
   int epochs = 20;        // total epochs; a resumed run trains up to this many
   int64_t max_steps = 0;  // stop this run after so many steps (0: no limit), saving last.pt
   std::string out_dir;    // epoch_<N>.pt every epoch, last.pt, train_log.jsonl, train_summary.json
   std::string resume;     // a checkpoint to continue from; empty: start afresh
+  // The options of `trainer` given explicitly, as named on the command line ("--size", "--batch",
+  // "--loss", "--mask", "--lr", "--lr-step", "--lr-gamma", "--seed", "--smoothness",
+  // "--no-automask"): resuming refuses one whose value differs from the checkpoint's.
+  std::vector<std::string> given_options;
   int keep_checkpoints = 0;            // epoch_<N>.pt files kept, the newest; 0: all
   int threads = 0;                     // torch intra-op threads; 0: all cores
   int prefetch = 2;                    // batches loaded ahead, each on its own thread

@@ -1,16 +1,19 @@
 // Bad input at scale: a split list of thousands of lines, most of them bad in every way there
-// is; each bad one is named once, with its reason, in the summary and the store index, every
-// good one is done, and the exit status says "some failed".
+// is; each bad one is named once, with its reason, in the store index (the summary lists the
+// first of them and counts the rest), every good one is done, and the exit status says "some
+// failed".
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
 
 #include "cli_support.h"
+#include "pipeline/generate_pipeline.h"
 #include "store/hint_store_reader.h"
 #include "test_support.h"
 
@@ -93,11 +96,23 @@ TEST(BadInputAtScale, NamesEveryBadLineOnceAndDoesEveryGoodOne) {
   EXPECT_EQ(summary["images_total"], lines);
   EXPECT_EQ(summary["images_done"], 8);
   EXPECT_EQ(summary["images_failed"], lines - 8);
+  // The store's index names every failure; the summary the first kListedFailures of them.
+  const HintStoreReader reader(store.string());
+  ASSERT_EQ(reader.size(), lines);
   std::set<std::string> named;
   std::map<std::string, int> reasons;
-  for (const auto& failure : summary["failures"]) {
-    const std::string image = failure["image"], reason = failure["reason"];
-    EXPECT_TRUE(named.insert(image + "|" + reason).second) << image << " named twice";
+  size_t done = 0;
+  for (size_t row = 0; row < reader.size(); ++row) {
+    const ImageRecord& record = reader.record(row);
+    if (record.status == ImageStatus::kDone) {
+      ++done;
+      EXPECT_LT(record.id.frame, 4);
+      continue;
+    }
+    ASSERT_EQ(record.status, ImageStatus::kFailed) << row;
+    const std::string& reason = record.error;
+    EXPECT_TRUE(named.insert(SplitLineText(record.id) + "|" + reason).second)
+        << SplitLineText(record.id) << " named twice";
     if (reason.find("lists the same image") != std::string::npos)
       ++reasons["duplicate"];
     else if (reason.find("malformed") != std::string::npos)
@@ -113,7 +128,6 @@ TEST(BadInputAtScale, NamesEveryBadLineOnceAndDoesEveryGoodOne) {
     else
       ++reasons["other: " + reason.substr(0, 80)];
   }
-  EXPECT_EQ(summary["failures"].size(), lines - 8);
   EXPECT_EQ(reasons["duplicate"], kDuplicates);
   EXPECT_EQ(reasons["malformed"], kMalformed);
   EXPECT_EQ(reasons["size"], kBadFilesPerKind);
@@ -124,20 +138,20 @@ TEST(BadInputAtScale, NamesEveryBadLineOnceAndDoesEveryGoodOne) {
       EXPECT_EQ(count, kBadFilesPerKind) << reason;
     }
   }
-
-  const HintStoreReader reader(store.string());
-  ASSERT_EQ(reader.size(), lines);
-  size_t done = 0;
-  for (size_t row = 0; row < reader.size(); ++row) {
-    const ImageRecord& record = reader.record(row);
-    if (record.status == ImageStatus::kDone) {
-      ++done;
-      EXPECT_LT(record.id.frame, 4);
-    } else {
-      ASSERT_EQ(record.status, ImageStatus::kFailed) << row;
-      EXPECT_FALSE(record.error.empty()) << row;
-    }
+  ASSERT_GT(lines - 8, kListedFailures);
+  EXPECT_EQ(summary["failures"].size(), kListedFailures);
+  EXPECT_EQ(summary["failures_not_listed"], lines - 8 - kListedFailures);
+  std::set<std::string> listed;
+  for (const auto& failure : summary["failures"]) {
+    const std::string image = failure["image"], reason = failure["reason"];
+    EXPECT_TRUE(listed.insert(image + "|" + reason).second) << image << " listed twice";
+    EXPECT_EQ(named.count(image + "|" + reason), 1u) << image << ": " << reason;
   }
+  EXPECT_NE(output.find("... and " + std::to_string(lines - 8 - 20) +
+                        " more failures: the store's index holds all, the summary JSON the first "
+                        "1000"),
+            std::string::npos)
+      << output.substr(0, 4000);
   EXPECT_EQ(done, 8u);
   std::cout << "[ measured ] " << lines << " lines (" << lines - 8 << " bad) in " << seconds
             << " s, peak memory " << summary["peak_memory_mib"] << " MiB\n";

@@ -3,6 +3,7 @@
 // recomputing journaled images and ends with the store of an uninterrupted run.
 #include <gtest/gtest.h>
 #include <sys/mount.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 
 #include "cli_support.h"
 #include "store/hint_journal.h"
+#include "store/hint_store_reader.h"
 #include "store_equality.h"
 #include "test_support.h"
 
@@ -156,11 +158,140 @@ TEST(Resume, ASecondRunOfTheSameJobIsRefusedWhileTheFirstRuns) {
   }
   std::string output;
   EXPECT_EQ(testing::RunDepthHints(command, &output), 1) << output;
-  EXPECT_NE(output.find("another depth-hints run is writing this journal"), std::string::npos)
+  EXPECT_NE(output.find("another depth-hints run is making this store and writing this journal"),
+            std::string::npos)
       << output;
   EXPECT_NE(output.find(journal.string()), std::string::npos) << output;
   EXPECT_EQ(Wait(first), 0) << ReadText(sample.dir / "first.log");
   EXPECT_TRUE(fs::exists(store));
+}
+
+// Two copies of one job started at the same moment: the journal is created with O_EXCL and
+// locked before anything else, so exactly one runs; the other changes nothing, and the journal
+// of the one that runs is never removed under it.
+TEST(Resume, OfTwoRunsStartedTogetherExactlyOneMakesTheStore) {
+  const Sample sample = MakeSample("resume_together", 6);
+  for (int round = 0; round < 3; ++round) {
+    const fs::path store = sample.dir / ("together" + std::to_string(round) + ".h5");
+    const std::string command = "generate" + sample.inputs + kJob + " --out " + store.string();
+    const pid_t first = Start(command, sample.dir / "first.log");
+    const pid_t second = Start(command, sample.dir / "second.log");
+    const int statuses[2] = {Wait(first), Wait(second)};
+    const std::string logs[2] = {ReadText(sample.dir / "first.log"),
+                                 ReadText(sample.dir / "second.log")};
+    SCOPED_TRACE("round " + std::to_string(round) + ":\n" + logs[0] + "\n" + logs[1]);
+    ASSERT_EQ(std::min(statuses[0], statuses[1]), 0);
+    ASSERT_EQ(std::max(statuses[0], statuses[1]), 1);
+    const std::string& refused = logs[statuses[0] == 0 ? 1 : 0];
+    EXPECT_NE(refused.find(store.string() + ".journal: another depth-hints run is making this "
+                                            "store"),
+              std::string::npos);
+    const auto summary = nlohmann::json::parse(
+        ReadText(sample.dir / ("together" + std::to_string(round) + ".summary.json")));
+    EXPECT_EQ(summary["images_done"], 12);
+    EXPECT_EQ(summary["images_resumed"], 0) << "the work was split between the two runs";
+    EXPECT_EQ(HintStoreReader(store.string()).size(), 12u);
+    EXPECT_FALSE(fs::exists(store.string() + ".journal"));
+  }
+}
+
+// --restart while the job runs: it must not remove the live journal (it did, and then both ran).
+TEST(Resume, ARestartWhileTheJobRunsLeavesItsJournal) {
+  const Sample sample = MakeSample("resume_restart_live", 12);
+  const fs::path store = sample.dir / "live.h5";
+  const fs::path journal = store.string() + ".journal";
+  const std::string command = "generate" + sample.inputs + kJob + " --out " + store.string();
+  const pid_t first = Start(command, sample.dir / "first.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (JournaledImages(journal) < 1 && std::chrono::steady_clock::now() < deadline &&
+         Poll(first) < 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  struct stat before {};
+  ASSERT_EQ(stat(journal.c_str(), &before), 0);
+  std::string output;
+  EXPECT_EQ(testing::RunDepthHints(command + " --restart", &output), 1) << output;
+  EXPECT_NE(output.find("another depth-hints run is making this store"), std::string::npos)
+      << output;
+  struct stat after {};
+  if (Poll(first) < 0) {
+    ASSERT_EQ(stat(journal.c_str(), &after), 0) << "the live journal was removed";
+    EXPECT_EQ(after.st_ino, before.st_ino) << "the live journal was replaced";
+  }
+  EXPECT_EQ(Wait(first), 0) << ReadText(sample.dir / "first.log");
+  const auto summary = nlohmann::json::parse(ReadText(sample.dir / "live.summary.json"));
+  EXPECT_EQ(summary["images_done"], 24);
+  EXPECT_EQ(HintStoreReader(store.string()).size(), 24u);
+}
+
+// --restart replaces a complete store only with a complete one: stopped midway, the old store is
+// there as it was; the same command without --restart then finishes the new job.
+TEST(Resume, ARestartKeepsTheCompleteStoreUntilTheNewOneIsComplete) {
+  const Sample sample = MakeSample("resume_restart_keeps", 12);
+  const fs::path store = sample.dir / "kept.h5";
+  const fs::path old_copy = sample.dir / "old.h5";
+  std::string output;
+  ASSERT_EQ(testing::RunDepthHints(
+                "generate" + sample.inputs + kJob + " --out " + old_copy.string(), &output),
+            0)
+      << output;
+  fs::copy_file(old_copy, store);
+  const std::string command =
+      "generate" + sample.inputs + kJob + " --keep-confidence --out " + store.string();
+  const fs::path journal = store.string() + ".journal";
+  const pid_t pid = Start(command + " --restart", sample.dir / "restart.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (JournaledImages(journal) < 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGTERM);
+  ASSERT_EQ(Wait(pid), 75) << ReadText(sample.dir / "restart.log");
+  ASSERT_TRUE(fs::exists(store))
+      << "the complete store was removed before its replacement was made";
+  testing::ExpectSameImages(old_copy.string(), store.string());
+  EXPECT_TRUE(HintStoreReader(store.string()).attributes().confidence_scale.empty());
+  // The stopped --restart run is resumed by the same job without --restart.
+  ASSERT_EQ(testing::RunDepthHints(command, &output), 0) << output;
+  const auto summary = nlohmann::json::parse(ReadText(sample.dir / "kept.summary.json"));
+  EXPECT_GT(summary["images_resumed"].get<int>(), 0);
+  EXPECT_FALSE(HintStoreReader(store.string()).attributes().confidence_scale.empty());
+  EXPECT_FALSE(fs::exists(journal));
+}
+
+// One damaged entry in the middle of a journal costs that image only; the run says so.
+TEST(Resume, ADamagedJournalEntryCostsOnlyItsImage) {
+  const Sample sample = MakeSample("resume_damaged_entry", 10);
+  const fs::path reference = sample.dir / "reference.h5";
+  std::string output;
+  ASSERT_EQ(testing::RunDepthHints(
+                "generate" + sample.inputs + kJob + " --out " + reference.string(), &output),
+            0)
+      << output;
+  const fs::path store = sample.dir / "damaged.h5";
+  const fs::path journal = store.string() + ".journal";
+  const std::string command = "generate" + sample.inputs + kJob + " --out " + store.string();
+  const pid_t pid = Start(command, sample.dir / "stop.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (JournaledImages(journal) < 4 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGTERM);
+  ASSERT_EQ(Wait(pid), 75) << ReadText(sample.dir / "stop.log");
+  const std::vector<JournalEntry> entries = HintJournal::ReadEntries(journal.string());
+  ASSERT_GE(entries.size(), 4u);
+  {
+    std::fstream file(journal, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(static_cast<std::streamoff>(entries[1].chunks_offset + 10));
+    file.put('\x7f');
+  }
+  ASSERT_EQ(testing::RunDepthHints(command, &output), 0) << output;
+  EXPECT_NE(output.find("generate: 1 damaged entries of " + journal.string() + " were dropped"),
+            std::string::npos)
+      << output;
+  const auto summary = nlohmann::json::parse(ReadText(sample.dir / "damaged.summary.json"));
+  EXPECT_EQ(summary["journal_entries_dropped"], 1);
+  EXPECT_EQ(summary["images_resumed"], entries.size() - 1) << "good entries were dropped";
+  testing::ExpectSameImages(reference.string(), store.string());
 }
 
 TEST(Resume, StopSignalsEndCleanlyWithTheResumableStatus) {
@@ -300,6 +431,52 @@ TEST(Resume, FullDiskFailsClearlyAndResumesOnceThereIsSpace) {
   ASSERT_EQ(testing::RunDepthHints(command, &output), 0) << output;
   const auto summary = nlohmann::json::parse(ReadText(disk_dir / "hints.summary.json"));
   EXPECT_EQ(summary["images_resumed"], 30);
+  testing::ExpectSameImages(reference.string(), store.string());
+}
+
+// With --keep-confidence the store holds confidence chunks too; the room check left them out,
+// passed, and HDF5 then ran out of space writing the store and crashed (exit 139).
+TEST(Resume, AFullDiskWhileAStoreWithConfidenceIsMadeFailsClearly) {
+  const Sample sample = MakeSample("resume_full_disk_confidence", 40);
+  const std::string job = kJob + std::string(" --keep-confidence");
+  const fs::path reference = sample.dir / "reference.h5";
+  const fs::path plain = sample.dir / "plain.h5";
+  std::string output;
+  ASSERT_EQ(testing::RunDepthHints(
+                "generate" + sample.inputs + job + " --out " + reference.string(), &output),
+            0)
+      << output;
+  ASSERT_EQ(testing::RunDepthHints("generate" + sample.inputs + kJob + " --out " + plain.string(),
+                                   &output),
+            0)
+      << output;
+  const uintmax_t store_bytes = fs::file_size(reference);
+  const uintmax_t confidence_bytes = store_bytes - fs::file_size(plain);
+  // Beyond the check's 1 MiB of slack, so that leaving the confidence out lets the check pass.
+  ASSERT_GT(confidence_bytes, 2300u * 1024u);
+  const fs::path disk_dir = sample.dir / "disk";
+  fs::create_directories(disk_dir);
+  SmallDisk disk(disk_dir);
+  if (!disk.mounted()) {
+    GTEST_SKIP() << "cannot mount a small tmpfs at " << disk_dir << " (" << disk.error()
+                 << "): this test needs root or CAP_SYS_ADMIN";
+  }
+  // Room for the journal (about the store's size) and for the store without half its
+  // confidence chunks: less than the store needs, more than the check without them asked for.
+  ASSERT_TRUE(disk.Resize(std::to_string((2 * store_bytes - confidence_bytes / 2) / 1024) + "k"));
+  const fs::path store = disk_dir / "hints.h5";
+  const std::string command = "generate" + sample.inputs + job + " --out " + store.string();
+  EXPECT_EQ(testing::RunDepthHints(command, &output), 1) << output;
+  EXPECT_NE(output.find(disk_dir.string() + ": no space left on device for the store"),
+            std::string::npos)
+      << output;
+  EXPECT_NE(output.find("re-run the same command"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(store)) << output;
+  EXPECT_FALSE(fs::exists(store.string() + ".partial")) << output;
+  EXPECT_EQ(JournaledImages(store.string() + ".journal"), 80u) << output;
+
+  ASSERT_TRUE(disk.Resize("64m"));
+  ASSERT_EQ(testing::RunDepthHints(command, &output), 0) << output;
   testing::ExpectSameImages(reference.string(), store.string());
 }
 

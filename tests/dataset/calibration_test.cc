@@ -92,5 +92,23 @@ TEST(KittiCalibrationTest, NamesTheFileAndTheKeyThatIsWrong) {
   EXPECT_THROW(ReadKittiCalibration((dir / "absent.txt").string(), velo), CalibrationError);
 }
 
+// Two values for one key: which one the other tool meant cannot be told, so neither is used.
+TEST(KittiCalibrationTest, RefusesAKeyGivenTwiceNamingTheFileLineAndKey) {
+  const auto dir = MakeScratchDir("calibration_twice");
+  const std::string velo = WriteFile(dir / "velo.txt", kVeloToCam);
+  const std::string cam = WriteFile(
+      dir / "cam.txt", std::string(kCamToCam) + "P_rect_02: 710 0 600 35 0 710 180 0 0 0 1 0\n");
+  try {
+    ReadKittiCalibration(cam, velo);
+    ADD_FAILURE() << "a repeated P_rect_02 was accepted";
+  } catch (const CalibrationError& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find(cam + ":7: key 'P_rect_02' is given again (first on "
+                              "line 4)"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
 }  // namespace
 }  // namespace depth_hints

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <vector>
 
@@ -96,6 +97,25 @@ TEST(LidarGroundTruthTest, ReadsScansAndRejectsBrokenFiles) {
     } catch (const GroundTruthError& error) {
       EXPECT_NE(std::string(error.what()).find(path), std::string::npos) << error.what();
     }
+  }
+}
+
+// The point count comes from the file size: a file of more points than any scanner makes is
+// refused before its points are allocated.
+TEST(LidarGroundTruthTest, AScanOfMorePointsThanTheCapIsRefusedUnread) {
+  const auto dir = MakeScratchDir("velodyne_huge");
+  const std::string path = (dir / "huge.bin").string();
+  std::ofstream(path, std::ios::binary);
+  std::filesystem::resize_file(path, (kMaxVelodynePoints + 1) * 16);  // sparse: no disk used
+  try {
+    ReadVelodyneScan(path);
+    ADD_FAILURE() << "a scan of " << kMaxVelodynePoints + 1 << " points was read";
+  } catch (const GroundTruthError& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find(path + ": not a Velodyne scan: 16000016 bytes hold "
+                               "1000001 points, at most 1000000 are read"),
+              std::string::npos)
+        << error.what();
   }
 }
 

@@ -120,6 +120,16 @@ TEST(ReadRgbImageTest, TruncatedJpeg) {
   ExpectReadError(dir / "no_eoi.jpg", "truncated JPEG");
 }
 
+// Cut inside its scan and closed with an end-of-image marker, the markers are whole: libjpeg
+// made the rest of the image up as gray, with a warning that named no file.
+TEST(ReadRgbImageTest, AJpegCutInsideItsScanAndClosedWithAnEndMarkerFails) {
+  const fs::path dir = MakeScratchDir("io_jpeg_cut_scan");
+  const std::string whole = EncodeJpeg(Gradient({320, 240}));
+  WriteBytes(dir / "cut.jpg", whole.substr(0, whole.size() / 2) + "\xFF\xD9");
+  ExpectReadError(dir / "cut.jpg",
+                  "corrupt JPEG (Corrupt JPEG data: premature end of data segment)");
+}
+
 TEST(ReadRgbImageTest, TruncatedKittiFiles) {
   DEPTH_HINTS_REQUIRE_SHARED();
   const fs::path dir = MakeScratchDir("io_truncated_kitti");

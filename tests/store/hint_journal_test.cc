@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <thread>
 
 #include "test_support.h"
 
@@ -126,6 +129,96 @@ TEST(HintJournal, DropsAnEntryWhoseBytesChanged) {
   file.put('\x5a');
   file.close();
   EXPECT_EQ(HintJournal(path.string(), "job").loaded().size(), 1u);
+}
+
+// A byte changed inside an entry, or in the length that says where the next one starts, costs
+// that entry only: the whole entries after it are kept, and the dropped one is counted.
+TEST(HintJournal, ADamagedEntryCostsOnlyItself) {
+  const fs::path dir = testing::MakeScratchDir("journal_damaged_middle");
+  const fs::path path = dir / "h.journal";
+  uint64_t second_entry = 0;
+  {
+    HintJournal journal(path.string(), "job");
+    journal.Append(0, "a", Record(10, 0.1f), Hint(1, 30));
+    second_entry = fs::file_size(path);
+    journal.Append(1, "b", Record(20, 0.2f), Hint(2, 30));
+    journal.Append(2, "c", Record(30, 0.3f), Hint(3, 30));
+    journal.Append(3, "d", Record(40, 0.4f), Hint(4, 30));
+  }
+  // In b's payload; in b's payload length (it then reaches into c).
+  for (const uint64_t offset : {second_entry + 40, second_entry + 4}) {
+    const fs::path copy = dir / "copy.journal";
+    fs::copy_file(path, copy, fs::copy_options::overwrite_existing);
+    std::fstream file(copy, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekg(static_cast<std::streamoff>(offset));
+    const char byte = static_cast<char>(file.get() ^ 0x10);
+    file.seekp(static_cast<std::streamoff>(offset));
+    file.put(byte);
+    file.close();
+    HintJournal journal(copy.string(), "job");
+    SCOPED_TRACE("byte " + std::to_string(offset - second_entry) + " of the second entry");
+    ASSERT_EQ(journal.loaded().size(), 3u);
+    EXPECT_EQ(journal.loaded()[1].image, "c");
+    EXPECT_EQ(journal.loaded()[2].image, "d");
+    EXPECT_EQ(journal.ReadHint(journal.loaded()[2]).disparity_chunk, Hint(4, 30).disparity_chunk);
+    EXPECT_EQ(journal.dropped(), 1u);
+    EXPECT_FALSE(journal.created());
+    // Appended after the last whole entry, the new one is found on the next open.
+    journal.Append(1, "b", Record(20, 0.2f), Hint(2, 30));
+    EXPECT_EQ(HintJournal::ReadEntries(copy.string()).size(), 4u);
+  }
+}
+
+// Two runs opening a journal that does not exist yet at the same moment: exactly one gets it,
+// and the file it holds is the one at the path (it was neither replaced nor removed).
+TEST(HintJournal, OfTwoOpensRacingToCreateItExactlyOneWins) {
+  const fs::path path = testing::MakeScratchDir("journal_race") / "h.journal";
+  for (int round = 0; round < 200; ++round) {
+    fs::remove(path);
+    std::atomic<int> ready{0};
+    std::unique_ptr<HintJournal> opened[2];
+    std::string refused[2];
+    const auto open = [&](int which) {
+      ++ready;
+      while (ready < 2) {
+      }
+      try {
+        opened[which] = std::make_unique<HintJournal>(path.string(), "job");
+      } catch (const StoreError& error) {
+        refused[which] = error.what();
+      }
+    };
+    std::thread first(open, 0), second(open, 1);
+    first.join();
+    second.join();
+    ASSERT_EQ(!!opened[0] + !!opened[1], 1) << "round " << round;
+    HintJournal& winner = opened[0] ? *opened[0] : *opened[1];
+    EXPECT_NE((refused[0] + refused[1]).find("another depth-hints run is making this store"),
+              std::string::npos)
+        << refused[0] << refused[1];
+    winner.Append(0, "a", Record(10, 0.1f), Hint(1, 30));
+    ASSERT_EQ(HintJournal::ReadEntries(path.string()).size(), 1u) << "round " << round;
+  }
+}
+
+// --restart discards a journal only once it holds the lock: never the one a run is writing.
+TEST(HintJournal, StartingOverLeavesTheJournalOfARunningWriter) {
+  const fs::path path = testing::MakeScratchDir("journal_start_over") / "h.journal";
+  HintJournal running(path.string(), "job");
+  running.Append(0, "a", Record(10, 0.1f), Hint(1, 30));
+  EXPECT_THROW(HintJournal(path.string(), "other job", true), StoreError);
+  EXPECT_EQ(HintJournal::ReadEntries(path.string()).size(), 1u);
+  running.Append(1, "b", Record(20, 0.2f), Hint(2, 30));
+  running.Remove();
+  EXPECT_FALSE(fs::exists(path));
+  {
+    HintJournal restarted(path.string(), "other job", true);
+    EXPECT_TRUE(restarted.created());
+    restarted.Append(0, "x", Record(10, 0.1f), Hint(1, 30));
+  }
+  HintJournal again(path.string(), "other job", true);
+  EXPECT_TRUE(again.created());
+  EXPECT_TRUE(again.loaded().empty());
 }
 
 TEST(HintJournal, RefusesTheJournalOfAnotherJobAndOtherFiles) {

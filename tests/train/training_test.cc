@@ -3,6 +3,7 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 
 #include "pipeline/stop_signals.h"
 #include "test_support.h"
@@ -111,6 +112,66 @@ TEST(Training, ABrokenCheckpointIsNamed) {
   }
 }
 
+// A small trainer after one step, saved at `path`.
+void SaveSmallCheckpoint(const std::string& path, float first_weight = 0.f) {
+  const TrainingBatch batch = SyntheticPairBatch(64, 64);
+  TrainerConfig config;
+  config.size = cv::Size(64, 64);
+  config.batch_size = 2;
+  Trainer trainer(config);
+  trainer.Step(batch);
+  if (first_weight != 0.f) {
+    torch::NoGradGuard no_grad;
+    trainer.network()->parameters()[0].view(-1)[0] = first_weight;
+  }
+  trainer.Save(path);
+}
+
+std::string ResumeError(const std::string& path) {
+  try {
+    Trainer::FromCheckpoint(path);
+  } catch (const std::runtime_error& error) {
+    return error.what();
+  }
+  return "(resumed)";
+}
+
+// LibTorch does not check the CRCs its archives record: one flipped bit resumed silently.
+TEST(Training, ACheckpointWithAFlippedBitIsRefused) {
+  const std::filesystem::path dir = testing::MakeScratchDir("checkpoint_flip");
+  const std::string path = (dir / "last.pt").string();
+  SaveSmallCheckpoint(path);
+  ASSERT_EQ(ResumeError(path), "(resumed)");
+  const auto size = std::filesystem::file_size(path);
+  std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+  file.seekg(static_cast<std::streamoff>(size / 2));
+  const char byte = static_cast<char>(file.get() ^ 0x04);
+  file.seekp(static_cast<std::streamoff>(size / 2));
+  file.put(byte);
+  file.close();
+  const std::string error = ResumeError(path);
+  EXPECT_EQ(error.find(path + ": damaged checkpoint (record "), 0u) << error;
+  EXPECT_NE(error.find(" does not match its CRC-32); resume from another checkpoint"),
+            std::string::npos)
+      << error;
+  EXPECT_THROW(LoadCheckpointNetwork(path, nullptr), std::runtime_error);
+}
+
+// NaN weights crashed LibTorch in the first step of the resumed run.
+TEST(Training, ACheckpointWithNaNOrInfiniteWeightsIsRefused) {
+  const std::filesystem::path dir = testing::MakeScratchDir("checkpoint_nan");
+  for (const float weight : {std::nanf(""), INFINITY}) {
+    const std::string path = (dir / "last.pt").string();
+    SaveSmallCheckpoint(path, weight);
+    const std::string error = ResumeError(path);
+    EXPECT_EQ(error.find(path + ": its weight "), 0u) << error;
+    EXPECT_NE(error.find(" holds NaN or infinite values; resume from another checkpoint"),
+              std::string::npos)
+        << error;
+    EXPECT_THROW(LoadCheckpointNetwork(path, nullptr), std::runtime_error);
+  }
+}
+
 // Options for a few fast steps on a 2-frame synthetic drive (4 images, batch 2: 2 steps per
 // epoch), one torch thread so that runs are bit-for-bit repeatable.
 TrainOptions SmallRun(const TrainingDataOptions& data, const std::filesystem::path& out) {
@@ -190,6 +251,39 @@ TEST(Training, AStopSignalEndsAfterTheStepAndResumingContinuesExactly) {
     EXPECT_EQ(one.steps, 1);
     EXPECT_TRUE(std::filesystem::exists(out / "last.pt"));
   }
+}
+
+// --resume used to ignore a changed --lr (or --size, --batch, --loss, --seed) without a word.
+TEST(Training, ResumingWithAChangedOptionIsRefusedNamingIt) {
+  const std::filesystem::path root = testing::MakeScratchDir("train_resume_options");
+  const TrainingDataOptions data = testing::WriteSyntheticDrive(root / "drive", 2, {192, 64});
+  TrainOptions first = SmallRun(data, root / "out");
+  first.max_steps = 1;
+  ASSERT_EQ(RunTraining(first).steps, 1);
+  const std::string last = (root / "out" / "last.pt").string();
+
+  TrainOptions resume = SmallRun(data, root / "out");
+  resume.resume = last;
+  resume.trainer.learning_rate = 1e-3;
+  resume.given_options = {"--seed", "--lr"};
+  try {
+    RunTraining(resume);
+    FAIL() << "a changed --lr was resumed";
+  } catch (const std::runtime_error& error) {
+    EXPECT_EQ(std::string(error.what()),
+              last +
+                  ": --lr gives 0.001, but this checkpoint was trained with 0.0001: a resumed "
+                  "run keeps the options it started with; drop --lr to resume, or train afresh "
+                  "into another folder");
+  }
+  resume.trainer.learning_rate = first.trainer.learning_rate;
+  resume.trainer.size = cv::Size(256, 64);
+  resume.given_options = {"--size"};
+  EXPECT_THROW(RunTraining(resume), std::runtime_error);
+  // The same values given again resume.
+  resume.trainer.size = first.trainer.size;
+  resume.given_options = {"--size", "--batch", "--loss", "--lr", "--seed"};
+  EXPECT_EQ(RunTraining(resume).steps, 3);
 }
 
 }  // namespace
