@@ -146,16 +146,20 @@ StereoManifest ReadInputs(const GenerateOptions& options) {
                           options.image_extension);
 }
 
-// The store rows of the manifest's lines, and their pairs' files: one row per side a line
-// makes; one failed row, named by its text, for a bad line that names no pair.
-void AddRows(const StereoManifest& manifest, SideChoice sides, std::vector<ImageRecord>* rows,
+// The store rows of a manifest's lines, and their pairs' files: one row per side a line
+// makes; one failed row, named by its text, for a bad line that names no pair. Each line is
+// freed once its rows are made (a split list of a million bad lines is not held twice).
+void AddRows(std::vector<ManifestLine> lines, SideChoice sides, std::vector<ImageRecord>* rows,
              std::vector<PairFiles>* files) {
-  for (const ManifestLine& line : manifest.lines) {
+  rows->reserve(rows->size() + lines.size());
+  files->reserve(files->size() + lines.size());
+  for (ManifestLine& line : lines) {
     if (!line.pair) {
       ImageRecord record;
       record.id = BadLineId(line.text);
       record.status = ImageStatus::kFailed;
-      record.error = line.error;
+      record.error = std::move(line.error);
+      line = ManifestLine();
       rows->push_back(std::move(record));
       files->emplace_back();
       continue;
@@ -180,6 +184,7 @@ void AddRows(const StereoManifest& manifest, SideChoice sides, std::vector<Image
       rows->push_back(std::move(record));
       files->push_back(line.good() ? PairFiles{pair.left_path, pair.right_path} : PairFiles{});
     }
+    line = ManifestLine();
   }
 }
 
@@ -350,7 +355,7 @@ void CheckOutputIsNoInput(const std::string& store_path, const GenerateOptions& 
 }
 
 Job PlanJob(const GenerateOptions& options) {
-  const StereoManifest manifest = ReadInputs(options);
+  StereoManifest manifest = ReadInputs(options);
   const std::string& listing = !options.manifest_path.empty() ? options.manifest_path
                                : options.layout               ? options.layout_root
                                                               : options.split_path;
@@ -358,7 +363,7 @@ Job PlanJob(const GenerateOptions& options) {
     throw std::runtime_error(fmt::format("{} lists no images", listing));
   }
   Job job;
-  AddRows(manifest, options.sides, &job.rows, &job.files);
+  AddRows(std::move(manifest.lines), options.sides, &job.rows, &job.files);
   cv::Size hint_size = options.hint_size;
   if (options.native_size) hint_size = FirstPairSize(job.files).value_or(options.hint_size);
   StoreAttributes& attributes = job.attributes;

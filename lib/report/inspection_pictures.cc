@@ -12,6 +12,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "dataset/input_text.h"
 #include "image/image_io.h"
 #include "report/bar_chart.h"
 #include "report/base_image.h"
@@ -164,7 +165,7 @@ std::vector<ReportTable> ConfidenceTables(const StoreInspection& inspection,
   ReportTable table;
   table.title = "Confidence";
   table.note = "Each sheet shows the image's per-pixel confidence (" +
-               inspection.attributes.confidence_scale +
+               ShortText(inspection.attributes.confidence_scale) +
                ") and, where the image has ground truth, its sparsification curves: the mean error "
                "of the pixels kept as the least confident are removed, against the oracle that "
                "removes the largest errors first; AUSE is the area between them (0 = the "

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dataset/input_text.h"
+
 namespace depth_hints {
 namespace {
 
@@ -265,19 +267,21 @@ std::string ImageFilesLine(const StoreInspection& inspection) {
 std::vector<std::string> InspectionHeader(const StoreInspection& inspection) {
   const StoreAttributes& attributes = inspection.attributes;
   const GroupStatistics& all = inspection.all;
-  return {fmt::format("hint store {}", inspection.path),
-          fmt::format("{} images ({} done, {} failed, {} pending) in {} sequences, hints {}x{}",
-                      all.images, all.done, all.failed, all.pending, inspection.sequences.size(),
-                      attributes.camera.width, attributes.camera.height),
-          fmt::format("sweep of {} settings: {}", attributes.sweep.settings.size(),
-                      FormatSweepSettings(attributes.sweep.settings)),
-          fmt::format("made by depth-hints {} from {} (split {})", attributes.tool_version,
-                      attributes.source_root, attributes.split_path),
-          ImageFilesLine(inspection),
-          fmt::format("blind band: the first {} columns of left images, the last {} of right ones, "
-                      "where not every setting can match (none can in the first {})",
-                      inspection.blind_band_columns, inspection.blind_band_columns,
-                      BlindColumns(attributes.sweep, attributes.camera.width))};
+  return {
+      fmt::format("hint store {}", inspection.path),
+      fmt::format("{} images ({} done, {} failed, {} pending) in {} sequences, hints {}x{}",
+                  all.images, all.done, all.failed, all.pending, inspection.sequences.size(),
+                  attributes.camera.width, attributes.camera.height),
+      fmt::format("sweep of {} settings: {}", attributes.sweep.settings.size(),
+                  FormatSweepSettings(attributes.sweep.settings)),
+      // Text from the file: a store can hold megabytes in one attribute.
+      fmt::format("made by depth-hints {} from {} (split {})", ShortText(attributes.tool_version),
+                  ShortText(attributes.source_root), ShortText(attributes.split_path)),
+      ImageFilesLine(inspection),
+      fmt::format("blind band: the first {} columns of left images, the last {} of right ones, "
+                  "where not every setting can match (none can in the first {})",
+                  inspection.blind_band_columns, inspection.blind_band_columns,
+                  BlindColumns(attributes.sweep, attributes.camera.width))};
 }
 
 std::vector<ReportTable> InspectionGroupTables(const StoreInspection& inspection) {

@@ -12,6 +12,8 @@
 #include <cstring>
 #include <optional>
 
+#include "dataset/input_text.h"
+
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the journal stores numbers as in memory");
 
 namespace depth_hints {
@@ -260,7 +262,7 @@ HintJournal::HintJournal(const std::string& path, const std::string& job, bool s
             path,
             fmt::format("this journal belongs to another job; delete it to start over, or resume "
                         "with the options of that job:\n  journal: {}\n  now:     {}",
-                        stored_job, job));
+                        ShortText(stored_job, 4000), ShortText(job, 4000)));
       }
       loaded_ = LoadEntries(fd_, path, end_, &end_, &dropped_);
       if (ftruncate(fd_, static_cast<off_t>(end_)) != 0) {

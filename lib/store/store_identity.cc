@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "dataset/input_text.h"
+
 namespace depth_hints {
 
 std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttributes& a) {
@@ -34,8 +36,8 @@ std::string AttributeDifference(const StoreAttributes& a, const StoreAttributes&
   const auto values_b = AttributeValues(b);
   for (size_t i = 0; i < values_a.size(); ++i) {
     if (values_a[i].second != values_b[i].second) {
-      return fmt::format("{} is '{}' here but '{}' there", values_a[i].first, values_a[i].second,
-                         values_b[i].second);
+      return fmt::format("{} is '{}' here but '{}' there", values_a[i].first,
+                         ShortText(values_a[i].second), ShortText(values_b[i].second));
     }
   }
   return "";

@@ -13,8 +13,8 @@ namespace depth_hints {
 // (name, value) in a fixed order; floats with enough digits to tell any two apart.
 std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttributes& attributes);
 
-// "<name> is '<a>' here but '<b>' there" for the first attribute that differs; empty when they
-// all agree.
+// "<name> is '<a>' here but '<b>' there" for the first attribute that differs (each value cut as
+// ShortText cuts it); empty when they all agree.
 std::string AttributeDifference(const StoreAttributes& a, const StoreAttributes& b);
 
 }  // namespace depth_hints

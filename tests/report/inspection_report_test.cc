@@ -8,6 +8,7 @@
 
 #include "report/report_table.h"
 #include "report_test_store.h"
+#include "store/store_identity.h"
 
 namespace depth_hints {
 namespace {
@@ -74,6 +75,21 @@ TEST_F(InspectionReportTest, JsonHoldsEveryGroupWithItsStatistics) {
   EXPECT_EQ(json["sequences"][1]["pending"], 1);
   EXPECT_EQ(json["failed"][0]["error"], "input missing");
   EXPECT_EQ(json["lowest_coverage"][0]["image"], std::string(testing::kSequenceA) + " 0 l");
+}
+
+// A store can hold megabytes in a text attribute: the header shows the start and the length.
+TEST_F(InspectionReportTest, TheHeaderCutsHugeTextAttributes) {
+  inspection_.attributes.tool_version = std::string(1 << 20, 'v');
+  inspection_.attributes.split_path = std::string(1 << 20, 's');
+  for (const std::string& line : InspectionHeader(inspection_)) {
+    EXPECT_LT(line.size(), 1000u) << line.substr(0, 200);
+  }
+  EXPECT_NE(InspectionHeader(inspection_)[3].find("... (1048576 bytes)"), std::string::npos);
+  StoreAttributes other = inspection_.attributes;
+  other.tool_version = "0.9";
+  const std::string difference = AttributeDifference(inspection_.attributes, other);
+  EXPECT_LT(difference.size(), 1000u) << difference.substr(0, 200);
+  EXPECT_EQ(difference.rfind("tool_version is 'vvv", 0), 0u) << difference.substr(0, 200);
 }
 
 TEST_F(InspectionReportTest, CsvHasOneRowPerGroupAndAColumnPerSetting) {
