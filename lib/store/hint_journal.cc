@@ -289,10 +289,15 @@ void HintJournal::Remove() {
 std::vector<JournalEntry> HintJournal::ReadEntries(const std::string& path) {
   const int fd = OpenJournal(path, O_RDONLY);
   try {
+    std::vector<JournalEntry> entries;
     uint64_t end = 0;
+    if (FileSize(fd) == 0) {  // just created: its header is being written
+      close(fd);
+      return entries;
+    }
     ReadHeader(fd, path, &end);
     size_t dropped = 0;
-    std::vector<JournalEntry> entries = LoadEntries(fd, path, end, &end, &dropped);
+    entries = LoadEntries(fd, path, end, &end, &dropped);
     close(fd);
     return entries;
   } catch (...) {

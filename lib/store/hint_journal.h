@@ -41,7 +41,8 @@ class HintJournal {
   HintJournal& operator=(const HintJournal&) = delete;
 
   // The whole entries of the journal at `path`, read without changing or locking it (a run may
-  // be appending to it). StoreError when it is not a journal.
+  // be appending to it); none while it is empty (just created). StoreError when it is not a
+  // journal.
   static std::vector<JournalEntry> ReadEntries(const std::string& path);
 
   const std::string& path() const { return path_; }

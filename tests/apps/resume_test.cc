@@ -78,6 +78,32 @@ std::string ReadText(const fs::path& path) {
   return std::string((std::istreambuf_iterator<char>(file)), {});
 }
 
+// Runs generate on `sample` with `job` into `store`; a failure carries the status and output.
+::testing::AssertionResult Generate(const Sample& sample, const fs::path& store,
+                                    const std::string& job = kJob) {
+  std::string output;
+  const int status = testing::RunDepthHints(
+      "generate" + sample.inputs + job + " --out " + store.string(), &output);
+  if (status == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "generate exited " << status << ":\n" << output;
+}
+
+// Whether `pid` is still running (it is not reaped, so Wait still gives its status).
+bool Running(pid_t pid) {
+  siginfo_t info{};
+  return waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+         info.si_pid == 0;
+}
+
+// Waits until `journal` holds `count` entries, `pid` has ended, or a minute has passed.
+void AwaitJournaled(const fs::path& journal, size_t count, pid_t pid) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (JournaledImages(journal) < count && std::chrono::steady_clock::now() < deadline &&
+         Running(pid)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 // Kills are timed by the job's own progress, not by the clock, so that a fast or a slow machine
 // sees the same number of them: each run is killed at a random moment within its first images.
 TEST(Resume, SurvivesSigkillAtRandomMoments) {
@@ -202,11 +228,7 @@ TEST(Resume, ARestartWhileTheJobRunsLeavesItsJournal) {
   const fs::path journal = store.string() + ".journal";
   const std::string command = "generate" + sample.inputs + kJob + " --out " + store.string();
   const pid_t first = Start(command, sample.dir / "first.log");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (JournaledImages(journal) < 1 && std::chrono::steady_clock::now() < deadline &&
-         Poll(first) < 0) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  AwaitJournaled(journal, 1, first);
   struct stat before {};
   ASSERT_EQ(stat(journal.c_str(), &before), 0);
   std::string output;
@@ -214,7 +236,7 @@ TEST(Resume, ARestartWhileTheJobRunsLeavesItsJournal) {
   EXPECT_NE(output.find("another depth-hints run is making this store"), std::string::npos)
       << output;
   struct stat after {};
-  if (Poll(first) < 0) {
+  if (Running(first)) {
     ASSERT_EQ(stat(journal.c_str(), &after), 0) << "the live journal was removed";
     EXPECT_EQ(after.st_ino, before.st_ino) << "the live journal was replaced";
   }
@@ -230,20 +252,13 @@ TEST(Resume, ARestartKeepsTheCompleteStoreUntilTheNewOneIsComplete) {
   const Sample sample = MakeSample("resume_restart_keeps", 12);
   const fs::path store = sample.dir / "kept.h5";
   const fs::path old_copy = sample.dir / "old.h5";
-  std::string output;
-  ASSERT_EQ(testing::RunDepthHints(
-                "generate" + sample.inputs + kJob + " --out " + old_copy.string(), &output),
-            0)
-      << output;
+  ASSERT_TRUE(Generate(sample, old_copy));
   fs::copy_file(old_copy, store);
   const std::string command =
       "generate" + sample.inputs + kJob + " --keep-confidence --out " + store.string();
   const fs::path journal = store.string() + ".journal";
   const pid_t pid = Start(command + " --restart", sample.dir / "restart.log");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (JournaledImages(journal) < 1 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  AwaitJournaled(journal, 1, pid);
   kill(pid, SIGTERM);
   ASSERT_EQ(Wait(pid), 75) << ReadText(sample.dir / "restart.log");
   ASSERT_TRUE(fs::exists(store))
@@ -251,6 +266,7 @@ TEST(Resume, ARestartKeepsTheCompleteStoreUntilTheNewOneIsComplete) {
   testing::ExpectSameImages(old_copy.string(), store.string());
   EXPECT_TRUE(HintStoreReader(store.string()).attributes().confidence_scale.empty());
   // The stopped --restart run is resumed by the same job without --restart.
+  std::string output;
   ASSERT_EQ(testing::RunDepthHints(command, &output), 0) << output;
   const auto summary = nlohmann::json::parse(ReadText(sample.dir / "kept.summary.json"));
   EXPECT_GT(summary["images_resumed"].get<int>(), 0);
@@ -262,19 +278,12 @@ TEST(Resume, ARestartKeepsTheCompleteStoreUntilTheNewOneIsComplete) {
 TEST(Resume, ADamagedJournalEntryCostsOnlyItsImage) {
   const Sample sample = MakeSample("resume_damaged_entry", 10);
   const fs::path reference = sample.dir / "reference.h5";
-  std::string output;
-  ASSERT_EQ(testing::RunDepthHints(
-                "generate" + sample.inputs + kJob + " --out " + reference.string(), &output),
-            0)
-      << output;
+  ASSERT_TRUE(Generate(sample, reference));
   const fs::path store = sample.dir / "damaged.h5";
   const fs::path journal = store.string() + ".journal";
   const std::string command = "generate" + sample.inputs + kJob + " --out " + store.string();
   const pid_t pid = Start(command, sample.dir / "stop.log");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (JournaledImages(journal) < 4 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  AwaitJournaled(journal, 4, pid);
   kill(pid, SIGTERM);
   ASSERT_EQ(Wait(pid), 75) << ReadText(sample.dir / "stop.log");
   const std::vector<JournalEntry> entries = HintJournal::ReadEntries(journal.string());
@@ -284,6 +293,7 @@ TEST(Resume, ADamagedJournalEntryCostsOnlyItsImage) {
     file.seekp(static_cast<std::streamoff>(entries[1].chunks_offset + 10));
     file.put('\x7f');
   }
+  std::string output;
   ASSERT_EQ(testing::RunDepthHints(command, &output), 0) << output;
   EXPECT_NE(output.find("generate: 1 damaged entries of " + journal.string() + " were dropped"),
             std::string::npos)
@@ -441,15 +451,8 @@ TEST(Resume, AFullDiskWhileAStoreWithConfidenceIsMadeFailsClearly) {
   const std::string job = kJob + std::string(" --keep-confidence");
   const fs::path reference = sample.dir / "reference.h5";
   const fs::path plain = sample.dir / "plain.h5";
-  std::string output;
-  ASSERT_EQ(testing::RunDepthHints(
-                "generate" + sample.inputs + job + " --out " + reference.string(), &output),
-            0)
-      << output;
-  ASSERT_EQ(testing::RunDepthHints("generate" + sample.inputs + kJob + " --out " + plain.string(),
-                                   &output),
-            0)
-      << output;
+  ASSERT_TRUE(Generate(sample, reference, job));
+  ASSERT_TRUE(Generate(sample, plain));
   const uintmax_t store_bytes = fs::file_size(reference);
   const uintmax_t confidence_bytes = store_bytes - fs::file_size(plain);
   // Beyond the check's 1 MiB of slack, so that leaving the confidence out lets the check pass.
@@ -466,6 +469,7 @@ TEST(Resume, AFullDiskWhileAStoreWithConfidenceIsMadeFailsClearly) {
   ASSERT_TRUE(disk.Resize(std::to_string((2 * store_bytes - confidence_bytes / 2) / 1024) + "k"));
   const fs::path store = disk_dir / "hints.h5";
   const std::string command = "generate" + sample.inputs + job + " --out " + store.string();
+  std::string output;
   EXPECT_EQ(testing::RunDepthHints(command, &output), 1) << output;
   EXPECT_NE(output.find(disk_dir.string() + ": no space left on device for the store"),
             std::string::npos)

@@ -99,6 +99,18 @@ TEST(HintJournal, ReadingLeavesATornEndForItsWriter) {
   EXPECT_EQ(fs::file_size(path), torn_size);
 }
 
+// Between its O_EXCL creation and its header, a journal is empty: a reader sees no entries
+// (a progress check polling it must not fail), and an open takes it as new.
+TEST(HintJournal, AJournalBeingCreatedReadsAsEmpty) {
+  const fs::path path = testing::MakeScratchDir("journal_empty") / "h.journal";
+  std::ofstream(path).close();
+  EXPECT_TRUE(HintJournal::ReadEntries(path.string()).empty());
+  HintJournal journal(path.string(), "job");
+  EXPECT_TRUE(journal.created());
+  journal.Append(0, "a", Record(10, 0.1f), Hint(1, 30));
+  EXPECT_EQ(HintJournal::ReadEntries(path.string()).size(), 1u);
+}
+
 TEST(HintJournal, OneWriterAtATime) {
   const fs::path path = testing::MakeScratchDir("journal_lock") / "h.journal";
   {
