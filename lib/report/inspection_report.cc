@@ -267,6 +267,7 @@ std::string ImageFilesLine(const StoreInspection& inspection) {
 std::vector<std::string> InspectionHeader(const StoreInspection& inspection) {
   const StoreAttributes& attributes = inspection.attributes;
   const GroupStatistics& all = inspection.all;
+  // The text attributes come from the file, which can hold megabytes in one: each is cut.
   return {
       fmt::format("hint store {}", inspection.path),
       fmt::format("{} images ({} done, {} failed, {} pending) in {} sequences, hints {}x{}",
@@ -274,7 +275,6 @@ std::vector<std::string> InspectionHeader(const StoreInspection& inspection) {
                   attributes.camera.width, attributes.camera.height),
       fmt::format("sweep of {} settings: {}", attributes.sweep.settings.size(),
                   FormatSweepSettings(attributes.sweep.settings)),
-      // Text from the file: a store can hold megabytes in one attribute.
       fmt::format("made by depth-hints {} from {} (split {})", ShortText(attributes.tool_version),
                   ShortText(attributes.source_root), ShortText(attributes.split_path)),
       ImageFilesLine(inspection),

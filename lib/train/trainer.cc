@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -77,6 +78,42 @@ T LittleEndian(const unsigned char* bytes) {
   return value;
 }
 
+// The CRC-32 of what a zip record holds: its `stored_size` bytes at `offset` as they are
+// (method 0), or what they inflate to (method 8, which must be `plain_size` bytes); nullopt when
+// they cannot be read or do not inflate whole. Reads 1 MiB at a time.
+std::optional<uLong> RecordCrc(std::ifstream& file, uint64_t offset, uint64_t stored_size,
+                               int method, uint64_t plain_size) {
+  std::vector<char> block(size_t{1} << 20), plain(size_t{1} << 16);
+  z_stream inflater{};
+  if (method == 8 && inflateInit2(&inflater, -MAX_WBITS) != Z_OK) return std::nullopt;
+  uLong crc = crc32(0L, Z_NULL, 0);
+  uint64_t inflated_size = 0;
+  int status = method == 0 ? Z_STREAM_END : Z_OK;
+  file.seekg(static_cast<std::streamoff>(offset));
+  for (uint64_t left = stored_size; left > 0 && file;) {
+    const size_t size = static_cast<size_t>(std::min<uint64_t>(left, block.size()));
+    if (!file.read(block.data(), static_cast<std::streamsize>(size))) break;
+    left -= size;
+    if (method == 0) {
+      crc = crc32(crc, reinterpret_cast<const Bytef*>(block.data()), static_cast<uInt>(size));
+      continue;
+    }
+    inflater.next_in = reinterpret_cast<Bytef*>(block.data());
+    inflater.avail_in = static_cast<uInt>(size);
+    while (inflater.avail_in > 0 && status == Z_OK) {
+      inflater.next_out = reinterpret_cast<Bytef*>(plain.data());
+      inflater.avail_out = static_cast<uInt>(plain.size());
+      status = inflate(&inflater, Z_NO_FLUSH);
+      const size_t produced = plain.size() - inflater.avail_out;
+      crc = crc32(crc, reinterpret_cast<const Bytef*>(plain.data()), static_cast<uInt>(produced));
+      inflated_size += produced;
+    }
+  }
+  if (method == 8) inflateEnd(&inflater);
+  const bool whole = file && status == Z_STREAM_END && (method == 0 || inflated_size == plain_size);
+  return whole ? std::optional<uLong>(crc) : std::nullopt;
+}
+
 // A checkpoint is a zip archive of stored (and a few deflated) records, each with the CRC-32 the
 // writer computed; LibTorch does not check them when it loads one, so a flipped bit would be
 // trained on. Checks every record against its CRC, reading 1 MiB at a time.
@@ -110,7 +147,6 @@ void CheckCheckpointCrcs(const std::string& path) {
   if (!read_at(directory_offset, directory.data(), directory.size())) {
     FailCheckpoint(path, "cannot read the checkpoint's zip directory");
   }
-  std::vector<char> block(size_t{1} << 20), plain(size_t{1} << 16);
   size_t at = 0;
   for (uint32_t record = 0; record < records; ++record) {
     if (at + 46 > directory.size() || LittleEndian<uint32_t>(&directory[at]) != 0x02014b50u) {
@@ -136,51 +172,18 @@ void CheckCheckpointCrcs(const std::string& path) {
                                        "directory says, or of an unknown compression)",
                                        ShortText(name, 80)));
     }
-    uint64_t offset = uint64_t{header_offset} + 30 + LittleEndian<uint16_t>(header + 26) +
-                      LittleEndian<uint16_t>(header + 28);
+    const uint64_t offset = uint64_t{header_offset} + 30 + LittleEndian<uint16_t>(header + 26) +
+                            LittleEndian<uint16_t>(header + 28);
     if (offset + stored_size > file_size) {
       FailCheckpoint(path, fmt::format("truncated checkpoint (record {} ends beyond the file)",
                                        ShortText(name, 80)));
     }
-    // Stored records are checked as they are; deflated ones (LibTorch's code records) inflated.
-    z_stream inflater{};
-    if (method == 8 && inflateInit2(&inflater, -MAX_WBITS) != Z_OK) {
-      FailCheckpoint(path, "cannot inflate a record of the checkpoint");
-    }
-    uLong actual = crc32(0L, Z_NULL, 0);
-    uint64_t inflated_size = 0;
-    bool inflated_whole = method == 0;
-    for (uint64_t left = stored_size; left > 0;) {
-      const size_t size = static_cast<size_t>(std::min<uint64_t>(left, block.size()));
-      if (!read_at(offset, block.data(), size)) FailCheckpoint(path, "cannot read the checkpoint");
-      offset += size;
-      left -= size;
-      if (method == 0) {
-        actual =
-            crc32(actual, reinterpret_cast<const Bytef*>(block.data()), static_cast<uInt>(size));
-        continue;
-      }
-      inflater.next_in = reinterpret_cast<Bytef*>(block.data());
-      inflater.avail_in = static_cast<uInt>(size);
-      int status = Z_OK;
-      while (inflater.avail_in > 0 && status == Z_OK) {
-        inflater.next_out = reinterpret_cast<Bytef*>(plain.data());
-        inflater.avail_out = static_cast<uInt>(plain.size());
-        status = inflate(&inflater, Z_NO_FLUSH);
-        const size_t produced = plain.size() - inflater.avail_out;
-        actual = crc32(actual, reinterpret_cast<const Bytef*>(plain.data()),
-                       static_cast<uInt>(produced));
-        inflated_size += produced;
-      }
-      if (status == Z_STREAM_END) inflated_whole = true;
-      if (status != Z_OK && status != Z_STREAM_END) break;
-    }
-    if (method == 8) inflateEnd(&inflater);
-    if (!inflated_whole || (method == 8 && inflated_size != plain_size)) {
-      FailCheckpoint(path, fmt::format("damaged checkpoint (record {} does not inflate)",
+    const std::optional<uLong> actual = RecordCrc(file, offset, stored_size, method, plain_size);
+    if (!actual) {
+      FailCheckpoint(path, fmt::format("damaged checkpoint (record {} cannot be read whole)",
                                        ShortText(name, 80)));
     }
-    if (actual != crc) {
+    if (*actual != crc) {
       FailCheckpoint(path, fmt::format("damaged checkpoint (record {} does not match its CRC-32)",
                                        ShortText(name, 80)));
     }
