@@ -400,6 +400,20 @@ class SmallDisk {
   std::string error_;
 };
 
+// Runs `command`, which must stop for want of room for the store at `store` (its folder named),
+// leaving neither the store nor its .partial and keeping the `journaled` images of its journal.
+void ExpectNoRoomForTheStore(const std::string& command, const fs::path& store, size_t journaled) {
+  std::string output;
+  EXPECT_EQ(testing::RunDepthHints(command, &output), 1) << output;
+  EXPECT_NE(output.find(store.parent_path().string() + ": no space left on device for the store"),
+            std::string::npos)
+      << output;
+  EXPECT_NE(output.find("re-run the same command"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(store)) << output;
+  EXPECT_FALSE(fs::exists(store.string() + ".partial")) << output;
+  EXPECT_EQ(JournaledImages(store.string() + ".journal"), journaled) << output;
+}
+
 TEST(Resume, FullDiskFailsClearlyAndResumesOnceThereIsSpace) {
   const Sample sample = MakeSample("resume_full_disk", 15);
   const fs::path reference = sample.dir / "reference.h5";
@@ -431,11 +445,7 @@ TEST(Resume, FullDiskFailsClearlyAndResumesOnceThereIsSpace) {
 
   // Room for the journal, not for the store made from it.
   ASSERT_TRUE(disk.Resize(std::to_string(store_bytes * 3 / 2 / 1024) + "k"));
-  EXPECT_EQ(testing::RunDepthHints(command, &output), 1) << output;
-  EXPECT_NE(output.find("no space left on device for the store"), std::string::npos) << output;
-  EXPECT_FALSE(fs::exists(store)) << output;
-  EXPECT_FALSE(fs::exists(store.string() + ".partial")) << output;
-  EXPECT_EQ(JournaledImages(store.string() + ".journal"), 30u) << output;
+  ExpectNoRoomForTheStore(command, store, 30);
 
   ASSERT_TRUE(disk.Resize("64m"));
   ASSERT_EQ(testing::RunDepthHints(command, &output), 0) << output;
@@ -469,17 +479,10 @@ TEST(Resume, AFullDiskWhileAStoreWithConfidenceIsMadeFailsClearly) {
   ASSERT_TRUE(disk.Resize(std::to_string((2 * store_bytes - confidence_bytes / 2) / 1024) + "k"));
   const fs::path store = disk_dir / "hints.h5";
   const std::string command = "generate" + sample.inputs + job + " --out " + store.string();
-  std::string output;
-  EXPECT_EQ(testing::RunDepthHints(command, &output), 1) << output;
-  EXPECT_NE(output.find(disk_dir.string() + ": no space left on device for the store"),
-            std::string::npos)
-      << output;
-  EXPECT_NE(output.find("re-run the same command"), std::string::npos) << output;
-  EXPECT_FALSE(fs::exists(store)) << output;
-  EXPECT_FALSE(fs::exists(store.string() + ".partial")) << output;
-  EXPECT_EQ(JournaledImages(store.string() + ".journal"), 80u) << output;
+  ExpectNoRoomForTheStore(command, store, 80);
 
   ASSERT_TRUE(disk.Resize("64m"));
+  std::string output;
   ASSERT_EQ(testing::RunDepthHints(command, &output), 0) << output;
   testing::ExpectSameImages(reference.string(), store.string());
 }
