@@ -63,6 +63,12 @@ struct ImageTask {
   StageSeconds seconds;
 };
 
+// An image that failed in this run: its row and, unless its row holds it already, the reason.
+struct FailedRow {
+  size_t row = 0;
+  std::string error;
+};
+
 // Checks what can be checked before anything is read; the sweep against the hint width is
 // checked by PlanJob once that width is known.
 void ValidateOptions(const GenerateOptions& options) {
@@ -140,16 +146,20 @@ StereoManifest ReadInputs(const GenerateOptions& options) {
                           options.image_extension);
 }
 
-// The store rows of the manifest's lines, and their pairs' files: one row per side a line
-// makes; one failed row, named by its text, for a bad line that names no pair.
-void AddRows(const StereoManifest& manifest, SideChoice sides, std::vector<ImageRecord>* rows,
+// The store rows of a manifest's lines, and their pairs' files: one row per side a line
+// makes; one failed row, named by its text, for a bad line that names no pair. Each line is
+// freed once its rows are made (a split list of a million bad lines is not held twice).
+void AddRows(std::vector<ManifestLine> lines, SideChoice sides, std::vector<ImageRecord>* rows,
              std::vector<PairFiles>* files) {
-  for (const ManifestLine& line : manifest.lines) {
+  rows->reserve(rows->size() + lines.size());
+  files->reserve(files->size() + lines.size());
+  for (ManifestLine& line : lines) {
     if (!line.pair) {
       ImageRecord record;
       record.id = BadLineId(line.text);
       record.status = ImageStatus::kFailed;
-      record.error = line.error;
+      record.error = std::move(line.error);
+      line = ManifestLine();
       rows->push_back(std::move(record));
       files->emplace_back();
       continue;
@@ -174,6 +184,7 @@ void AddRows(const StereoManifest& manifest, SideChoice sides, std::vector<Image
       rows->push_back(std::move(record));
       files->push_back(line.good() ? PairFiles{pair.left_path, pair.right_path} : PairFiles{});
     }
+    line = ManifestLine();
   }
 }
 
@@ -329,7 +340,7 @@ void CheckOutputIsNoInput(const std::string& store_path, const GenerateOptions& 
 }
 
 Job PlanJob(const GenerateOptions& options) {
-  const StereoManifest manifest = ReadInputs(options);
+  StereoManifest manifest = ReadInputs(options);
   const std::string& listing = !options.manifest_path.empty() ? options.manifest_path
                                : options.layout               ? options.layout_root
                                                               : options.split_path;
@@ -337,7 +348,7 @@ Job PlanJob(const GenerateOptions& options) {
     throw std::runtime_error(fmt::format("{} lists no images", listing));
   }
   Job job;
-  AddRows(manifest, options.sides, &job.rows, &job.files);
+  AddRows(std::move(manifest.lines), options.sides, &job.rows, &job.files);
   cv::Size hint_size = options.hint_size;
   if (options.native_size) hint_size = FirstPairSize(job.files).value_or(options.hint_size);
   StoreAttributes& attributes = job.attributes;
@@ -412,10 +423,11 @@ std::string JobText(const Job& job, const GenerateOptions& options) {
   return text.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-// The rows a journal already holds; throws StoreError if an entry does not match its row.
+// The rows a journal holds (resumed, or journaled by --retry-failed); throws StoreError if an
+// entry does not match its row.
 std::vector<bool> JournaledRows(const HintJournal& journal, const Job& job) {
   std::vector<bool> journaled(job.rows.size(), false);
-  for (const JournalEntry& entry : journal.loaded()) {
+  for (const JournalEntry& entry : journal.entries()) {
     if (entry.row >= job.rows.size() || entry.image != SplitLineText(job.rows[entry.row].id)) {
       throw StoreError(fmt::format("{}: its entry for row {} ({}) does not match the split list",
                                    journal.path(), entry.row, entry.image));
@@ -431,7 +443,7 @@ std::vector<bool> JournaledRows(const HintJournal& journal, const Job& job) {
 void CheckRoomForStore(const Job& job, const HintJournal& journal) {
   uint64_t needed = (uint64_t{1} << 20) + job.rows.size() * 256;
   for (const JournalEntry& entry : journal.entries()) {
-    needed += entry.disparity_bytes + entry.setting_bytes;
+    needed += uint64_t{entry.disparity_bytes} + entry.setting_bytes + entry.confidence_bytes;
   }
   needed += needed / 50;
   const fs::path folder = fs::absolute(job.store_path).parent_path();
@@ -448,7 +460,7 @@ void CheckRoomForStore(const Job& job, const HintJournal& journal) {
 
 // Writes the store from the journal and the failures, then renames it into place.
 void AssembleStore(const Job& job, const HintJournal& journal,
-                   const std::vector<ImageTask>& failures) {
+                   const std::vector<FailedRow>& failures) {
   try {
     CheckRoomForStore(job, journal);
     HintStoreWriter writer(job.partial_path, job.attributes, job.rows, job.placement);
@@ -459,7 +471,12 @@ void AssembleStore(const Job& job, const HintJournal& journal,
       record.coverage = entry.coverage;
       writer.WriteHint(entry.row, journal.ReadHint(entry), record);
     }
-    for (const ImageTask& failure : failures) writer.WriteFailure(failure.row, failure.record);
+    for (const FailedRow& failure : failures) {
+      ImageRecord record = job.rows[failure.row];
+      record.status = ImageStatus::kFailed;
+      if (!failure.error.empty()) record.error = failure.error;
+      writer.WriteFailure(failure.row, record);
+    }
     writer.Close();
     PublishFile(job.partial_path, job.store_path);
   } catch (const std::runtime_error& error) {  // StoreError, OutputError
@@ -528,12 +545,11 @@ std::optional<std::string> NearbyKittiRoot(const std::string& root,
   return std::nullopt;
 }
 
-// --retry-failed on a complete store of this job: its done rows become a journal, their chunks
+// --retry-failed on a complete store of this job: its done rows go to the new `journal`, chunks
 // encoded again from the store's hints (the same bytes: the same data at the same deflate
 // level), so that the run makes only the failed rows and the done ones stay as they are.
-void JournalDoneRows(const Job& job, const GenerateOptions& options) {
+void JournalDoneRows(const Job& job, const GenerateOptions& options, HintJournal& journal) {
   const HintStoreReader store(job.store_path);
-  HintJournal journal(job.journal_path, JobText(job, options));
   for (size_t row = 0; row < store.size(); ++row) {
     const ImageRecord& record = store.record(row);
     if (record.status != ImageStatus::kDone) continue;
@@ -568,8 +584,7 @@ std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
         ++summary.images_done;
         coverage_sum += record.coverage;
       } else {
-        ++summary.images_failed;
-        summary.failures.push_back({SplitLineText(record.id), record.error});
+        AddFailure(&summary, {SplitLineText(record.id), record.error});
       }
     }
     summary.store_path = job.store_path;
@@ -678,13 +693,16 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   store_rule.overwrite = true;
   CheckOutputTarget(job.store_path, store_rule);
   CheckOutputTarget(job.partial_path, store_rule);
-  CheckStoreIsOurs(job, options.restart);
   std::error_code error;
-  if (options.restart) {
-    fs::remove(job.journal_path, error);
-  } else if (!fs::exists(job.journal_path, error)) {
+  // A journal there is resumed (or refused as another job's): the store beside it may be the one
+  // a --restart run that was stopped is replacing.
+  CheckStoreIsOurs(job, options.restart || fs::exists(job.journal_path, error));
+  // Locked before anything is written or removed: a second run of the job stops here.
+  HintJournal journal(job.journal_path, JobText(job, options), options.restart);
+  if (journal.created() && !options.restart) {
     std::optional<GenerateSummary> complete = CompleteStoreOf(job);
     if (complete && (!options.retry_failed || complete->images_failed == 0)) {
+      journal.Remove();
       complete->shard = options.shard;
       complete->wall_seconds = SecondsSince(start);
       complete->peak_memory_mib = PeakMemoryMiB();
@@ -692,18 +710,18 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
     }
     if (options.retry_failed) {
       if (!complete) {
+        journal.Remove();
         throw std::invalid_argument(fmt::format(
             "--retry-failed: {} is not a complete store of this job, and there is no journal "
             "{} of it: there are no failed rows to retry (run without --retry-failed)",
             job.store_path, job.journal_path));
       }
-      JournalDoneRows(job, options);
+      JournalDoneRows(job, options, journal);
     }
   }
-  HintJournal journal(job.journal_path, JobText(job, options));
   const std::vector<bool> journaled = JournaledRows(journal, job);
-  // While the run goes on, nothing under the store's name looks finished.
-  fs::remove(job.store_path, error);
+  // The store at --out (complete, of this job or, with --restart, of another) stays until the
+  // new one replaces it whole; a .partial of an assembly that was cut short is ours to remove.
   fs::remove(job.partial_path, error);
 
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
@@ -718,12 +736,13 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   summary.journal_path = job.journal_path;
   summary.shard = options.shard;
   summary.images_total = job.rows.size();
-  summary.images_resumed = journal.loaded().size();
+  summary.images_resumed = journal.entries().size();
+  summary.journal_entries_dropped = journal.dropped();
   summary.images_done = summary.images_resumed;
   double coverage_sum = 0;
-  for (const JournalEntry& entry : journal.loaded()) coverage_sum += entry.coverage;
+  for (const JournalEntry& entry : journal.entries()) coverage_sum += entry.coverage;
   const auto stop_signal = [&stop] { return stop ? stop() : 0; };
-  std::vector<ImageTask> failures;
+  std::vector<FailedRow> failures;
   const std::vector<std::vector<size_t>> pairs = PairsToMake(job, journaled);
   size_t next_pair = 0;
   if (progress) progress(summary.images_done, 0, summary.images_total);
@@ -741,9 +760,11 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
       ++summary.images_done;
       coverage_sum += task.record.coverage;
     } else {
-      summary.failures.push_back({SplitLineText(task.record.id), task.record.error});
-      ++summary.images_failed;
-      failures.push_back(std::move(task));
+      AddFailure(&summary, {SplitLineText(task.record.id), task.record.error});
+      // A bad line's row holds its error already: only the row number is kept for it.
+      failures.push_back({task.row, task.record.error == job.rows[task.row].error
+                                        ? std::string()
+                                        : std::move(task.record.error)});
     }
     if (SecondsSince(last_sync) > kJournalSyncSeconds) {
       journal.Sync();
@@ -802,7 +823,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
     summary.interrupted_by = stop_signal();
   } else {
     AssembleStore(job, journal, failures);
-    fs::remove(job.journal_path, error);
+    journal.Remove();
   }
   summary.wall_seconds = SecondsSince(start);
   const size_t finished = summary.images_done - summary.images_resumed + summary.images_failed;
@@ -812,6 +833,11 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   summary.peak_memory_mib = PeakMemoryMiB();
   WriteSummary(summary, options.overwrite);
   return summary;
+}
+
+void AddFailure(GenerateSummary* summary, ImageFailure failure) {
+  ++summary->images_failed;
+  if (summary->failures.size() < kListedFailures) summary->failures.push_back(std::move(failure));
 }
 
 std::string SummaryToJson(const GenerateSummary& summary) {
@@ -845,6 +871,8 @@ std::string SummaryToJson(const GenerateSummary& summary) {
   json["store_bytes_per_image"] =
       summary.images_done > 0 ? summary.store_bytes / summary.images_done : 0;
   json["peak_memory_mib"] = summary.peak_memory_mib;
+  json["journal_entries_dropped"] = summary.journal_entries_dropped;
+  json["failures_not_listed"] = summary.images_failed - summary.failures.size();
   json["failures"] = nlohmann::json::array();
   for (const ImageFailure& failure : summary.failures) {
     json["failures"].push_back(

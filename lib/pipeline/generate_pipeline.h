@@ -90,9 +90,16 @@ struct GenerateSummary {
   double images_per_second = 0;
   StageSeconds stage_seconds;
   uint64_t store_bytes = 0;
-  double peak_memory_mib = 0;  // peak resident set of the process
+  double peak_memory_mib = 0;          // peak resident set of the process
+  size_t journal_entries_dropped = 0;  // damaged entries of the resumed journal, made again
+  // The first kListedFailures failed images (images_failed counts them all; the store's index
+  // holds every one), so that a job of a million bad lines keeps a small summary.
   std::vector<ImageFailure> failures;
 };
+inline constexpr size_t kListedFailures = 1000;
+
+// Counts a failed image in `summary`, listing it while fewer than kListedFailures are.
+void AddFailure(GenerateSummary* summary, ImageFailure failure);
 
 // Called once before the first image (done = the images of an earlier run, resumed), then
 // from the writing thread after each image, in split order but that the second side of a frame
