@@ -6,11 +6,7 @@ set -euo pipefail
 root=${1:?usage: speak_to_users_test.sh SOURCE_ROOT}
 cd "$root"
 shopt -s nullglob
-docs=()
-for doc in README.md docs/*.md pipelines/*/README.md data_manifests/README.md; do
-  # docs/bad-input.md is being rewritten on another branch; it joins the check after that merge.
-  [[ "$doc" == docs/bad-input.md ]] || docs+=("$doc")
-done
+docs=(README.md docs/*.md pipelines/*/README.md data_manifests/README.md)
 forbidden='\b(session|round)s? [0-9]+|other (agents|builds|jobs)|load average|machine load'
 forbidden+='|\b(before )?this change\b|\b20[0-9]{2}-[01][0-9]-[0-3][0-9]\b|\.\./shared|/work/shared'
 hits=$(grep -nHiE "$forbidden" "${docs[@]}" || true)
