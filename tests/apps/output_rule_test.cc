@@ -2,19 +2,22 @@
 // writes, each checked the same way. A foreign file at the target is kept byte for byte and the
 // command exits 1 naming it; the same command run again replaces its own output; --overwrite
 // replaces a foreign file; an input of the run as the output is refused even with --overwrite;
-// a symbolic link at the target (or as the output folder) is refused, its destination untouched.
-// The table is complete by construction: every subcommand of `depth-hints --help` is a row or is
+// a symbolic link at the target (or as the output folder) is refused, its destination untouched;
+// on a full disk the command exits 1 saying so, its previous output kept whole. The table is complete by construction: every subcommand of `depth-hints --help` is a row or is
 // listed as writing nothing.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <functional>
 #include <iterator>
 #include <set>
 #include <sstream>
 
 #include "cli_support.h"
+#include "small_disk.h"
 #include "test_support.h"
 
 namespace depth_hints {
@@ -51,6 +54,31 @@ std::string ReadText(const fs::path& path) {
 void WriteText(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());
   std::ofstream(path, std::ios::binary) << text;
+}
+
+// Fills the file system of `dir` to the last byte with DIR/filler.
+void FillDisk(const fs::path& dir) {
+  std::FILE* filler = std::fopen((dir / "filler").c_str(), "wb");
+  ASSERT_NE(filler, nullptr);
+  const std::string block(1 << 20, 'x');
+  for (size_t size = block.size(); size > 0; size /= 2) {
+    while (std::fwrite(block.data(), 1, size, filler) == size && std::fflush(filler) == 0) {
+    }
+    std::clearerr(filler);
+  }
+  std::fclose(filler);
+}
+
+// The temporaries the output rule writes (".NAME.PID-N.partial") anywhere under `dir`.
+std::vector<fs::path> OutputTemporaries(const fs::path& dir) {
+  std::vector<fs::path> found;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 9 && name[0] == '.' && name.substr(name.size() - 8) == ".partial") {
+      found.push_back(entry.path());
+    }
+  }
+  return found;
 }
 
 ino_t Inode(const fs::path& path) {
@@ -307,6 +335,27 @@ TEST_P(OutputRuleRow, KeepsForeignFilesInputsAndLinks) {
     } else {
       EXPECT_EQ(ReadText(victim), foreign);
     }
+  }
+  {
+    SCOPED_TRACE("on a full disk the command exits 1 saying so; its previous output is kept");
+    const fs::path disk = in.dir / "disk";
+    fs::create_directories(disk);
+    testing::SmallDisk small(disk, "400m");
+    if (!small.mounted()) {
+      std::cout << "not checked on a full disk: cannot mount a tmpfs (" << small.error()
+                << "; needs root or CAP_SYS_ADMIN)\n";
+      return;
+    }
+    const fs::path out = disk / out_name;
+    ASSERT_EQ(RunDepthHints(row.line(in, out), &output), 0) << output;
+    const std::string before = ReadText(target_of(out));
+    FillDisk(disk);
+    EXPECT_EQ(RunDepthHints(row.line(in, out) + row.again, &output), 1) << output;
+    std::string lower = output;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    EXPECT_NE(lower.find("no space left on device"), std::string::npos) << output;
+    EXPECT_TRUE(ReadText(target_of(out)) == before) << target_of(out) << " changed:\n" << output;
+    EXPECT_EQ(OutputTemporaries(disk), std::vector<fs::path>{}) << output;
   }
 }
 
