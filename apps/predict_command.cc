@@ -12,6 +12,7 @@
 #include "report/hint_picture.h"
 #include "store/npy_export.h"
 #include "train/depth_predictor.h"
+#include "train/trainer.h"
 #include "util/output_file.h"
 
 namespace depth_hints::cli {
@@ -24,6 +25,7 @@ struct PredictArgs {
   bool post_process = false;
   bool overwrite = false;
   double scale = kStereoScaleFactor;
+  int threads = 0;  // torch intra-op threads; 0: all cores
 };
 
 struct Job {
@@ -87,6 +89,7 @@ int Run(const PredictArgs& args) {
           {*path, (out / id.sequence / CameraFolder(id.side) / FrameFileStem(id.frame)).string()});
     }
   }
+  SetTorchThreads(args.threads);
   const DepthPredictor predictor(args.checkpoint);
   FileSet inputs;
   inputs.Add(args.checkpoint, "the checkpoint");
@@ -131,6 +134,9 @@ void AddPredictCommand(CLI::App& app, int* status) {
                    "depth written = scale / disparity (5.4: KITTI metres; 1: training units)")
       ->capture_default_str();
   AddOverwriteOption(command, &args->overwrite);
+  command->add_option("--threads", args->threads, "torch threads (0: all cores)")
+      ->check(CountOrZero("all cores"))
+      ->capture_default_str();
   command->callback([args, status] { *status = Run(*args); });
 }
 

@@ -111,7 +111,11 @@ void AddTrainCommand(CLI::App& app, int* status) {
       ->capture_default_str();
   command->add_option("--batch", c.batch_size, "batch size")->capture_default_str();
   command->add_option("--epochs", o.epochs, "total epochs")->capture_default_str();
-  command->add_option("--max-steps", o.max_steps, "stop after this many steps (0: no limit)")
+  command
+      ->add_option(
+          "--max-steps", o.max_steps,
+          "stop once the run has made this many steps, counted from its start across --resume "
+          "(0: no limit)")
       ->capture_default_str();
   command->add_option("--lr", c.learning_rate, "Adam learning rate")->capture_default_str();
   command->add_option("--lr-step", c.lr_step_epochs, "epochs between learning-rate drops")
@@ -134,7 +138,8 @@ void AddTrainCommand(CLI::App& app, int* status) {
                     "refused)");
   command
       ->add_option("--keep-checkpoints", o.keep_checkpoints,
-                   "keep only the newest N epoch checkpoints (one is ~170 MB; 0: keep all)")
+                   "keep only the newest N epoch checkpoints (one is ~170 MB; 0: keep all; last.pt "
+                   "is always kept)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   command->add_option("--threads", o.threads, "torch threads (0: all cores)")

@@ -464,7 +464,9 @@ TrainSummary RunTraining(const TrainOptions& options, const TrainStopCheck& stop
   const int64_t per_epoch = loader.batches_per_epoch();
   int64_t remaining =
       std::max<int64_t>(0, (options.epochs - trainer->epoch()) * per_epoch - trainer->next_batch());
-  if (options.max_steps > 0) remaining = std::min(remaining, options.max_steps);
+  if (options.max_steps > 0) {
+    remaining = std::min(remaining, std::max<int64_t>(0, options.max_steps - trainer->step()));
+  }
   fmt::print(
       "train: {} images, batch {}, {}x{}, loss {}, {} steps per epoch, {} steps to run, "
       "{} torch threads\n",

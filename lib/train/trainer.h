@@ -87,7 +87,9 @@ struct TrainOptions {
   TrainingDataOptions data;
   TrainerConfig trainer;  // resuming uses the checkpoint's (see given_options)
   int epochs = 20;        // total epochs; a resumed run trains up to this many
-  int64_t max_steps = 0;  // stop this run after so many steps (0: no limit), saving last.pt
+  // Stop when the run (counted from its first step, across --resume) has made so many steps,
+  // saving last.pt; 0: no limit.
+  int64_t max_steps = 0;
   std::string out_dir;    // epoch_<N>.pt every epoch, last.pt, train_log.jsonl, train_summary.json
   std::string resume;     // a checkpoint to continue from; empty: start afresh
   // Start afresh in an out_dir holding another run (its last.pt, train_log.jsonl or
@@ -97,7 +99,7 @@ struct TrainOptions {
   // "--loss", "--mask", "--lr", "--lr-step", "--lr-gamma", "--seed", "--smoothness",
   // "--no-automask"): resuming refuses one whose value differs from the checkpoint's.
   std::vector<std::string> given_options;
-  int keep_checkpoints = 0;            // epoch_<N>.pt files kept, the newest; 0: all
+  int keep_checkpoints = 2;            // epoch_<N>.pt files kept, the newest; 0: all
   int threads = 0;                     // torch intra-op threads; 0: all cores
   int prefetch = 2;                    // batches loaded ahead, each on its own thread
   bool quiet = false;                  // no progress bar

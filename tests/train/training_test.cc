@@ -253,6 +253,20 @@ TEST(Training, AStopSignalEndsAfterTheStepAndResumingContinuesExactly) {
   }
 }
 
+// --max-steps is the run's length, not each invocation's: a resumed run stops at the same step.
+TEST(Training, MaxStepsCountsTheWholeRunAcrossResumes) {
+  const std::filesystem::path root = testing::MakeScratchDir("train_max_steps");
+  const TrainingDataOptions data = testing::WriteSyntheticDrive(root / "drive", 2, {192, 64});
+  TrainOptions first = SmallRun(data, root / "out");
+  first.max_steps = 1;
+  ASSERT_EQ(RunTraining(first).steps, 1);
+  TrainOptions resume = first;
+  resume.resume = (root / "out" / "last.pt").string();
+  resume.max_steps = 2;
+  EXPECT_EQ(RunTraining(resume).steps, 1) << "one more step makes two";
+  EXPECT_EQ(RunTraining(resume).steps, 0) << "the run has made its two steps";
+}
+
 // --resume used to ignore a changed --lr (or --size, --batch, --loss, --seed) without a word.
 TEST(Training, ResumingWithAChangedOptionIsRefusedNamingIt) {
   const std::filesystem::path root = testing::MakeScratchDir("train_resume_options");
