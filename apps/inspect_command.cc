@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "dataset/split_list.h"
+#include "pipeline/evaluation_tables.h"
 #include "pipeline/inspection_curves.h"
 #include "report/inspection_pictures.h"
 #include "report/inspection_report.h"
@@ -25,6 +26,7 @@ struct InspectArgs {
   std::string kitti_root;
   bool quiet = false;
   bool overwrite = false;
+  bool evaluate = false;  // the page also shows evaluate's scores against the ground truth
 };
 
 // The rows of the --image lines; throws naming a line that is malformed or not in the store.
@@ -78,10 +80,12 @@ int Run(const InspectArgs& args) {
     picture_options.overwrite = args.overwrite;
     picture_options.kitti_root = args.kitti_root;
     picture_options.rows = PictureRows(inspection);
+    const std::string truth_root =
+        args.kitti_root.empty() ? store.attributes().source_root : args.kitti_root;
     if (store.HasConfidence()) {
-      picture_options.confidence_curves = GroundTruthConfidenceCurves(
-          store, args.kitti_root.empty() ? store.attributes().source_root : args.kitti_root);
+      picture_options.confidence_curves = GroundTruthConfidenceCurves(store, truth_root);
     }
+    if (args.evaluate) picture_options.evaluation_tables = EvaluationTables(store, truth_root);
     const WrittenPictures written = WriteInspectionPictures(store, inspection, picture_options);
     for (const std::string& warning : written.warnings) {
       fmt::print(stderr, "inspect: warning: {}\n", warning);
@@ -118,6 +122,12 @@ void AddInspectCommand(CLI::App& app, int* status) {
                       "are (default: the store's source root)");
   command->add_flag("--quiet", args->quiet, "no progress output");
   AddOverwriteOption(command, &args->overwrite);
+  command
+      ->add_flag("--evaluate", args->evaluate,
+                 "with --pictures: the page also shows evaluate's scores of every image against "
+                 "its ground truth (LiDAR, or the layout's disparity), as depth-hints evaluate "
+                 "prints them")
+      ->needs(command->get_option("--pictures"));
   command->callback([args, status] { *status = Run(*args); });
 }
 

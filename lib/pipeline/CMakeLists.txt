@@ -1,5 +1,6 @@
 add_library(dh_pipeline STATIC
   benchmark.cc
+  evaluation_tables.cc
   generate_pipeline.cc
   hint_job.cc
   inspection_curves.cc

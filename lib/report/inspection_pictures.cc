@@ -175,7 +175,8 @@ std::vector<ReportTable> ConfidenceTables(const StoreInspection& inspection,
 }
 
 std::string IndexHtml(const StoreInspection& inspection, const std::vector<std::string>& charts,
-                      const std::vector<Sheet>& sheets) {
+                      const std::vector<Sheet>& sheets,
+                      const std::vector<ReportTable>& evaluation_tables) {
   std::string html = fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       "<title>Hint store {}</title>\n<style>{}</style>\n</head>\n<body>\n<h1>Hint store {}</h1>\n",
@@ -188,7 +189,8 @@ std::string IndexHtml(const StoreInspection& inspection, const std::vector<std::
   html +=
       "<p class=\"note\">The pictures are the PNG files in this folder, beside index.html: "
       "keep or share the folder as a whole.</p>\n";
-  const std::vector<ReportTable> group_tables = InspectionGroupTables(inspection);
+  std::vector<ReportTable> group_tables = InspectionGroupTables(inspection);
+  group_tables.insert(group_tables.end(), evaluation_tables.begin(), evaluation_tables.end());
   std::vector<ReportTable> image_tables = InspectionImageTables(inspection);
   for (ReportTable& table : ConfidenceTables(inspection, sheets)) {
     image_tables.push_back(std::move(table));
@@ -311,7 +313,7 @@ WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
   }
 
   written.index_html = (dir / "index.html").string();
-  WriteOutputFile(written.index_html, IndexHtml(inspection, charts, sheets), rule);
+  WriteOutputFile(written.index_html, IndexHtml(inspection, charts, sheets, options.evaluation_tables), rule);
   return written;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "report/bar_chart.h"
+#include "report/report_table.h"
 #include "report/store_inspection.h"
 #include "store/hint_store_reader.h"
 
@@ -30,6 +31,9 @@ struct PictureOptions {
   // For a store with /hints/confidence, the curves of a row; empty: none are drawn (the sheets
   // and the page say that no ground truth was given).
   ConfidenceCurvesOf confidence_curves;
+  // Tables made elsewhere (evaluate's scores against ground truth), shown on the page after the
+  // store's own tables, each listed in its contents.
+  std::vector<ReportTable> evaluation_tables;
 };
 
 struct WrittenPictures {

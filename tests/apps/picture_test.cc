@@ -1,9 +1,12 @@
-// picture for papers: units, a fixed colour range, colour maps, no title, two stores compared on
-// one scale, and the hint's error at the ground truth's points where the image has any.
+// Pictures for papers: picture's units, fixed colour range, colour maps, no title, two stores
+// compared on one scale, the hint's error at the ground truth's points where the image has any;
+// and inspect's page with evaluate's table.
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 
 #include "cli_support.h"
 #include "test_support.h"
@@ -65,30 +68,84 @@ TEST(Picture, UnitsRangeColourMapTitleAndComparisonShapeThePicture) {
   EXPECT_FALSE(fs::exists(dir / "bad.png"));
 }
 
-TEST(Picture, AKittiFrameWithAVelodyneScanShowsTheHintsErrorAtItsPoints) {
-  DEPTH_HINTS_REQUIRE_SHARED();
-  const fs::path dir = testing::MakeScratchDir("picture_lidar");
+// A store of one shared KITTI frame that has a Velodyne scan, in DIR/hints.h5.
+fs::path SharedFrameStore(const fs::path& dir) {
   std::ofstream(dir / "split.txt") << "2011_09_26/2011_09_26_drive_0001_sync 0 l\n";
   std::string output;
   const std::string kitti = (testing::SharedDir() / "data/kitti_raw").string();
-  ASSERT_EQ(testing::RunDepthHints("generate --quiet --sweep 1x64,3x64 --kitti-root " + kitti +
+  EXPECT_EQ(testing::RunDepthHints("generate --quiet --sweep 1x64,3x64 --kitti-root " + kitti +
                                        " --split " + (dir / "split.txt").string() + " --out " +
                                        (dir / "hints.h5").string(),
                                    &output),
             0)
       << output;
-  const std::string picture = "picture " + (dir / "hints.h5").string() + " --out ";
+  return dir / "hints.h5";
+}
+
+TEST(Picture, AKittiFrameWithAVelodyneScanShowsTheHintsErrorAtItsPoints) {
+  DEPTH_HINTS_REQUIRE_SHARED();
+  const fs::path dir = testing::MakeScratchDir("picture_lidar");
+  const std::string picture = "picture " + SharedFrameStore(dir).string() + " --out ";
+  std::string output;
   ASSERT_EQ(testing::RunDepthHints(picture + (dir / "with.png").string(), &output), 0) << output;
   EXPECT_NE(output.find("with its error at the ground truth's points"), std::string::npos)
       << output;
-  ASSERT_EQ(testing::RunDepthHints(picture + (dir / "without.png").string() + " --no-truth",
-                                   &output),
-            0)
+  ASSERT_EQ(
+      testing::RunDepthHints(picture + (dir / "without.png").string() + " --no-truth", &output), 0)
       << output;
   const cv::Mat with = cv::imread((dir / "with.png").string());
   const cv::Mat without = cv::imread((dir / "without.png").string());
   // The overlay: its caption, the input behind the points and its colour bar.
   EXPECT_EQ(with.rows - without.rows, 26 + 320 + 44);
+}
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream file(path);
+  return {std::istreambuf_iterator<char>(file), {}};
+}
+
+TEST(Picture, TheInspectPageShowsEvaluatesScoresWhereThereIsTruth) {
+  DEPTH_HINTS_REQUIRE_SHARED();
+  const fs::path dir = testing::MakeScratchDir("inspect_evaluate");
+  const fs::path store = SharedFrameStore(dir);
+  std::string output;
+  ASSERT_EQ(testing::RunDepthHints("evaluate --quiet " + store.string(), &output), 0) << output;
+  // evaluate's overall line: "overall  fused  1  <coverage>  <abs_rel> ..."
+  std::istringstream overall(output.substr(output.rfind("overall")));
+  std::string word, source, images, coverage, abs_rel;
+  overall >> word >> source >> images >> coverage >> abs_rel;
+  ASSERT_EQ(source, "fused") << output;
+  ASSERT_EQ(testing::RunDepthHints("inspect --quiet " + store.string() + " --pictures " +
+                                       (dir / "page").string() + " --evaluate",
+                                   &output),
+            0)
+      << output;
+  const std::string page = ReadText(dir / "page" / "index.html");
+  EXPECT_NE(page.find("Accuracy against LiDAR"), std::string::npos);
+  EXPECT_NE(page.find("<td class=\"n\">" + coverage + "</td><td class=\"n\">" + abs_rel + "</td>"),
+            std::string::npos)
+      << "evaluate's coverage " << coverage << " and abs rel " << abs_rel << " not on the page";
+
+  // Without truth the table says nothing was scored; without --evaluate there is none.
+  ASSERT_TRUE(testing::MakeSampleTree(dir / "kitti", 1));
+  const fs::path sample = SampleStore(dir, "sample", "256x80");
+  ASSERT_EQ(testing::RunDepthHints("inspect --quiet " + sample.string() + " --pictures " +
+                                       (dir / "sample_page").string() + " --evaluate",
+                                   &output),
+            0)
+      << output;
+  EXPECT_NE(ReadText(dir / "sample_page" / "index.html").find("nothing was scored"),
+            std::string::npos);
+  ASSERT_EQ(testing::RunDepthHints("inspect --quiet " + sample.string() + " --pictures " +
+                                       (dir / "plain_page").string(),
+                                   &output),
+            0)
+      << output;
+  EXPECT_EQ(ReadText(dir / "plain_page" / "index.html").find("Accuracy against"),
+            std::string::npos);
+  EXPECT_EQ(testing::RunDepthHints("inspect --quiet " + sample.string() + " --evaluate", &output),
+            1)
+      << "--evaluate needs --pictures";
 }
 
 }  // namespace
