@@ -152,11 +152,7 @@ int RunCheck(const GenerateOptions& options) {
     fmt::print("  ... and {} more\n", check.problems.size() - kListed);
   }
   if (check.present == 0) {
-    fmt::print("generate --check: no image found{}\n",
-               check.suggested_root
-                   ? fmt::format("; the split's images are under {}: did you mean --kitti-root {}?",
-                                 *check.suggested_root, *check.suggested_root)
-                   : "");
+    fmt::print("generate --check: no image found{}\n", SuggestedRootText(check.suggested_root));
     return kExitError;
   }
   if (check.source_size) {
@@ -237,7 +233,12 @@ void PrintSummary(const GenerateSummary& s) {
   fmt::print("generate: {} of {} images done, {} failed{}\n", s.images_done, s.images_total,
              s.images_failed,
              s.images_resumed ? fmt::format(" ({} done by an earlier run)", s.images_resumed) : "");
-  if (s.was_complete) {
+  if (s.was_complete && s.failed_now_makeable > 0) {
+    fmt::print(
+        "generate: {} was already complete for this job and is kept as it is; {} of its {} "
+        "failed images can be made now: --retry-failed makes them, keeping its done images\n",
+        s.store_path, s.failed_now_makeable, s.images_failed);
+  } else if (s.was_complete) {
     fmt::print(
         "generate: {} was already complete for this job and is kept as it is (--restart "
         "makes it again)\n",
@@ -261,9 +262,9 @@ void PrintSummary(const GenerateSummary& s) {
   fmt::print("  coverage     {:.4f} mean share of pixels with a hint\n", s.mean_coverage);
   fmt::print(
       "  speed        {:.2f} images/s (the {} images this run finished, made or failed, "
-      "in {}); {} wall\n",
-      s.images_per_second, s.images_done - s.images_resumed + s.images_failed,
-      FormatDuration(s.run_seconds), FormatDuration(s.wall_seconds));
+      "in {}; not the {} whose images are missing or unreadable); {} wall\n",
+      s.images_per_second, s.images_done - s.images_resumed + s.images_failed - s.images_unread,
+      FormatDuration(s.run_seconds), s.images_unread, FormatDuration(s.wall_seconds));
   fmt::print(
       "  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
       "write {:.1f}s (summed over threads)\n",

@@ -239,12 +239,8 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
                  const HintCamera& camera,
                  tbb::enumerable_thread_specific<FusionWorkspace>* workspaces,
                  PairTask& pair_task) {
-  std::vector<ImageTask*> tasks;
-  for (ImageTask& task : pair_task.images) {
-    // A bad split or manifest line has failed already.
-    if (task.record.status != ImageStatus::kFailed) tasks.push_back(&task);
-  }
-  if (tasks.empty()) return;
+  std::vector<ImageTask*> tasks;  // rows that failed before any work are not in the pipeline
+  for (ImageTask& task : pair_task.images) tasks.push_back(&task);
   const PairFiles& files = tasks.front()->files;
   const cv::Size hint_size(camera.width, camera.height);
   StereoPair pair;
@@ -291,23 +287,21 @@ struct Job {
   std::string store_path, partial_path, journal_path;
 };
 
-// The rows still to make, grouped by stereo pair (the two sides of a frame, wherever the split
-// lists them), in the order of each pair's first row.
+// The rows still to make (not journaled, their pair found), grouped by stereo pair (the two sides
+// of a frame, wherever the split lists them), in the order of each pair's first row.
 std::vector<std::vector<size_t>> PairsToMake(const Job& job, const std::vector<bool>& journaled) {
   std::vector<std::vector<size_t>> pairs;
   std::map<std::pair<std::string, std::string>, size_t> pair_of_files;
   for (size_t row = 0; row < job.rows.size(); ++row) {
-    if (journaled[row]) continue;
     const PairFiles& files = job.files[row];
-    if (!files.left.empty()) {
-      const auto [found, added] =
-          pair_of_files.emplace(std::make_pair(files.left, files.right), pairs.size());
-      if (!added) {
-        pairs[found->second].push_back(row);
-        continue;
-      }
+    if (journaled[row] || files.left.empty()) continue;
+    const auto [found, added] =
+        pair_of_files.emplace(std::make_pair(files.left, files.right), pairs.size());
+    if (added) {
+      pairs.push_back({row});
+    } else {
+      pairs[found->second].push_back(row);
     }
-    pairs.push_back({row});
   }
   return pairs;
 }
@@ -585,6 +579,7 @@ std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
         coverage_sum += record.coverage;
       } else {
         AddFailure(&summary, {SplitLineText(record.id), record.error});
+        if (!job.files[row].left.empty()) ++summary.failed_now_makeable;
       }
     }
     summary.store_path = job.store_path;
@@ -678,6 +673,12 @@ InputCheck CheckInputs(const GenerateOptions& options) {
   return check;
 }
 
+std::string SuggestedRootText(const std::optional<std::string>& root) {
+  return root ? fmt::format("; the split's images are under {}: did you mean --kitti-root {}?",
+                            *root, *root)
+              : "";
+}
+
 std::string SummaryPath(const std::string& store_path) {
   return fs::path(store_path).replace_extension(".summary.json").string();
 }
@@ -687,6 +688,20 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   const auto start = Clock::now();
   ValidateOptions(options);
   const Job job = PlanJob(options);
+  // Rows whose pair was found and could be read carry its files; a job with none has the wrong
+  // root or list, and is refused before anything is written.
+  if (std::all_of(job.files.begin(), job.files.end(),
+                  [](const PairFiles& pair) { return pair.left.empty(); })) {
+    const std::optional<std::string> root =
+        options.kitti_root.empty()
+            ? std::nullopt
+            : NearbyKittiRoot(options.kitti_root, job.rows, options.image_extension);
+    throw std::runtime_error(fmt::format("nothing was written at {}: none of the {} images of {} "
+                                         "can be made (the first: {})",
+                                         job.store_path, job.rows.size(), job.attributes.split_path,
+                                         job.rows.front().error) +
+                             SuggestedRootText(root));
+  }
   CheckOutputTarget(SummaryPath(job.store_path), SummaryRule(job.store_path, options.overwrite));
   OutputRule store_rule;  // the store is kept or replaced by CheckStoreIsOurs' rule; never a link
   store_rule.job = JobIdentity("generate", job.store_path);
@@ -743,9 +758,20 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   for (const JournalEntry& entry : journal.entries()) coverage_sum += entry.coverage;
   const auto stop_signal = [&stop] { return stop ? stop() : 0; };
   std::vector<FailedRow> failures;
+  // Rows whose images are missing or unreadable (or whose line is bad) fail without any work:
+  // counted before the first image, so that rate and ETA count only images that are made.
+  for (size_t row = 0; row < job.rows.size(); ++row) {
+    if (journaled[row] || !job.files[row].left.empty()) continue;
+    AddFailure(&summary, {SplitLineText(job.rows[row].id), job.rows[row].error});
+    failures.push_back({row, std::string()});  // the row holds its error
+    ++summary.images_unread;
+  }
   const std::vector<std::vector<size_t>> pairs = PairsToMake(job, journaled);
   size_t next_pair = 0;
-  if (progress) progress(summary.images_done, 0, summary.images_total);
+  if (progress) {
+    progress(summary.images_done + summary.images_failed, summary.images_failed,
+             summary.images_total);
+  }
   const auto pipeline_start = Clock::now();
   auto last_sync = pipeline_start;
   const auto write = [&](ImageTask& task) {
@@ -826,7 +852,8 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
     journal.Remove();
   }
   summary.wall_seconds = SecondsSince(start);
-  const size_t finished = summary.images_done - summary.images_resumed + summary.images_failed;
+  const size_t finished =
+      summary.images_done - summary.images_resumed + summary.images_failed - summary.images_unread;
   summary.images_per_second = finished / std::max(summary.run_seconds, 1e-9);
   summary.mean_coverage = summary.images_done > 0 ? coverage_sum / summary.images_done : 0.0;
   summary.store_bytes = summary.interrupted_by ? 0 : fs::file_size(job.store_path, error);
@@ -856,6 +883,7 @@ std::string SummaryToJson(const GenerateSummary& summary) {
   json["images_done"] = summary.images_done;
   json["images_failed"] = summary.images_failed;
   json["images_resumed"] = summary.images_resumed;
+  json["images_unread"] = summary.images_unread;
   json["images_pending"] = summary.images_total - summary.images_done - summary.images_failed;
   json["mean_coverage"] = summary.mean_coverage;
   json["wall_seconds"] = summary.wall_seconds;

@@ -80,13 +80,17 @@ struct GenerateSummary {
   std::optional<Shard> shard;
   size_t images_total = 0, images_done = 0, images_failed = 0;
   size_t images_resumed = 0;  // of images_done, those taken from the journal of a run before
+  // Of images_failed, rows failed without any work: images missing or unreadable, bad lines.
+  size_t images_unread = 0;
   int interrupted_by = 0;     // the stop signal that ended the run early; 0: it completed
   bool was_complete = false;  // the store was already complete for this job: kept as it is
-  double mean_coverage = 0;   // over done images
-  double wall_seconds = 0;    // of the whole command: planning, images, assembling the store
-  double run_seconds = 0;     // from the first image this run started to the last it wrote
-  // Images this run finished (made or failed; not those resumed) / run_seconds: the speed the
-  // progress reporter shows too.
+  // With was_complete: failed rows of the store whose images are there now (--retry-failed).
+  size_t failed_now_makeable = 0;
+  double mean_coverage = 0;  // over done images
+  double wall_seconds = 0;   // of the whole command: planning, images, assembling the store
+  double run_seconds = 0;    // from the first image this run started to the last it wrote
+  // Images this run finished (made or failed; not those resumed nor images_unread) /
+  // run_seconds: the speed the progress reporter shows too.
   double images_per_second = 0;
   StageSeconds stage_seconds;
   uint64_t store_bytes = 0;
@@ -101,7 +105,8 @@ inline constexpr size_t kListedFailures = 1000;
 // Counts a failed image in `summary`, listing it while fewer than kListedFailures are.
 void AddFailure(GenerateSummary* summary, ImageFailure failure);
 
-// Called once before the first image (done = the images of an earlier run, resumed), then
+// Called once before the first image (done = the images of an earlier run, resumed, and the
+// images_unread, which are failed), then
 // from the writing thread after each image, in split order but that the second side of a frame
 // follows its first (the two are made from one decoded pair).
 using ProgressCallback = std::function<void(size_t done, size_t failed, size_t total)>;
@@ -114,7 +119,9 @@ using StopCheck = std::function<int()>;
 // journal is synced and the summary says interrupted_by (no store is made). `in_flight`, when
 // given, is kept equal to the number of images being computed (for a stop message). An error
 // writing the journal or the store stops the run and throws StoreError, saying that a re-run
-// resumes. The summary JSON (SummaryPath) is written in every case but an error.
+// resumes. The summary JSON (SummaryPath) is written in every case but an error. A job none
+// of whose rows can be made (no image found: a wrong root) throws std::runtime_error at once,
+// with CheckInputs' suggested root.
 GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallback& progress,
                             const StopCheck& stop = {}, std::atomic<int>* in_flight = nullptr);
 
@@ -137,6 +144,9 @@ struct InputCheck {
 };
 // Throws as RunGenerate does for bad options.
 InputCheck CheckInputs(const GenerateOptions& options);
+
+// "; the split's images are under ROOT: did you mean --kitti-root ROOT?", or "" without a root.
+std::string SuggestedRootText(const std::optional<std::string>& root);
 
 // "<store stem>.summary.json" beside the store.
 std::string SummaryPath(const std::string& store_path);
