@@ -116,7 +116,11 @@ void RecordSpeed(const GenerateSummary& s, const GenerateOptions& options) {
       {"height", attributes.camera.height},
       {"sgbm_runs", PlanSweep(attributes.sweep).setting_of_run.size()},
       {"threads", options.threads},
-      {"store_bytes_per_image", static_cast<double>(s.store_bytes) / s.images_done}};
+      // An image's hint, and the index and metadata shared by every row (failed ones too):
+      // a store of 18 images of a 39,810-row split is mostly index.
+      {"store_bytes_per_image",
+       static_cast<double>(s.hint_bytes) / s.images_done +
+           static_cast<double>(s.store_bytes - s.hint_bytes) / s.images_total}};
   OutputRule rule;
   rule.job = "generate's speed record";
   rule.made_for_job = [](const std::string& existing) {

@@ -431,14 +431,20 @@ std::vector<bool> JournaledRows(const HintJournal& journal, const Job& job) {
   return journaled;
 }
 
+// The bytes of the encoded hints in the journal: the store less its index and metadata.
+uint64_t JournalHintBytes(const HintJournal& journal) {
+  uint64_t bytes = 0;
+  for (const JournalEntry& entry : journal.entries()) {
+    bytes += uint64_t{entry.disparity_bytes} + entry.setting_bytes + entry.confidence_bytes;
+  }
+  return bytes;
+}
+
 // Throws StoreError unless the store's folder has room for the chunks in the journal plus the
 // index and some slack. HDF5 1.10 cannot be trusted to fail cleanly when a write runs out of
 // space (a failed close leaves it crashing at exit), so a full disk is caught here instead.
 void CheckRoomForStore(const Job& job, const HintJournal& journal) {
-  uint64_t needed = (uint64_t{1} << 20) + job.rows.size() * 256;
-  for (const JournalEntry& entry : journal.entries()) {
-    needed += uint64_t{entry.disparity_bytes} + entry.setting_bytes + entry.confidence_bytes;
-  }
+  uint64_t needed = (uint64_t{1} << 20) + job.rows.size() * 256 + JournalHintBytes(journal);
   needed += needed / 50;
   const fs::path folder = fs::absolute(job.store_path).parent_path();
   struct statvfs disk {};
@@ -849,6 +855,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
     summary.interrupted_by = stop_signal();
   } else {
     AssembleStore(job, journal, failures);
+    summary.hint_bytes = JournalHintBytes(journal);
     journal.Remove();
   }
   summary.wall_seconds = SecondsSince(start);

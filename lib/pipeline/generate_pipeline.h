@@ -94,7 +94,8 @@ struct GenerateSummary {
   double images_per_second = 0;
   StageSeconds stage_seconds;
   uint64_t store_bytes = 0;
-  double peak_memory_mib = 0;          // peak resident set of the process
+  uint64_t hint_bytes = 0;     // of store_bytes, the done images' hints (the rest: index, metadata)
+  double peak_memory_mib = 0;  // peak resident set of the process
   size_t journal_entries_dropped = 0;  // damaged entries of the resumed journal, made again
   // The first kListedFailures failed images (images_failed counts them all; the store's index
   // holds every one), so that a job of a million bad lines keeps a small summary.

@@ -121,5 +121,29 @@ TEST(HalfDataset, SpeedCountsOnlyTheImagesMade) {
               1e-6);
 }
 
+// The store size per image --check estimates from does not grow with the rows that failed.
+TEST(HalfDataset, TheSpeedRecordsStoreSizeIsPerImageMade) {
+  const fs::path root = testing::MakeScratchDir("half_size");
+  const fs::path kitti = root / "kitti";
+  ASSERT_TRUE(testing::MakeSampleTree(kitti, 12));
+  const auto bytes_per_image = [&](const std::string& name, int status) {
+    std::string output;
+    EXPECT_EQ(testing::RunShell("XDG_CACHE_HOME=" + (root / name).string() + " " +
+                                    testing::DepthHintsBinary() + " generate" +
+                                    testing::SampleInputs(kitti) + " --out " +
+                                    (root / (name + ".h5")).string() + kSmallJob,
+                                &output),
+              status)
+        << output;
+    return nlohmann::json::parse(ReadText(root / name / "depth-hints/generate_speed.json"))
+        .at("store_bytes_per_image")
+        .get<double>();
+  };
+  const double whole = bytes_per_image("whole", 0);
+  for (int frame = 2; frame < 12; ++frame) fs::remove(Frame(kitti, frame, "image_02"));
+  const double part = bytes_per_image("part", 3);  // 4 of 24 images
+  EXPECT_NEAR(part / whole, 1.0, 0.15) << part << " vs " << whole;
+}
+
 }  // namespace
 }  // namespace depth_hints
