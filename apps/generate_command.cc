@@ -116,7 +116,11 @@ void RecordSpeed(const GenerateSummary& s, const GenerateOptions& options) {
       {"height", attributes.camera.height},
       {"sgbm_runs", PlanSweep(attributes.sweep).setting_of_run.size()},
       {"threads", options.threads},
-      {"store_bytes_per_image", static_cast<double>(s.store_bytes) / s.images_done}};
+      // An image's hint, and the index and metadata shared by every row (failed ones too):
+      // a store of 18 images of a 39,810-row split is mostly index.
+      {"store_bytes_per_image",
+       static_cast<double>(s.hint_bytes) / s.images_done +
+           static_cast<double>(s.store_bytes - s.hint_bytes) / s.images_total}};
   OutputRule rule;
   rule.job = "generate's speed record";
   rule.made_for_job = [](const std::string& existing) {
@@ -152,11 +156,7 @@ int RunCheck(const GenerateOptions& options) {
     fmt::print("  ... and {} more\n", check.problems.size() - kListed);
   }
   if (check.present == 0) {
-    fmt::print("generate --check: no image found{}\n",
-               check.suggested_root
-                   ? fmt::format("; the split's images are under {}: did you mean --kitti-root {}?",
-                                 *check.suggested_root, *check.suggested_root)
-                   : "");
+    fmt::print("generate --check: no image found{}\n", SuggestedRootText(check.suggested_root));
     return kExitError;
   }
   if (check.source_size) {
@@ -237,7 +237,12 @@ void PrintSummary(const GenerateSummary& s) {
   fmt::print("generate: {} of {} images done, {} failed{}\n", s.images_done, s.images_total,
              s.images_failed,
              s.images_resumed ? fmt::format(" ({} done by an earlier run)", s.images_resumed) : "");
-  if (s.was_complete) {
+  if (s.was_complete && s.failed_now_makeable > 0) {
+    fmt::print(
+        "generate: {} was already complete for this job and is kept as it is; {} of its {} "
+        "failed images can be made now: --retry-failed makes them, keeping its done images\n",
+        s.store_path, s.failed_now_makeable, s.images_failed);
+  } else if (s.was_complete) {
     fmt::print(
         "generate: {} was already complete for this job and is kept as it is (--restart "
         "makes it again)\n",
@@ -261,9 +266,9 @@ void PrintSummary(const GenerateSummary& s) {
   fmt::print("  coverage     {:.4f} mean share of pixels with a hint\n", s.mean_coverage);
   fmt::print(
       "  speed        {:.2f} images/s (the {} images this run finished, made or failed, "
-      "in {}); {} wall\n",
-      s.images_per_second, s.images_done - s.images_resumed + s.images_failed,
-      FormatDuration(s.run_seconds), FormatDuration(s.wall_seconds));
+      "in {}; not the {} whose images are missing or unreadable); {} wall\n",
+      s.images_per_second, s.images_done - s.images_resumed + s.images_failed - s.images_unread,
+      FormatDuration(s.run_seconds), s.images_unread, FormatDuration(s.wall_seconds));
   fmt::print(
       "  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
       "write {:.1f}s (summed over threads)\n",
