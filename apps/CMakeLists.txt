@@ -23,6 +23,11 @@ target_link_libraries(depth-hints PRIVATE dh_pipeline dh_report dh_eval dh_synth
   fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(depth-hints PRIVATE DEPTH_HINTS_VERSION="${PROJECT_VERSION}")
 
+# `--target depth-hints` builds the tool alone, without LibTorch code; depth-hints-all builds it
+# and the trainer (when built), as `all`, `cmake --install` and cpack do.
+add_custom_target(depth-hints-all)
+add_dependencies(depth-hints-all depth-hints)
+
 # The trainer's commands, in a binary of their own because LibTorch takes seconds to load;
 # depth-hints hands train, predict and evaluate --checkpoint over to it.
 if(DEPTH_HINTS_BUILD_TRAINER)
@@ -38,5 +43,5 @@ if(DEPTH_HINTS_BUILD_TRAINER)
     CLI11::CLI11 fmt::fmt)
   target_compile_definitions(depth-hints-train PRIVATE DEPTH_HINTS_VERSION="${PROJECT_VERSION}"
     DEPTH_HINTS_WITH_TRAINER)
-  add_dependencies(depth-hints depth-hints-train)
+  add_dependencies(depth-hints-all depth-hints-train)
 endif()

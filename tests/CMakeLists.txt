@@ -79,7 +79,8 @@ foreach(stage util dataset synthetic image stereo fusion store pipeline report e
   add_executable(${stage}_tests ${stage_sources})
   if(stage STREQUAL "apps")
     target_link_libraries(${stage}_tests PRIVATE dh_pipeline nlohmann_json::nlohmann_json)
-    add_dependencies(${stage}_tests depth-hints)
+    # The apps tests run depth-hints, which hands train and predict to depth-hints-train.
+    add_dependencies(${stage}_tests depth-hints-all)
     dh_discover_tests(${stage}_tests integration)
   else()
     target_link_libraries(${stage}_tests PRIVATE dh_${stage} ${${stage}_test_links})
