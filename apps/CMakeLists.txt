@@ -20,7 +20,7 @@ add_executable(depth-hints
 )
 target_include_directories(depth-hints PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(depth-hints PRIVATE dh_pipeline dh_report dh_eval dh_synthetic dh_util CLI11::CLI11
-  fmt::fmt nlohmann_json::nlohmann_json)
+  fmt::fmt nlohmann_json::nlohmann_json dh_warnings)
 target_compile_definitions(depth-hints PRIVATE DEPTH_HINTS_VERSION="${PROJECT_VERSION}")
 
 # `--target depth-hints` builds the tool alone, without LibTorch code; depth-hints-all builds it
@@ -40,7 +40,7 @@ if(DEPTH_HINTS_BUILD_TRAINER)
   )
   target_include_directories(depth-hints-train PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(depth-hints-train PRIVATE dh_train dh_pipeline dh_report dh_eval dh_util
-    CLI11::CLI11 fmt::fmt)
+    CLI11::CLI11 fmt::fmt dh_warnings)
   target_compile_definitions(depth-hints-train PRIVATE DEPTH_HINTS_VERSION="${PROJECT_VERSION}"
     DEPTH_HINTS_WITH_TRAINER)
   add_dependencies(depth-hints-all depth-hints-train)

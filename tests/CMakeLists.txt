@@ -3,7 +3,7 @@ include(GoogleTest)
 
 add_library(dh_test_support STATIC test_support.cc)
 target_include_directories(dh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dh_test_support PUBLIC GTest::gtest)
+target_link_libraries(dh_test_support PUBLIC GTest::gtest PRIVATE dh_warnings)
 target_compile_definitions(dh_test_support PRIVATE
   DEPTH_HINTS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   DEPTH_HINTS_BINARY="$<TARGET_FILE:depth-hints>"
@@ -86,17 +86,23 @@ foreach(stage util dataset synthetic image stereo fusion store pipeline report e
     target_link_libraries(${stage}_tests PRIVATE dh_${stage} ${${stage}_test_links})
     dh_discover_tests(${stage}_tests unit)
   endif()
-  target_link_libraries(${stage}_tests PRIVATE dh_test_support GTest::gtest_main)
+  target_link_libraries(${stage}_tests PRIVATE dh_test_support GTest::gtest_main dh_warnings)
 endforeach()
 
 # Kernel micro-benchmarks (Google Benchmark): tests/<stage>/*_benchmark.cc, one binary per
-# stage (<stage>_benchmarks), built with the tests but not run by ctest (docs/testing.md).
-option(DEPTH_HINTS_BUILD_BENCHMARKS "Build the micro-benchmarks (needs libbenchmark-dev)" ON)
+# stage (<stage>_benchmarks), built with the tests but not run by ctest (docs/testing.md). On by
+# default when Google Benchmark is found.
+find_package(benchmark QUIET)
+option(DEPTH_HINTS_BUILD_BENCHMARKS "Build the micro-benchmarks (needs libbenchmark-dev)"
+  ${benchmark_FOUND})
+if(NOT benchmark_FOUND AND NOT DEPTH_HINTS_BUILD_BENCHMARKS)
+  message(STATUS "Google Benchmark (libbenchmark-dev) not found: the micro-benchmarks are not "
+    "built (./setup.sh test installs it)")
+endif()
 if(DEPTH_HINTS_BUILD_BENCHMARKS)
-  find_package(benchmark QUIET)
   if(NOT benchmark_FOUND)
-    message(FATAL_ERROR "The benchmarks need Google Benchmark (libbenchmark-dev): run "
-      "./setup.sh test, or configure with -DDEPTH_HINTS_BUILD_BENCHMARKS=OFF")
+    message(FATAL_ERROR "DEPTH_HINTS_BUILD_BENCHMARKS needs Google Benchmark: install "
+      "libbenchmark-dev (./setup.sh test)")
   endif()
   if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
     message(WARNING "Benchmarks in a ${CMAKE_BUILD_TYPE} build measure unoptimised code")
@@ -106,7 +112,7 @@ if(DEPTH_HINTS_BUILD_BENCHMARKS)
     if(benchmark_sources)
       add_executable(${stage}_benchmarks ${benchmark_sources})
       target_link_libraries(${stage}_benchmarks PRIVATE dh_${stage} ${${stage}_test_links}
-        benchmark::benchmark_main)
+        benchmark::benchmark_main dh_warnings)
       target_compile_definitions(${stage}_benchmarks PRIVATE
         DEPTH_HINTS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
     endif()
@@ -117,7 +123,8 @@ endif()
 if(DEPTH_HINTS_BUILD_TRAINER)
   file(GLOB train_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/train/*_test.cc)
   add_executable(train_tests ${train_sources})
-  target_link_libraries(train_tests PRIVATE dh_train dh_pipeline dh_test_support GTest::gtest_main)
+  target_link_libraries(train_tests PRIVATE dh_train dh_pipeline dh_test_support GTest::gtest_main
+    dh_warnings)
   # As depth-hints-train does with mallopt: keep freed heap for torch's per-step blocks
   # (without it the training tests spend most of their time faulting pages back in).
   dh_discover_tests(train_tests unit ENVIRONMENT MALLOC_TOP_PAD_=1073741824)
@@ -133,8 +140,11 @@ set_tests_properties(LibGraph.IncludesAndLinksFollowTheStageOrder
 
 add_test(NAME Labels.EveryTestThatStartsAProgramHasItsLabel
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/labels_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-set_tests_properties(Labels.EveryTestThatStartsAProgramHasItsLabel PROPERTIES LABELS unit
-  TIMEOUT 60)
+add_test(NAME Labels.TheCheckFailsOnAWrongLabelAndSkipsWhatIsNotBuilt
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/labels_selftest.sh)
+set_tests_properties(Labels.EveryTestThatStartsAProgramHasItsLabel
+  Labels.TheCheckFailsOnAWrongLabelAndSkipsWhatIsNotBuilt PROPERTIES LABELS unit TIMEOUT 60
+  SKIP_RETURN_CODE 77)
 
 # The Python store reader, installed as a user would (`pip install ./pipelines/python`, offline,
 # into a venv that sees Debian's numpy, h5py and torch); every reader test runs the venv's

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # lib_graph_test.sh on small made-up trees: it passes a tree that follows the graph and fails,
 # naming the file and the problem, a stage that includes a later stage, a link nothing includes,
-# an include nothing links and a folder the graph does not name. Usage: lib_graph_selftest.sh
+# an include nothing links and a folder the graph does not name; dh_warnings is no stage.
+# Usage: lib_graph_selftest.sh
 set -euo pipefail
 check=$(dirname "$0")/lib_graph_test.sh
 tree=$(mktemp -d)
@@ -27,6 +28,9 @@ expect_failure() {
 
 make_tree
 "$check" "$tree" >/dev/null || { echo "lib_graph_selftest: a good tree failed" >&2; exit 1; }
+echo 'target_link_libraries(dh_image PRIVATE dh_warnings)' >>"$tree/lib/image/CMakeLists.txt"
+"$check" "$tree" >/dev/null ||
+  { echo "lib_graph_selftest: dh_warnings counted as a stage" >&2; exit 1; }
 
 make_tree
 echo '#include "image/b.h"' >>"$tree/lib/dataset/a.cc"

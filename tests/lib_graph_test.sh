@@ -41,8 +41,9 @@ for dir in "$root"/lib/*/; do
     fi
   done
   # Its CMake links to dh_ libraries: exactly the folders it includes.
+  # dh_warnings (cmake/CompilerOptions.cmake) is the project's warning flags, not a stage.
   linked=$(grep -oE '\bdh_[a-z_0-9]+' "$dir/CMakeLists.txt" | sed 's/^dh_//' | sort -u |
-             grep -vx "$stage")
+             grep -vxe "$stage" -e warnings)
   extra=$(comm -13 <(echo "$used") <(echo "$linked") | tr '\n' ' ')
   missing=$(comm -23 <(echo "$used") <(echo "$linked") | tr '\n' ' ')
   if [[ -n "${extra// /}" ]]; then

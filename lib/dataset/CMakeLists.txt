@@ -14,3 +14,4 @@ add_library(dh_dataset STATIC
 )
 target_include_directories(dh_dataset PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(dh_dataset PUBLIC dh_util fmt::fmt ${OpenCV_LIBS} PRIVATE OpenSSL::Crypto)
+target_link_libraries(dh_dataset PRIVATE dh_warnings)

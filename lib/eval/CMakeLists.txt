@@ -17,3 +17,4 @@ add_library(dh_eval STATIC
 target_include_directories(dh_eval PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(dh_eval PUBLIC dh_store dh_stereo dh_image dh_dataset dh_util fmt::fmt
   nlohmann_json::nlohmann_json ${OpenCV_LIBS} PRIVATE xtensor)
+target_link_libraries(dh_eval PRIVATE dh_warnings)

@@ -9,3 +9,4 @@ add_library(dh_fusion STATIC
 )
 target_include_directories(dh_fusion PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(dh_fusion PUBLIC dh_dataset dh_util ${OpenCV_LIBS})
+target_link_libraries(dh_fusion PRIVATE dh_warnings)

@@ -14,3 +14,4 @@ add_library(dh_image STATIC
 )
 target_include_directories(dh_image PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(dh_image PUBLIC dh_dataset dh_util ${OpenCV_LIBS} PRIVATE fmt::fmt ZLIB::ZLIB JPEG::JPEG)
+target_link_libraries(dh_image PRIVATE dh_warnings)

@@ -9,3 +9,4 @@ add_library(dh_pipeline STATIC
 target_include_directories(dh_pipeline PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(dh_pipeline PUBLIC dh_report dh_eval dh_store dh_fusion dh_stereo dh_image dh_dataset dh_util
   TBB::tbb PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(dh_pipeline PRIVATE dh_warnings)

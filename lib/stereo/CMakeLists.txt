@@ -14,3 +14,4 @@ add_library(dh_stereo STATIC
 )
 target_include_directories(dh_stereo PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(dh_stereo PUBLIC dh_dataset dh_util ${OpenCV_LIBS} TBB::tbb)
+target_link_libraries(dh_stereo PRIVATE dh_warnings)

@@ -22,3 +22,4 @@ target_include_directories(dh_store PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_include_directories(dh_store PRIVATE ${SZIP_INCLUDE_DIR})
 target_link_libraries(dh_store PUBLIC dh_fusion dh_stereo dh_image dh_dataset dh_util ${OpenCV_LIBS}
   PRIVATE hdf5::hdf5 ZLIB::ZLIB ${SZIP_LIBRARY})
+target_link_libraries(dh_store PRIVATE dh_warnings)

@@ -9,3 +9,4 @@ add_library(dh_synthetic STATIC
 )
 target_include_directories(dh_synthetic PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(dh_synthetic PUBLIC dh_dataset dh_util ${OpenCV_LIBS} PRIVATE fmt::fmt TBB::tbb)
+target_link_libraries(dh_synthetic PRIVATE dh_warnings)

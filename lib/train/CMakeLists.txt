@@ -11,3 +11,4 @@ add_library(dh_train STATIC
 target_include_directories(dh_train PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(dh_train PUBLIC ${TORCH_LIBRARIES} dh_eval dh_store dh_image dh_synthetic dh_dataset
   dh_util PRIVATE nlohmann_json::nlohmann_json fmt::fmt TBB::tbb ZLIB::ZLIB)
+target_link_libraries(dh_train PRIVATE dh_warnings)

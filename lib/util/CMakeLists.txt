@@ -7,3 +7,4 @@ add_library(dh_util STATIC
 )
 target_include_directories(dh_util PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(dh_util PRIVATE fmt::fmt)
+target_link_libraries(dh_util PRIVATE dh_warnings)
