@@ -20,6 +20,9 @@ option(DEPTH_HINTS_BUILD_TRAINER "Build the LibTorch trainer (needs libtorch-dev
 if(DEPTH_HINTS_BUILD_TRAINER AND NOT Torch_FOUND)
   message(FATAL_ERROR "DEPTH_HINTS_BUILD_TRAINER needs LibTorch: install libtorch-dev (./setup.sh)")
 endif()
+if(NOT DEPTH_HINTS_BUILD_TRAINER)
+  message(STATUS "The trainer (depth-hints-train, needs libtorch-dev) is not built")
+endif()
 option(DEPTH_HINTS_WERROR "Treat compiler warnings as errors (CI and ./setup.sh test)" OFF)
 
 include(cmake/CompilerOptions.cmake)
