@@ -143,8 +143,9 @@ add_test(NAME Labels.EveryTestThatStartsAProgramHasItsLabel
 add_test(NAME Labels.TheCheckFailsOnAWrongLabelAndSkipsWhatIsNotBuilt
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/labels_selftest.sh)
 set_tests_properties(Labels.EveryTestThatStartsAProgramHasItsLabel
-  Labels.TheCheckFailsOnAWrongLabelAndSkipsWhatIsNotBuilt PROPERTIES LABELS unit TIMEOUT 60
-  SKIP_RETURN_CODE 77)
+  Labels.TheCheckFailsOnAWrongLabelAndSkipsWhatIsNotBuilt PROPERTIES LABELS unit TIMEOUT 60)
+# No test binary built at all: the check has nothing to read.
+set_tests_properties(Labels.EveryTestThatStartsAProgramHasItsLabel PROPERTIES SKIP_RETURN_CODE 77)
 
 # The Python store reader, installed as a user would (`pip install ./pipelines/python`, offline,
 # into a venv that sees Debian's numpy, h5py and torch); every reader test runs the venv's
