@@ -128,6 +128,12 @@ if(DEPTH_HINTS_BUILD_TRAINER)
   # As depth-hints-train does with mallopt: keep freed heap for torch's per-step blocks
   # (without it the training tests spend most of their time faulting pages back in).
   dh_discover_tests(train_tests unit ENVIRONMENT MALLOC_TOP_PAD_=1073741824)
+  # `--target depth-hints` leaves the trainer out (read from make's dry run).
+  if(CMAKE_GENERATOR MATCHES "Makefiles")
+    add_test(NAME Build.TheToolBuildsWithoutTheTrainer
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tool_without_trainer_test.sh ${PROJECT_BINARY_DIR})
+    set_tests_properties(Build.TheToolBuildsWithoutTheTrainer PROPERTIES LABELS unit TIMEOUT 120)
+  endif()
 endif()
 
 # The include graph of lib/ and the CMake links that must match it (docs/testing.md).
