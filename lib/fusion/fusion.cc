@@ -697,7 +697,8 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
     }
     // A pixel no candidate won (kHoleSetting) or that a hole won (reference rule) gets no hint.
     filled += kernels.hint_row(rows.data(), settings.data(), count, best_index.ptr<uint8_t>(y),
-                               width, kHoleSetting, hint.disparity.ptr<int16_t>(y),
+                               width, kHoleSetting, kZeroDisparityHole,
+                               hint.disparity.ptr<int16_t>(y),
                                hint.setting.ptr<uint8_t>(y));
     if (needs.any) {
       ConfidenceRow row;

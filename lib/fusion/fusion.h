@@ -22,6 +22,10 @@ namespace depth_hints {
 
 // The setting value of a pixel without a hint.
 constexpr uint8_t kHoleSetting = 255;
+// The disparity of a pixel without a hint whose winning setting found disparity exactly 0; every
+// other pixel without a hint is 0. The reference writes the depth of the first as +0.0 and of
+// the others (SGBM's "no disparity", raw -16) as -0.0.
+constexpr int16_t kZeroDisparityHole = -1;
 
 // Candidates without a disparity at a pixel (raw <= 0, "holes") are warped as the reference
 // warps depth 0: to the lookup image's corner (row 0; column 0 for a left base image, W-1 for
@@ -92,7 +96,7 @@ struct PixelSignals {
 };
 
 struct FusedHint {
-  cv::Mat disparity;      // CV_16SC1, the winner's raw disparity; 0 where no hint
+  cv::Mat disparity;      // CV_16SC1, the winner's raw disparity; 0 or kZeroDisparityHole: none
   cv::Mat setting;        // CV_8UC1, the winner's setting; kHoleSetting where no hint
   double coverage = 0.0;  // share of pixels with a hint
   // With FusionOptions::keep_confidence, CV_8UC1: 0 where no hint, else 1..255, higher = more

@@ -323,8 +323,10 @@ __attribute__((noinline)) void TakeWinner(const int16_t* __restrict row, uint8_t
   }
 }
 
-// Holes (raw <= 0) and pixels no candidate won become "no hint"; returns the pixels with one.
+// Holes (raw <= 0) and pixels no candidate won (INT16_MIN) become "no hint": 0, or
+// `zero_disparity_hole` where the winner's disparity was exactly 0; returns the pixels with a hint.
 __attribute__((noinline)) int KeepHints(int width, uint8_t no_hint_setting,
+                                        int16_t zero_disparity_hole,
                                         int16_t* __restrict disparity,
                                         uint8_t* __restrict setting) {
   int hints = 0;
@@ -332,7 +334,8 @@ __attribute__((noinline)) int KeepHints(int width, uint8_t no_hint_setting,
     const int16_t value = disparity[x];
     const uint8_t kept_setting = setting[x];
     const bool has_hint = value > 0;
-    disparity[x] = has_hint ? value : static_cast<int16_t>(0);
+    const int16_t hole = value == 0 ? zero_disparity_hole : static_cast<int16_t>(0);
+    disparity[x] = has_hint ? value : hole;
     setting[x] = has_hint ? kept_setting : no_hint_setting;
     hints += has_hint ? 1 : 0;
   }
@@ -340,16 +343,16 @@ __attribute__((noinline)) int KeepHints(int width, uint8_t no_hint_setting,
 }
 
 int HintRow(const int16_t* const* rows, const uint8_t* settings, int candidates,
-            const uint8_t* index, int width, uint8_t no_hint_setting, int16_t* disparity,
-            uint8_t* setting) {
+            const uint8_t* index, int width, uint8_t no_hint_setting, int16_t zero_disparity_hole,
+            int16_t* disparity, uint8_t* setting) {
   for (int x = 0; x < width; ++x) {
-    disparity[x] = 0;
+    disparity[x] = INT16_MIN;  // no winner
     setting[x] = no_hint_setting;
   }
   for (int k = 0; k < candidates; ++k) {
     TakeWinner(rows[k], settings[k], static_cast<uint8_t>(k), index, width, disparity, setting);
   }
-  return KeepHints(width, no_hint_setting, disparity, setting);
+  return KeepHints(width, no_hint_setting, zero_disparity_hole, disparity, setting);
 }
 
 __attribute__((noinline)) void AgreementRow(const int16_t* __restrict candidate,

@@ -56,11 +56,12 @@ struct Kernels {
                     float* hole);
   // Row of the hint from the argmin's winners: where candidate index[x] (< candidates) has a
   // disparity > 0 in its row rows[index[x]], disparity[x] = it and setting[x] =
-  // settings[index[x]]; elsewhere (also where index[x] >= candidates) 0 and `no_hint_setting`.
-  // Returns how many pixels have a hint.
+  // settings[index[x]]; elsewhere `no_hint_setting` and a disparity of `zero_disparity_hole` where
+  // the winner's is exactly 0, else 0 (also where index[x] >= candidates). Returns how many
+  // pixels have a hint.
   int (*hint_row)(const int16_t* const* rows, const uint8_t* settings, int candidates,
-                  const uint8_t* index, int width, uint8_t no_hint_setting, int16_t* disparity,
-                  uint8_t* setting);
+                  const uint8_t* index, int width, uint8_t no_hint_setting,
+                  int16_t zero_disparity_hole, int16_t* disparity, uint8_t* setting);
   // agreement[x] += 1 where `candidate` has a disparity (> 0) within 1 px of `disparity`'s (> 0).
   void (*agreement_row)(const int16_t* candidate, const int16_t* disparity, int width,
                         uint8_t* agreement);

@@ -19,9 +19,9 @@ HintConsistency CheckHintConsistency(const cv::Mat& disparity, const cv::Mat& se
     const int16_t* d = disparity.ptr<int16_t>(y);
     const uint8_t* s = setting.ptr<uint8_t>(y);
     for (int x = 0; x < disparity.cols; ++x) {
-      if (d[x] < 0) {
+      if (d[x] < 0 && d[x] != kZeroDisparityHole) {
         ++negative;
-      } else if (d[x] == 0) {
+      } else if (d[x] <= 0) {
         hole_with_setting += s[x] != kHoleSetting;
       } else {
         ++hints;
@@ -39,7 +39,9 @@ HintConsistency CheckHintConsistency(const cv::Mat& disparity, const cv::Mat& se
   const auto report = [&](size_t count, const std::string& what) {
     if (count > 0) result.problems.push_back(fmt::format("{} pixels {}", count, what));
   };
-  report(negative, "have a negative disparity");
+  report(negative, fmt::format("have a negative disparity other than {} (a hole whose winner "
+                               "found disparity 0)",
+                               kZeroDisparityHole));
   report(hole_with_setting,
          fmt::format("have no disparity but a setting other than {}", kHoleSetting));
   report(hint_without_setting,

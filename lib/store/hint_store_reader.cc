@@ -190,8 +190,10 @@ cv::Mat HintStoreReader::ReadConfidence(size_t row, cv::Size size) const {
 
 cv::Mat HintStoreReader::ReadDepth(size_t row, cv::Size size) const {
   const HintCamera& camera = impl_->attributes.camera;
+  // A hole's zero has the sign the reference gives it (see kZeroDisparityHole).
   const cv::Mat depth = MapDisparity(impl_->ReadRawDisparity(row), [&camera](int16_t raw) {
-    return raw > 0 ? camera.DepthFromRawDisparity(raw) : 0.f;
+    if (raw > 0) return camera.DepthFromRawDisparity(raw);
+    return raw == kZeroDisparityHole ? 0.f : -0.f;
   });
   return ResizeNearest(depth, size);
 }

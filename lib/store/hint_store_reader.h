@@ -49,8 +49,9 @@ class HintStoreReader {
   // hint resolution, then resize to `size` (empty: none) with nearest neighbour exactly as the
   // reference trainer does (cv::resize INTER_NEAREST). They throw StoreError as ReadHint does.
 
-  // Hint depth as CV_32FC1: HintCamera::DepthFromRawDisparity of every pixel with a hint,
-  // +0.0f (never -0.0f) where there is none.
+  // Hint depth as CV_32FC1: HintCamera::DepthFromRawDisparity of every pixel with a hint; 0 where
+  // there is none, with the sign the reference writes: +0.0f where the winning setting found
+  // disparity 0 (kZeroDisparityHole), -0.0f elsewhere.
   cv::Mat ReadDepth(size_t row, cv::Size size = {}) const;
   // Disparity in pixels of `size` (raw / 16 scaled by size.width / hint width), CV_32FC1;
   // 0 = no hint.

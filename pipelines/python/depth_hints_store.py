@@ -4,7 +4,7 @@ Needs only h5py and numpy. A HintStore opens its file lazily, in the process tha
 from it, so one object can be built in a Dataset's __init__ and sent to any number of DataLoader
 workers (h5py handles do not pickle and must not cross a fork). Results equal what the reference
 trainer gets from the exported .npy files: np.load(path)[0], optionally np.fliplr, then
-cv2.resize(..., (W, H), interpolation=cv2.INTER_NEAREST); holes are +0.0.
+cv2.resize(..., (W, H), interpolation=cv2.INTER_NEAREST); holes are 0 with the reference's sign.
 
 Speed: the file, its datasets and the image -> row lookup are made once per process; a hint is
 one chunk read (into the result's own buffer), the nearest resize and flip as one gather of
@@ -456,9 +456,11 @@ def _checked_groups(path, handle):
 
 def _depth_table(fx, baseline):
     """Depth of every int16 raw disparity, indexed by its uint16 bit pattern: the reference's
-    float32 fx * baseline / (raw / 16 + 1e-7) for raw > 0, +0.0 otherwise."""
+    float32 fx * baseline / (raw / 16 + 1e-7) for raw > 0; where there is no hint 0 with the
+    sign the reference writes: +0.0 for -1 (the winning setting found disparity 0), else -0.0."""
     raw = np.arange(1 << 16, dtype=np.uint16).view(np.int16)
     disparity = raw.astype(np.float32) / np.float32(_DISPARITY_SCALE)
     with np.errstate(divide="ignore", invalid="ignore"):
         depth = (fx * baseline) / (disparity + _DEPTH_EPSILON)
-    return np.where(raw > 0, depth, np.float32(0.0)).astype(np.float32)
+    hole = np.where(raw == -1, np.float32(0.0), np.float32(-0.0))
+    return np.where(raw > 0, depth, hole).astype(np.float32)

@@ -3,6 +3,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <iterator>
 
 #include "cli_support.h"
 #include "test_support.h"
@@ -20,7 +21,13 @@ struct Agreement {
   double both = 0, equal = 0;  // both with a hint; of those, bit-equal
   double reference_only = 0, ours_only = 0;
   double reference_filled = 0, ours_filled = 0;
+  int identical_files = 0;  // .npy files byte for byte the reference's (what sha256sum compares)
 };
+
+std::string FileBytes(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(file), {}};
+}
 
 // generate (with `holes`) + export of the 22 shared reference images, compared with the
 // reference's .npy files.
@@ -49,6 +56,7 @@ Agreement CompareWithReference(const std::string& holes) {
     std::snprintf(stem, sizeof(stem), "%010d", frame);
     const fs::path file =
         fs::path(sequence) / (side == "l" ? "image_02" : "image_03") / (std::string(stem) + ".npy");
+    agreement.identical_files += FileBytes(reference / file) == FileBytes(dir / "npy" / file);
     const cv::Mat theirs = testing::ReadNpyFloat(reference / file, 320, 1024);
     const cv::Mat ours = testing::ReadNpyFloat(dir / "npy" / file, 320, 1024);
     for (int y = 0; y < 320; ++y) {
@@ -71,10 +79,11 @@ Agreement CompareWithReference(const std::string& holes) {
   std::printf(
       "parity --holes %s: %.4f%% of all pixels agree, %.4f%% bit-equal where both have a hint; "
       "only the reference has a hint at %.0f pixels, only we at %.0f; coverage ours %.4f, "
-      "reference %.4f\n",
+      "reference %.4f; %d of %d files byte for byte the reference's\n",
       holes.c_str(), 100 * agreement.agree / agreement.pixels,
       100 * agreement.equal / agreement.both, agreement.reference_only, agreement.ours_only,
-      agreement.ours_filled / agreement.pixels, agreement.reference_filled / agreement.pixels);
+      agreement.ours_filled / agreement.pixels, agreement.reference_filled / agreement.pixels,
+      agreement.identical_files, agreement.images);
   return agreement;
 }
 
@@ -86,6 +95,8 @@ TEST(Parity, ReferenceRuleEqualsTheReferenceHintsOnAllPixels) {
   ASSERT_EQ(agreement.images, 22);
   EXPECT_GE(agreement.agree / agreement.pixels, 0.999);
   EXPECT_GE(agreement.equal / agreement.both, 0.999);
+  // The files themselves, holes' sign of zero included (-0.0 where the winner had no disparity).
+  EXPECT_EQ(agreement.identical_files, 22);
 }
 
 // Holes never winning: every reference hint is there with the reference's value (nearly

@@ -197,7 +197,7 @@ TEST(FusionKernels, Avx2CopyGivesTheBaselineBitsOfEveryKernel) {
         int hints[2] = {};
         for (int copy = 0; copy < 2; ++copy) {
           hints[copy] = (copy == 0 ? best : baseline)
-                            .hint_row(rows, settings, 3, winners.data(), width, 255,
+                            .hint_row(rows, settings, 3, winners.data(), width, 255, -1,
                                       disparity[copy].data(), setting[copy].data());
         }
         EXPECT_EQ(disparity[0], disparity[1]);

@@ -57,8 +57,13 @@ class PlainFusion {
           const float loss = Loss(warped[k], x, y);
           if (loss < best) best = loss, winner = static_cast<int>(k);
         }
-        if (winner < 0 || candidates[winner].disparity.at<int16_t>(y, x) <= 0) continue;
-        hint.disparity.at<int16_t>(y, x) = candidates[winner].disparity.at<int16_t>(y, x);
+        if (winner < 0) continue;
+        const int16_t raw = candidates[winner].disparity.at<int16_t>(y, x);
+        if (raw <= 0) {  // a hole won: no hint, marked when its disparity was exactly 0
+          if (raw == 0) hint.disparity.at<int16_t>(y, x) = kZeroDisparityHole;
+          continue;
+        }
+        hint.disparity.at<int16_t>(y, x) = raw;
         hint.setting.at<uint8_t>(y, x) = candidates[winner].setting;
         ++filled;
       }

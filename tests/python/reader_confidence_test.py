@@ -97,11 +97,13 @@ class ReaderOnHandMadeStores(unittest.TestCase):
         with np.errstate(divide="ignore", invalid="ignore"):
             expected = (fx * baseline) / (raw.astype(np.float32) / np.float32(16)
                                           + np.float32(1e-7))
-        expected = np.where(raw > 0, expected, np.float32(0.0)).astype(np.float32)
+        # No hint: the reference's zero, +0.0 for -1 (the winner found disparity 0), else -0.0.
+        hole = np.where(raw == -1, np.float32(0.0), np.float32(-0.0))
+        expected = np.where(raw > 0, expected, hole).astype(np.float32)
         hint = store.hint("seq/0", 0, "l")
         self.assertEqual(hint.dtype, np.float32)
         self.assertEqual(hint.tobytes(), expected.tobytes())
-        self.assertFalse(np.signbit(hint).any())
+        self.assertTrue(np.array_equal(np.signbit(hint), (raw <= 0) & (raw != -1)))
 
     def test_flip_and_resize_equal_fliplr_then_nearest_indices(self):
         store = depth_hints_store.HintStore(self.path)
@@ -139,10 +141,11 @@ class ReaderOnHandMadeStores(unittest.TestCase):
         strict = store.valid_mask("seq/0", 0, "l", min_confidence=200)
         share = strict.sum() / (self.disparity[0] > 0).sum()
         self.assertAlmostEqual(share, 56 / 255, delta=0.02)
-        # Resized and flipped, the confidence follows the same pixels as the hint.
+        # Resized and flipped, the confidence follows the same pixels as the hint; a pixel it
+        # drops is a hole (-0.0, as the reference writes a hole).
         size = (100, 333)
         expected = np.where(store.confidence("seq/0", 0, "l", size=size, flip=True) >= 200,
-                            store.hint("seq/0", 0, "l", size=size, flip=True), np.float32(0))
+                            store.hint("seq/0", 0, "l", size=size, flip=True), np.float32(-0.0))
         got = store.hint("seq/0", 0, "l", size=size, flip=True, min_confidence=200)
         self.assertEqual(got.tobytes(), expected.tobytes())
         with self.assertRaisesRegex(ValueError, "min_confidence must be in 0..255"):

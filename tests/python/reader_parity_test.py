@@ -68,9 +68,11 @@ class ParityWithExportedNpy(unittest.TestCase):
             with self.subTest(image=image):
                 expected = np.load(npy_path(image))[0]
                 self.assertTrue(same_bits(self.store.hint(*image), expected))
-                # Holes are +0.0, never -0.0 (the reference writes mostly -0.0).
+                # Holes are 0 with the reference's sign (same_bits above compares it with the
+                # export, which is the reference's bytes): -0.0 mostly, never a negative depth.
                 hint = self.store.hint(*image)
-                self.assertFalse(np.signbit(hint).any())
+                self.assertTrue(np.signbit(hint[hint == 0]).mean() > 0.9)
+                self.assertFalse((hint < 0).any())
 
     def test_valid_mask_is_the_trainers_hint_greater_than_zero(self):
         for image in self.images:

@@ -20,7 +20,8 @@ struct SmallHint {
 };
 
 TEST(HintConsistency, AConsistentHintHasNoProblemsAndItsCoverage) {
-  const SmallHint hint;
+  SmallHint hint;
+  hint.disparity.at<int16_t>(0, 1) = kZeroDisparityHole;  // a hole whose winner found 0
   const HintConsistency result =
       CheckHintConsistency(hint.disparity, hint.setting, SweepConfig::Reference());
   EXPECT_TRUE(result.problems.empty());
@@ -29,7 +30,7 @@ TEST(HintConsistency, AConsistentHintHasNoProblemsAndItsCoverage) {
 
 TEST(HintConsistency, NamesEachKindOfProblemWithItsPixelCount) {
   SmallHint hint;
-  hint.disparity.at<int16_t>(0, 1) = -16;  // negative
+  hint.disparity.at<int16_t>(0, 1) = -16;  // negative, and not kZeroDisparityHole
   hint.setting.at<uint8_t>(0, 2) = 1;      // a setting without a disparity
   hint.disparity.at<int16_t>(0, 3) = 16;   // a disparity with the hole setting
   hint.disparity.at<int16_t>(1, 0) = 16;   // a setting the sweep lacks
@@ -41,7 +42,7 @@ TEST(HintConsistency, NamesEachKindOfProblemWithItsPixelCount) {
   const HintConsistency result =
       CheckHintConsistency(hint.disparity, hint.setting, SweepConfig::Reference());
   const std::vector<std::string> expected = {
-      "1 pixels have a negative disparity",
+      "1 pixels have a negative disparity other than -1 (a hole whose winner found disparity 0)",
       "1 pixels have no disparity but a setting other than 255",
       "1 pixels have a disparity but the hole setting 255",
       "1 pixels name a setting the sweep of 12 does not have",

@@ -124,7 +124,10 @@ TEST(HintStoreTest, DepthDisparityAndMaskFollowTheCameraAndNearestResize) {
   for (int y = 0; y < raw.rows; ++y) {
     for (int x = 0; x < raw.cols; ++x) {
       const int16_t value = raw.at<int16_t>(y, x);
-      expected_depth.at<float>(y, x) = value > 0 ? camera.DepthFromRawDisparity(value) : 0.f;
+      // No hint: the reference's zero, +0.0 for a hole whose winner found disparity 0, else -0.0.
+      expected_depth.at<float>(y, x) = value > 0 ? camera.DepthFromRawDisparity(value)
+                                       : value == kZeroDisparityHole ? 0.f
+                                                                     : -0.f;
       expected_disparity.at<float>(y, x) = value > 0 ? value / 16.f : 0.f;
     }
   }
@@ -134,7 +137,9 @@ TEST(HintStoreTest, DepthDisparityAndMaskFollowTheCameraAndNearestResize) {
     for (int x = 0; x < raw.cols; ++x) {
       const float value = depth.at<float>(y, x);
       ASSERT_EQ(value > 0.f, raw.at<int16_t>(y, x) > 0);
-      ASSERT_FALSE(std::signbit(value)) << "holes are +0";
+      const int16_t stored = raw.at<int16_t>(y, x);
+      ASSERT_EQ(std::signbit(value), stored <= 0 && stored != kZeroDisparityHole)
+          << "a hole's zero has the reference's sign";
     }
   }
   ASSERT_TRUE(SameImage(reader.ReadDisparity(0), expected_disparity));
