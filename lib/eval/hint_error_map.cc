@@ -47,6 +47,8 @@ std::optional<HintErrorMap> HintErrorAgainstTruth(const HintStoreReader& store, 
   const cv::Mat raw = store.ReadHint(row).disparity;
   switch (layout) {
     case StereoLayout::kKittiRaw: {
+      std::error_code missing;  // no scan: no truth, whatever the calibration files
+      if (!std::filesystem::exists(VelodyneScanPath(root, record.id), missing)) return std::nullopt;
       const std::optional<LidarGroundTruth> truth = LoadLidarGroundTruth(
           root, record.id, ReadKittiCalibrationOfSequence(root, record.id.sequence));
       if (!truth) return std::nullopt;

@@ -45,7 +45,7 @@ TEST(Picture, UnitsRangeColourMapTitleAndComparisonShapeThePicture) {
   const auto [plain_status, plain] = picture("", "plain");
   ASSERT_EQ(plain_status, 0) << output;
   EXPECT_EQ(plain.cols, 768);  // 256 px enlarged 3 times
-  EXPECT_EQ(output.find("ground truth"), std::string::npos) << "the sample has no LiDAR";
+  EXPECT_EQ(output.find("ground"), std::string::npos) << "the sample has no LiDAR: no word of it";
 
   const auto [depth_status, depth] =
       picture(" --units depth --range 1:60 --colormap turbo --no-title", "depth");
