@@ -177,11 +177,7 @@ TEST(Resume, ASecondRunOfTheSameJobIsRefusedWhileTheFirstRuns) {
   const fs::path journal = store.string() + ".journal";
   const std::string command = "generate" + sample.inputs + kJob + " --out " + store.string();
   const pid_t first = Start(command, sample.dir / "first.log");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (JournaledImages(journal) < 1 && std::chrono::steady_clock::now() < deadline &&
-         Poll(first) < 0) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  AwaitJournaled(journal, 1, first);
   std::string output;
   EXPECT_EQ(testing::RunDepthHints(command, &output), 1) << output;
   EXPECT_NE(output.find("another depth-hints run is making this store and writing this journal"),
