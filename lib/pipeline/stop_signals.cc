@@ -63,6 +63,8 @@ void WriteAll(const char* buffer, size_t size) {
 }
 
 void OnStopSignal(int signal_number) {
+  // The instance that asked to stop is gone, so the process is on its way out: end it as a stop.
+  if (!installed.load()) _exit(kStoppedExitStatus);
   const int saved_errno = errno;
   int none = 0;
   const bool first = stop_signal.compare_exchange_strong(none, signal_number);
@@ -119,11 +121,14 @@ ScopedStopSignals::ScopedStopSignals(std::string label, std::string things,
 }
 
 ScopedStopSignals::~ScopedStopSignals() {
+  note_in_flight = nullptr;
+  installed = false;
+  // After a stop the handlers stay: a signal during the rest of the exit must still end the
+  // process with kStoppedExitStatus, not by the default action (SIGINT's gives status 130).
+  if (stop_signal.load() != 0) return;
   for (size_t i = 0; i < std::size(kStopSignals); ++i) {
     sigaction(kStopSignals[i], &previous[i], nullptr);
   }
-  note_in_flight = nullptr;
-  installed = false;
 }
 
 int ScopedStopSignals::StopSignal() { return stop_signal.load(std::memory_order_relaxed); }

@@ -1,6 +1,7 @@
 // Turns SIGTERM, SIGINT, SIGHUP and SIGUSR1 (what Slurm sends before a time limit with --signal)
 // into a request to stop that a long job polls, while an instance lives; the previous handlers
-// come back when it goes. The first such signal is acknowledged on stderr at once; a second one
+// come back when it goes, unless a stop was asked (then any later such signal ends the process
+// at once with kStoppedExitStatus, as the process is ending anyway). The first such signal is acknowledged on stderr at once; a second one
 // ends the process at once with kStoppedExitStatus (nothing is lost that a re-run cannot
 // resume: finished work is journaled as it comes).
 #pragma once

@@ -2,6 +2,8 @@
 #include "pipeline/stop_signals.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <stdexcept>
@@ -28,6 +30,25 @@ TEST(ScopedStopSignals, RestoresThePreviousHandlers) {
   std::raise(SIGUSR1);
   EXPECT_EQ(seen, 1);
   std::signal(SIGUSR1, previous);
+}
+
+// A second signal that comes after a stopped job's handlers went (while the process exits) still
+// ends it as a stop, with the resumable status, not by the signal's default action.
+TEST(ScopedStopSignals, ASignalAfterAStoppedInstanceWentEndsTheProcessAsAStop) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    {
+      const ScopedStopSignals stop;
+      std::raise(SIGINT);
+    }
+    std::raise(SIGINT);
+    _exit(0);  // not reached
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), kStoppedExitStatus);
 }
 
 TEST(ScopedStopSignals, OneAtATime) {
