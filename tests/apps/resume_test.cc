@@ -169,15 +169,28 @@ TEST(Resume, SurvivesSigkillAtRandomMoments) {
   EXPECT_FALSE(fs::exists(journal));
 }
 
+// A 12-frame job started in the background (its log DIR/first.log), once it has journaled an
+// image.
+struct RunningJob {
+  Sample sample;
+  fs::path store, journal;
+  std::string command;
+  pid_t first = -1;
+};
+RunningJob StartJournalingJob(const std::string& name) {
+  RunningJob job{MakeSample(name, 12), {}, {}, {}};
+  job.store = job.sample.dir / "hints.h5";
+  job.journal = job.store.string() + ".journal";
+  job.command = "generate" + job.sample.inputs + kJob + " --out " + job.store.string();
+  job.first = Start(job.command, job.sample.dir / "first.log");
+  AwaitJournaled(job.journal, 1, job.first);
+  return job;
+}
+
 // Starting the same job twice (a requeued array task whose first copy still runs) must not let
 // two runs write one journal.
 TEST(Resume, ASecondRunOfTheSameJobIsRefusedWhileTheFirstRuns) {
-  const Sample sample = MakeSample("resume_twice", 12);
-  const fs::path store = sample.dir / "twice.h5";
-  const fs::path journal = store.string() + ".journal";
-  const std::string command = "generate" + sample.inputs + kJob + " --out " + store.string();
-  const pid_t first = Start(command, sample.dir / "first.log");
-  AwaitJournaled(journal, 1, first);
+  const auto& [sample, store, journal, command, first] = StartJournalingJob("resume_twice");
   std::string output;
   EXPECT_EQ(testing::RunDepthHints(command, &output), 1) << output;
   EXPECT_NE(output.find("another depth-hints run is making this store and writing this journal"),
@@ -219,12 +232,7 @@ TEST(Resume, OfTwoRunsStartedTogetherExactlyOneMakesTheStore) {
 
 // --restart while the job runs: it must not remove the live journal (it did, and then both ran).
 TEST(Resume, ARestartWhileTheJobRunsLeavesItsJournal) {
-  const Sample sample = MakeSample("resume_restart_live", 12);
-  const fs::path store = sample.dir / "live.h5";
-  const fs::path journal = store.string() + ".journal";
-  const std::string command = "generate" + sample.inputs + kJob + " --out " + store.string();
-  const pid_t first = Start(command, sample.dir / "first.log");
-  AwaitJournaled(journal, 1, first);
+  const auto& [sample, store, journal, command, first] = StartJournalingJob("resume_restart_live");
   struct stat before {};
   ASSERT_EQ(stat(journal.c_str(), &before), 0);
   std::string output;
@@ -237,7 +245,7 @@ TEST(Resume, ARestartWhileTheJobRunsLeavesItsJournal) {
     EXPECT_EQ(after.st_ino, before.st_ino) << "the live journal was replaced";
   }
   EXPECT_EQ(Wait(first), 0) << ReadText(sample.dir / "first.log");
-  const auto summary = nlohmann::json::parse(ReadText(sample.dir / "live.summary.json"));
+  const auto summary = nlohmann::json::parse(ReadText(sample.dir / "hints.summary.json"));
   EXPECT_EQ(summary["images_done"], 24);
   EXPECT_EQ(HintStoreReader(store.string()).size(), 24u);
 }
