@@ -14,6 +14,7 @@
 #include "commands.h"
 #include "dataset/input_text.h"
 #include "dataset/stereo_manifest.h"
+#include "fusion/cross_check.h"
 #include "pipeline/generate_pipeline.h"
 #include "pipeline/stop_signals.h"
 #include "stereo/sgbm_sweep.h"
@@ -34,7 +35,8 @@ struct GenerateArgs {
   std::string sweep;
   std::string holes = "reference";
   std::string confidence_signal = ConfidenceSignalName(ConfidenceSignal::kCombinedHole);
-  int min_confidence = kDefaultMinConfidence;
+  std::optional<int> min_confidence;  // default: kDefaultMinConfidence, of cross-check its own
+  std::optional<float> cross_check;
   std::string matcher = MatcherName(kDefaultMatcher);
   std::string codec = StoreCodecName(StoreCodec::kDeflate);
   std::string shard;    // "K/N", "off", or empty: from the environment
@@ -351,7 +353,11 @@ int Run(GenerateArgs& args) {
   }
   options.fusion.hole_rule = *ParseHoleRule(args.holes);  // checked by CLI11
   options.fusion.confidence_signal = *ParseConfidenceSignal(args.confidence_signal);
-  options.fusion.min_confidence = static_cast<uint8_t>(args.min_confidence);
+  const bool cross_check_rule = options.fusion.hole_rule == HoleRule::kCrossCheck;
+  options.fusion.min_confidence = static_cast<uint8_t>(args.min_confidence.value_or(
+      cross_check_rule ? kDefaultCrossCheckMinConfidence : kDefaultMinConfidence));
+  options.cross_check_pixels =
+      args.cross_check.value_or(cross_check_rule ? kDefaultCrossCheckPixels : 0.0f);
   options.matcher = ParseMatcherKind(args.matcher);
   options.codec = *ParseStoreCodec(args.codec);  // checked by CLI11
   options.tool_version = DEPTH_HINTS_VERSION;
@@ -432,9 +438,10 @@ void AddGenerateCommand(CLI::App& app, int* status) {
       ->add_option("--holes", args->holes,
                    "what a pixel gets where a candidate without a disparity reprojects best: "
                    "'reference' no hint (as the reference), 'never-win' the best candidate with "
-                   "one, 'confidence' as never-win, then no hint below --min-confidence "
-                   "(docs/hint-modes.md)")
-      ->check(CLI::IsMember({"reference", "never-win", "confidence"}))
+                   "one, 'confidence' as never-win, then no hint below --min-confidence, "
+                   "'cross-check' never-win's hints whose cross-check confidence is at least "
+                   "--min-confidence (docs/hint-modes.md)")
+      ->check(CLI::IsMember({"reference", "never-win", "confidence", "cross-check"}))
       ->capture_default_str();
   command->add_flag("--keep-confidence", o.fusion.keep_confidence,
                     "also store each pixel's confidence (/hints/confidence, uint8, 0 = no hint, "
@@ -447,9 +454,17 @@ void AddGenerateCommand(CLI::App& app, int* status) {
       ->capture_default_str();
   command
       ->add_option("--min-confidence", args->min_confidence,
-                   "with --holes confidence: no hint where the confidence is below this")
-      ->check(CLI::Range(1, 255))
-      ->capture_default_str();
+                   "with --holes confidence or cross-check: no hint where the confidence is "
+                   "below this (default: " +
+                       std::to_string(kDefaultMinConfidence) + ", with cross-check " +
+                       std::to_string(kDefaultCrossCheckMinConfidence) + ")")
+      ->check(CLI::Range(1, 255));
+  command
+      ->add_option("--cross-check", args->cross_check,
+                   "PX: drop hints that disagree by more than PX pixels with the other view's "
+                   "hint at the matched pixel, where the frame's other side is in the job "
+                   "(default with --holes cross-check: 2; docs/hint-modes.md)")
+      ->check(CLI::Range(0.0, 1000.0));
   command
       ->add_option("--matcher", args->matcher,
                    "SGBM code: native (ours) or opencv; the same bits (docs/matcher.md)")

@@ -4,6 +4,7 @@ depth_hints_isa_objects(fusion_kernels fusion_kernels.cc DEPTH_HINTS_FUSION_ISA
   fusion_kernel_objects)
 
 add_library(dh_fusion STATIC
+  cross_check.cc
   fusion.cc
   ${fusion_kernel_objects}
 )

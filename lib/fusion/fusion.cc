@@ -217,12 +217,15 @@ const char* HoleRuleName(HoleRule rule) {
       return "never-win";
     case HoleRule::kConfidence:
       return "confidence";
+    case HoleRule::kCrossCheck:
+      return "cross-check";
   }
   return "";
 }
 
 std::optional<HoleRule> ParseHoleRule(const std::string& name) {
-  for (HoleRule rule : {HoleRule::kReference, HoleRule::kNeverWin, HoleRule::kConfidence}) {
+  for (HoleRule rule :
+       {HoleRule::kReference, HoleRule::kNeverWin, HoleRule::kConfidence, HoleRule::kCrossCheck}) {
     if (name == HoleRuleName(rule)) return rule;
   }
   return std::nullopt;
@@ -494,11 +497,12 @@ ConfidenceNeeds NeedsOf(const FusionOptions& options) {
   ConfidenceNeeds needs;
   needs.any =
       options.keep_confidence || options.keep_signals || options.hole_rule == HoleRule::kConfidence;
+  needs.hole = options.keep_reference_rule;
   if (!needs.any) return needs;
   const ConfidenceSignal signal = options.confidence_signal;
   needs.runner_up = options.keep_signals || signal == ConfidenceSignal::kMargin;
   needs.identity = options.keep_signals || signal == ConfidenceSignal::kIdentityMargin;
-  needs.hole = options.keep_signals || signal == ConfidenceSignal::kHoleMargin ||
+  needs.hole = needs.hole || options.keep_signals || signal == ConfidenceSignal::kHoleMargin ||
                signal == ConfidenceSignal::kCombinedHole;
   needs.agreement = options.keep_signals || signal == ConfidenceSignal::kAgreement ||
                     signal == ConfidenceSignal::kCombined ||
@@ -685,6 +689,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
     hint.signals.hole_margin = cv::Mat::zeros(height, width, CV_32F);
     hint.signals.agreement = cv::Mat::zeros(height, width, CV_8U);
   }
+  if (inputs.options.keep_reference_rule) hint.reference_keeps.create(height, width, CV_8UC1);
   size_t filled = 0;
   // Per candidate, its row of disparities and its setting.
   std::vector<const int16_t*> rows(candidates.size());
@@ -698,8 +703,14 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
     // A pixel no candidate won (kHoleSetting) or that a hole won (reference rule) gets no hint.
     filled += kernels.hint_row(rows.data(), settings.data(), count, best_index.ptr<uint8_t>(y),
                                width, kHoleSetting, kZeroDisparityHole,
-                               hint.disparity.ptr<int16_t>(y),
-                               hint.setting.ptr<uint8_t>(y));
+                               hint.disparity.ptr<int16_t>(y), hint.setting.ptr<uint8_t>(y));
+    if (inputs.options.keep_reference_rule) {
+      const int16_t* disparity = hint.disparity.ptr<int16_t>(y);
+      const float* best = best_loss.ptr<float>(y);
+      const float* hole = b.hole_loss.ptr<float>(y);
+      uint8_t* keeps = hint.reference_keeps.ptr<uint8_t>(y);
+      for (int x = 0; x < width; ++x) keeps[x] = disparity[x] > 0 && hole[x] > best[x];
+    }
     if (needs.any) {
       ConfidenceRow row;
       row.best = best_loss.ptr<float>(y);

@@ -34,6 +34,9 @@ enum class HoleRule {
   kReference,  // holes compete with that corner loss, as in the reference; a winning hole = no hint
   kNeverWin,   // holes never win; no hint only where no candidate has a disparity
   kConfidence,  // as kNeverWin, then no hint where the confidence is below a threshold
+  // The fusion as kNeverWin; the pipeline then keeps the hints that pass the left-right check or
+  // are confident (fusion/cross_check.h).
+  kCrossCheck,
 };
 
 // What FusedHint::confidence is made from (see ConfidenceSignals).
@@ -49,7 +52,7 @@ enum class ConfidenceSignal {
 // How many signals there are (the last enumerator + 1).
 constexpr size_t kConfidenceSignalCount = static_cast<size_t>(ConfidenceSignal::kCombinedHole) + 1;
 
-// "reference", "never-win", "confidence"; and back (nullopt for another name).
+// "reference", "never-win", "confidence", "cross-check"; and back (nullopt for another name).
 const char* HoleRuleName(HoleRule rule);
 std::optional<HoleRule> ParseHoleRule(const std::string& name);
 // "loss", "margin", "identity-margin", "hole-margin", "agreement", "combined", "combined-hole";
@@ -69,6 +72,7 @@ struct FusionOptions {
   uint8_t min_confidence = 0;            // kConfidence: no hint where the confidence is below this
   bool keep_confidence = false;          // fill FusedHint::confidence
   bool keep_signals = false;             // fill FusedHint::signals (needs keep_confidence)
+  bool keep_reference_rule = false;      // fill FusedHint::reference_keeps
   KernelIsa kernels = KernelIsa::kBest;  // which copy of the arithmetic runs (the same bits)
 };
 
@@ -103,6 +107,9 @@ struct FusedHint {
   // likely right (ConfidenceFromSignals of the chosen signal); empty otherwise.
   cv::Mat confidence{};
   ConfidenceSignals signals{};  // with FusionOptions::keep_signals
+  // With FusionOptions::keep_reference_rule, CV_8UC1: 1 where the hint has a disparity and the
+  // lowest hole loss is above the winner's (where the reference rule keeps it), else 0.
+  cv::Mat reference_keeps{};
 };
 
 // The confidence 1..255 of a pixel with a hint from its signals, for `candidates` candidates:

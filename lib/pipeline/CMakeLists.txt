@@ -1,5 +1,6 @@
 add_library(dh_pipeline STATIC
   benchmark.cc
+  cross_checked_hints.cc
   evaluation_tables.cc
   generate_pipeline.cc
   hint_job.cc

@@ -10,6 +10,7 @@
 #include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -27,8 +28,10 @@
 #include "dataset/input_text.h"
 #include "dataset/kitti_layout.h"
 #include "dataset/split_list.h"
+#include "fusion/cross_check.h"
 #include "image/image_header.h"
 #include "image/image_io.h"
+#include "pipeline/cross_checked_hints.h"
 #include "pipeline/hint_job.h"
 #include "pipeline/stop_signals.h"
 #include "store/hint_journal.h"
@@ -59,6 +62,7 @@ struct ImageTask {
   size_t row = 0;
   ImageRecord record;
   PairFiles files;
+  bool other_side_listed = false;   // its pair's other side is a row of the job too
   std::optional<EncodedHint> hint;  // set when the image succeeded
   StageSeconds seconds;
 };
@@ -104,6 +108,13 @@ void ValidateOptions(const GenerateOptions& options) {
         fmt::format("KITTI root {} is not a readable folder", options.kitti_root));
   }
   if (options.out_path.empty()) throw std::invalid_argument("no output store given");
+  if (!(options.cross_check_pixels >= 0 && options.cross_check_pixels <= 1000)) {
+    throw std::invalid_argument(fmt::format(
+        "--cross-check {} is no tolerance in pixels (0 to 1000)", options.cross_check_pixels));
+  }
+  if (options.fusion.hole_rule == HoleRule::kCrossCheck && options.cross_check_pixels == 0) {
+    throw std::invalid_argument("--holes cross-check needs the cross-check's tolerance");
+  }
   if (options.restart && options.retry_failed) {
     throw std::invalid_argument(
         "--restart makes every row again, --retry-failed only the failed "
@@ -259,12 +270,32 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
     loaded = true;
   });
   if (!loaded) return;
+  std::vector<FusedHint> checked_hints;
+  std::vector<HintTimings> checked_timings(tasks.size());
+  if (options.cross_check_pixels > 0) {
+    bool made = false;
+    RecordFailure(tasks, files.left, [&] {
+      std::vector<Side> sides;
+      std::vector<bool> checked;
+      for (const ImageTask* task : tasks) {
+        sides.push_back(task->record.id.side);
+        checked.push_back(task->other_side_listed);
+      }
+      checked_hints =
+          MakeCrossCheckedHints(pair, sides, checked, matcher, camera, options.fusion,
+                                options.cross_check_pixels, workspaces, &checked_timings);
+      made = true;
+    });
+    if (!made) return;
+  }
   tbb::parallel_for(size_t{0}, tasks.size(), [&](size_t side) {
     ImageTask* task = tasks[side];
     RecordFailure({task}, files.left, [&] {
-      HintTimings timings;
-      const FusedHint hint = MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
-                                      &workspaces->local(), &timings);
+      HintTimings timings = checked_timings[side];
+      const FusedHint hint = checked_hints.empty()
+                                 ? MakeHint(pair, task->record.id.side, matcher, camera,
+                                            options.fusion, &workspaces->local(), &timings)
+                                 : std::move(checked_hints[side]);
       task->seconds.match = timings.match;
       task->seconds.fuse = timings.fuse;
       const auto encode_start = Clock::now();
@@ -283,6 +314,7 @@ struct Job {
   StoreAttributes attributes;
   std::vector<ImageRecord> rows;            // of this store: the whole split, or the shard's part
   std::vector<PairFiles> files;             // of each row
+  std::vector<bool> other_side_listed;      // of each row: its pair's other side is a row too
   std::optional<ShardPlacement> placement;  // set for a shard store
   std::string store_path, partial_path, journal_path;
 };
@@ -333,6 +365,40 @@ void CheckOutputIsNoInput(const std::string& store_path, const GenerateOptions& 
   }
 }
 
+// Per row, whether its pair's other side is a row too (the left and the right of one frame).
+std::vector<bool> OtherSideListed(const std::vector<ImageRecord>& rows,
+                                  const std::vector<PairFiles>& files) {
+  std::map<std::pair<std::string, std::string>, std::array<bool, 2>> sides_of_pair;
+  const auto side_index = [](Side side) { return side == Side::kLeft ? 0 : 1; };
+  for (size_t row = 0; row < rows.size(); ++row) {
+    if (files[row].left.empty()) continue;
+    sides_of_pair[{files[row].left, files[row].right}][side_index(rows[row].id.side)] = true;
+  }
+  std::vector<bool> listed(rows.size(), false);
+  for (size_t row = 0; row < rows.size(); ++row) {
+    if (files[row].left.empty()) continue;
+    listed[row] = sides_of_pair[{files[row].left, files[row].right}]
+                               [side_index(OtherSide(rows[row].id.side))];
+  }
+  return listed;
+}
+
+// With the cross-check, counts the found rows of the job checked or made one-sided.
+void CountCrossChecked(const Job& job, GenerateSummary* summary) {
+  if (job.attributes.cross_check_pixels <= 0) return;
+  for (size_t row = 0; row < job.rows.size(); ++row) {
+    if (job.files[row].left.empty()) continue;
+    if (job.other_side_listed[row]) {
+      ++summary->images_cross_checked;
+      continue;
+    }
+    ++summary->images_one_sided;
+    if (summary->one_sided.size() < kListedFailures) {
+      summary->one_sided.push_back(SplitLineText(job.rows[row].id));
+    }
+  }
+}
+
 Job PlanJob(const GenerateOptions& options) {
   StereoManifest manifest = ReadInputs(options);
   const std::string& listing = !options.manifest_path.empty() ? options.manifest_path
@@ -352,12 +418,17 @@ Job PlanJob(const GenerateOptions& options) {
   CheckSweepFits(attributes.sweep, hint_size.width);
   attributes.tool_version = options.tool_version;
   attributes.hole_rule = options.fusion.hole_rule;
-  if (options.fusion.hole_rule == HoleRule::kConfidence) {
+  if (options.fusion.hole_rule == HoleRule::kConfidence ||
+      options.fusion.hole_rule == HoleRule::kCrossCheck) {
     attributes.confidence_threshold = options.fusion.min_confidence;
   }
   if (options.fusion.keep_confidence) {
     attributes.confidence_scale = ConfidenceScale(options.fusion.confidence_signal);
+    if (options.cross_check_pixels > 0) {
+      attributes.confidence_scale = CrossCheckScale(attributes.confidence_scale);
+    }
   }
+  attributes.cross_check_pixels = options.cross_check_pixels;
   attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
   attributes.matcher = MatcherName(options.matcher);
   attributes.codec = options.codec;
@@ -379,6 +450,7 @@ Job PlanJob(const GenerateOptions& options) {
           fs::path(base).lexically_relative(attributes.source_root).generic_string();
     }
   }
+  job.other_side_listed = OtherSideListed(job.rows, job.files);
   job.store_path = options.out_path;
   if (options.shard) job.store_path = ShardStorePath(options.out_path, *options.shard);
   CheckOutputIsNoInput(job.store_path, options, job.files);
@@ -393,6 +465,8 @@ Job PlanJob(const GenerateOptions& options) {
         ShardPlacement{options.shard->index, options.shard->count, first, job.rows.size()};
     job.rows = std::vector<ImageRecord>(job.rows.begin() + first, job.rows.begin() + end);
     job.files = std::vector<PairFiles>(job.files.begin() + first, job.files.begin() + end);
+    job.other_side_listed = std::vector<bool>(job.other_side_listed.begin() + first,
+                                              job.other_side_listed.begin() + end);
   }
   job.partial_path = job.store_path + ".partial";
   job.journal_path = job.store_path + ".journal";
@@ -725,6 +799,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
     if (complete && (!options.retry_failed || complete->images_failed == 0)) {
       journal.Remove();
       complete->shard = options.shard;
+      CountCrossChecked(job, &*complete);
       complete->wall_seconds = SecondsSince(start);
       complete->peak_memory_mib = PeakMemoryMiB();
       return *complete;
@@ -822,6 +897,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
                         ImageTask& image = task->images.emplace_back();
                         image.row = row;
                         image.files = job.files[row];
+                        image.other_side_listed = job.other_side_listed[row];
                         image.record = job.rows[row];
                       }
                       ++next_pair;
@@ -863,6 +939,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
       summary.images_done - summary.images_resumed + summary.images_failed - summary.images_unread;
   summary.images_per_second = finished / std::max(summary.run_seconds, 1e-9);
   summary.mean_coverage = summary.images_done > 0 ? coverage_sum / summary.images_done : 0.0;
+  CountCrossChecked(job, &summary);
   summary.store_bytes = summary.interrupted_by ? 0 : fs::file_size(job.store_path, error);
   summary.peak_memory_mib = PeakMemoryMiB();
   WriteSummary(summary, options.overwrite);
@@ -907,6 +984,10 @@ std::string SummaryToJson(const GenerateSummary& summary) {
       summary.images_done > 0 ? summary.store_bytes / summary.images_done : 0;
   json["peak_memory_mib"] = summary.peak_memory_mib;
   json["journal_entries_dropped"] = summary.journal_entries_dropped;
+  json["images_cross_checked"] = summary.images_cross_checked;
+  json["images_one_sided"] = summary.images_one_sided;
+  json["one_sided"] = nlohmann::json::array();
+  for (const std::string& image : summary.one_sided) json["one_sided"].push_back(EscapeText(image));
   json["failures_not_listed"] = summary.images_failed - summary.failures.size();
   json["failures"] = nlohmann::json::array();
   for (const ImageFailure& failure : summary.failures) {

@@ -53,6 +53,10 @@ struct GenerateOptions {
   bool native_size = false;
   SweepConfig sweep = SweepConfig::Reference();
   FusionOptions fusion;  // the hole rule, and whether the store keeps the confidence
+  // > 0: the left-right cross-check with this tolerance in pixels (fusion/cross_check.h), for
+  // every row whose pair's other side is a row of the job too (of the whole split, for a
+  // shard); needed by HoleRule::kCrossCheck.
+  float cross_check_pixels = 0;
   MatcherKind matcher = kDefaultMatcher;  // both give the same bits; native is faster
   // Scale the sweep's disparity counts by hint width / 1024 (the width the reference sweep is
   // made for), rounded to multiples of 16; for a sweep that was not given explicitly.
@@ -97,6 +101,10 @@ struct GenerateSummary {
   uint64_t hint_bytes = 0;     // of store_bytes, the done images' hints (the rest: index, metadata)
   double peak_memory_mib = 0;  // peak resident set of the process
   size_t journal_entries_dropped = 0;  // damaged entries of the resumed journal, made again
+  // With the cross-check: rows found (not images_unread) whose other side is in the job
+  // (checked) or not (made without the check), and the first kListedFailures of the latter.
+  size_t images_cross_checked = 0, images_one_sided = 0;
+  std::vector<std::string> one_sided;
   // The first kListedFailures failed images (images_failed counts them all; the store's index
   // holds every one), so that a job of a million bad lines keeps a small summary.
   std::vector<ImageFailure> failures;

@@ -28,6 +28,7 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
           {"inverse_intrinsics", a.inverse_intrinsics},
           {"confidence_threshold", std::to_string(a.confidence_threshold)},
           {"confidence_scale", a.confidence_scale},
+          {"cross_check_pixels", fmt::format("{:.9g}", a.cross_check_pixels)},
           {"codec", StoreCodecName(a.codec)}};
 }
 

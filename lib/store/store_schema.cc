@@ -60,6 +60,7 @@ constexpr char kSchemaVersion[] = "schema_version";
 constexpr char kHoleRule[] = "hole_rule";
 constexpr char kInverseIntrinsics[] = "inverse_intrinsics";
 constexpr char kConfidenceThreshold[] = "confidence_threshold";
+constexpr char kCrossCheckPixels[] = "cross_check_pixels";
 constexpr char kConfidenceScale[] = "confidence_scale";
 
 // The calibration columns of schema 2: where a record keeps each value, where the index keeps
@@ -201,12 +202,16 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
   hdf5::WriteAttribute(file, "align_corners", std::string("true"), path);
   hdf5::WriteAttribute(file, kHoleRule, std::string(HoleRuleName(attributes.hole_rule)), path);
   hdf5::WriteAttribute(file, kInverseIntrinsics, attributes.inverse_intrinsics, path);
-  if (attributes.hole_rule == HoleRule::kConfidence) {
+  if (attributes.hole_rule == HoleRule::kConfidence ||
+      attributes.hole_rule == HoleRule::kCrossCheck) {
     hdf5::WriteAttribute(file, kConfidenceThreshold, int32_t{attributes.confidence_threshold},
                          path);
   }
   if (!attributes.confidence_scale.empty()) {
     hdf5::WriteAttribute(file, kConfidenceScale, attributes.confidence_scale, path);
+  }
+  if (attributes.cross_check_pixels > 0) {
+    hdf5::WriteAttribute(file, kCrossCheckPixels, attributes.cross_check_pixels, path);
   }
   hdf5::WriteAttribute(file, "created_utc", UtcNow(), path);
 }
@@ -269,11 +274,15 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
     }
     attributes.hole_rule = *hole_rule;
     attributes.inverse_intrinsics = hdf5::ReadStringAttribute(file, kInverseIntrinsics, path);
-    if (attributes.hole_rule == HoleRule::kConfidence) {
+    if (attributes.hole_rule == HoleRule::kConfidence ||
+        attributes.hole_rule == HoleRule::kCrossCheck) {
       attributes.confidence_threshold = hdf5::ReadIntAttribute(file, kConfidenceThreshold, path);
     }
     if (hdf5::HasAttribute(file, kConfidenceScale, path)) {
       attributes.confidence_scale = hdf5::ReadStringAttribute(file, kConfidenceScale, path);
+    }
+    if (hdf5::HasAttribute(file, kCrossCheckPixels, path)) {
+      attributes.cross_check_pixels = hdf5::ReadFloatAttribute(file, kCrossCheckPixels, path);
     }
   }
   if (hdf5::HasAttribute(file, "matcher", path)) {
