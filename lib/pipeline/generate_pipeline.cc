@@ -498,7 +498,7 @@ void CheckStoreIsOurs(const Job& job, bool restart) {
   std::string difference;
   try {
     const HintStoreReader store(job.store_path);
-    difference = AttributeDifference(store.attributes(), job.attributes);
+    difference = AttributeDifference(store.attributes(), "the store", job.attributes, "this job");
     if (difference.empty() && store.size() != job.rows.size()) {
       difference = fmt::format("it has {} rows, this job {}", store.size(), job.rows.size());
     }
@@ -567,7 +567,7 @@ std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
   try {
     const HintStoreReader store(job.store_path);
     if (store.size() != job.rows.size() ||
-        !AttributeDifference(store.attributes(), job.attributes).empty()) {
+        !AttributeDifference(store.attributes(), "the store", job.attributes, "this job").empty()) {
       return std::nullopt;
     }
     GenerateSummary summary;

@@ -31,13 +31,15 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
           {"codec", StoreCodecName(a.codec)}};
 }
 
-std::string AttributeDifference(const StoreAttributes& a, const StoreAttributes& b) {
+std::string AttributeDifference(const StoreAttributes& a, const std::string& a_label,
+                                const StoreAttributes& b, const std::string& b_label) {
   const auto values_a = AttributeValues(a);
   const auto values_b = AttributeValues(b);
   for (size_t i = 0; i < values_a.size(); ++i) {
     if (values_a[i].second != values_b[i].second) {
-      return fmt::format("{} is '{}' here but '{}' there", values_a[i].first,
-                         ShortText(values_a[i].second), ShortText(values_b[i].second));
+      return fmt::format("{} is '{}' in {} but '{}' in {}", values_a[i].first,
+                         ShortText(values_a[i].second), a_label, ShortText(values_b[i].second),
+                         b_label);
     }
   }
   return "";

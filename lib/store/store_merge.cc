@@ -83,7 +83,8 @@ void CheckShardsFormOneRun(const std::vector<Shard>& shards) {
       throw StoreError(fmt::format("shard {}/{} is given twice: {} and {}", placement.index, count,
                                    shards[k - 1].path, shard.path));
     }
-    const std::string difference = AttributeDifference(shard.attributes, first.attributes);
+    const std::string difference =
+        AttributeDifference(shard.attributes, shard.Name(), first.attributes, first.Name());
     if (!difference.empty()) {
       throw StoreError(fmt::format("{} is not of the same run as {}: {}", shard.Name(),
                                    first.Name(), difference));
@@ -137,8 +138,10 @@ std::vector<uint8_t> ReadRawChunk(const hdf5::Handle& dataset, size_t row,
 // The stored chunks of done image `local` of `shard`, as they are.
 EncodedHint CopiedChunks(const OpenedStore& shard, size_t local, cv::Size size,
                          const std::string& path) {
-  EncodedHint hint{size, ReadRawChunk(shard.disparity, local, path),
-                   ReadRawChunk(shard.setting, local, path), {}};
+  EncodedHint hint{size,
+                   ReadRawChunk(shard.disparity, local, path),
+                   ReadRawChunk(shard.setting, local, path),
+                   {}};
   if (shard.confidence.get() != H5I_INVALID_HID) {
     hint.confidence_chunk = ReadRawChunk(shard.confidence, local, path);
   }
@@ -197,7 +200,9 @@ MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
   rule.inputs = &inputs;
   rule.made_for_job = [&attributes](const std::string& path) {
     try {
-      return AttributeDifference(HintStoreReader(path).attributes(), attributes).empty();
+      return AttributeDifference(HintStoreReader(path).attributes(), path, attributes,
+                                 "the merged shards")
+          .empty();
     } catch (const StoreError&) {
       return false;
     }
@@ -224,11 +229,11 @@ MergeSummary MergeShardStores(const std::vector<std::string>& shard_paths,
       for (size_t local = 0; local < shard.records.size(); ++local, ++row) {
         const ImageRecord& record = shard.records[local];
         if (record.status == ImageStatus::kDone) {
-          writer.WriteHint(row,
-                           decode ? EncodeHint(decoder->ReadHint(local), deflate_level,
-                                               attributes.codec)
-                                  : CopiedChunks(*stored, local, size, shard.path),
-                           record);
+          writer.WriteHint(
+              row,
+              decode ? EncodeHint(decoder->ReadHint(local), deflate_level, attributes.codec)
+                     : CopiedChunks(*stored, local, size, shard.path),
+              record);
           ++summary.done;
         } else {
           writer.WriteFailure(row, record);

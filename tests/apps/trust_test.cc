@@ -102,6 +102,8 @@ TEST(Trust, AStoreOfAnotherJobOrAFileThatIsNoStoreIsNotReplaced) {
   EXPECT_EQ(testing::RunDepthHints(other_job, &output), 1) << output;
   EXPECT_NE(output.find(store.string() + " is a store of another job (sweep"), std::string::npos)
       << output;
+  // Which value is whose: the store's first, this job's (--sweep 1x32) second.
+  EXPECT_NE(output.find("' in the store but '1x32' in this job"), std::string::npos) << output;
   EXPECT_NE(output.find("--restart replaces it"), std::string::npos) << output;
   EXPECT_TRUE(ReadFile(store) == before) << "the store was changed";
   // The same job keeps it; --restart replaces it on purpose.

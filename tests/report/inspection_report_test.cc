@@ -87,7 +87,7 @@ TEST_F(InspectionReportTest, TheHeaderCutsHugeTextAttributes) {
   EXPECT_NE(InspectionHeader(inspection_)[3].find("... (1048576 bytes)"), std::string::npos);
   StoreAttributes other = inspection_.attributes;
   other.tool_version = "0.9";
-  const std::string difference = AttributeDifference(inspection_.attributes, other);
+  const std::string difference = AttributeDifference(inspection_.attributes, "a", other, "b");
   EXPECT_LT(difference.size(), 1000u) << difference.substr(0, 200);
   EXPECT_EQ(difference.rfind("tool_version is 'vvv", 0), 0u) << difference.substr(0, 200);
 }
