@@ -8,6 +8,7 @@ add_library(dh_dataset STATIC
   kitti_2015_layout.cc
   kitti_layout.cc
   manifest_lines.cc
+  missing_images.cc
   middlebury_2014_layout.cc
   split_list.cc
   stereo_manifest.cc
