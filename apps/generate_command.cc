@@ -244,9 +244,12 @@ void PrintSummary(const GenerateSummary& s) {
         s.store_path, s.failed_now_makeable, s.images_failed);
   } else if (s.was_complete) {
     fmt::print(
-        "generate: {} was already complete for this job and is kept as it is (--restart "
+        "generate: {} was already complete for this job and is kept as it is{} (--restart "
         "makes it again)\n",
-        s.store_path);
+        s.store_path,
+        s.images_failed > 0
+            ? fmt::format("; its {} failed images are still missing or unreadable", s.images_failed)
+            : "");
   }
   if (s.journal_entries_dropped > 0) {
     fmt::print(
@@ -261,18 +264,30 @@ void PrintSummary(const GenerateSummary& s) {
         SignalName(s.interrupted_by), s.images_done, s.journal_path,
         s.images_total - s.images_done - s.images_failed);
   }
-  fmt::print("  store        {} ({:.1f} MB, {:.0f} KB per image)\n", s.store_path,
-             s.store_bytes / 1e6, s.images_done ? s.store_bytes / 1e3 / s.images_done : 0.0);
+  // A store of a few images of a long split is mostly its index: the hints' share is said apart
+  // when this run assembled the store (a kept store's is not measured).
+  std::string size = fmt::format("{:.1f} MB", s.store_bytes / 1e6);
+  if (s.hint_bytes > 0 && s.images_done > 0) {
+    const uint64_t index_bytes = s.store_bytes - std::min(s.hint_bytes, s.store_bytes);
+    size += fmt::format(", {:.0f} KB per image", s.hint_bytes / 1e3 / s.images_done);
+    if (index_bytes * 10 > s.store_bytes) {
+      size += fmt::format(", plus {:.1f} MB of index for its {} rows", index_bytes / 1e6,
+                          s.images_total);
+    }
+  }
+  fmt::print("  store        {} ({})\n", s.store_path, size);
   fmt::print("  coverage     {:.4f} mean share of pixels with a hint\n", s.mean_coverage);
-  fmt::print(
-      "  speed        {:.2f} images/s (the {} images this run finished, made or failed, "
-      "in {}; not the {} whose images are missing or unreadable); {} wall\n",
-      s.images_per_second, s.images_done - s.images_resumed + s.images_failed - s.images_unread,
-      FormatDuration(s.run_seconds), s.images_unread, FormatDuration(s.wall_seconds));
-  fmt::print(
-      "  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
-      "write {:.1f}s (summed over threads)\n",
-      t.read, t.match, t.fuse, t.encode, t.write);
+  if (!s.was_complete) {  // a kept store: this run made nothing, so it has no speed
+    fmt::print(
+        "  speed        {:.2f} images/s (the {} images this run finished, made or failed, "
+        "in {}; not the {} whose images are missing or unreadable); {} wall\n",
+        s.images_per_second, s.images_done - s.images_resumed + s.images_failed - s.images_unread,
+        FormatDuration(s.run_seconds), s.images_unread, FormatDuration(s.wall_seconds));
+    fmt::print(
+        "  stage time   read {:.1f}s  match {:.1f}s  fuse {:.1f}s  encode {:.1f}s  "
+        "write {:.1f}s (summed over threads)\n",
+        t.read, t.match, t.fuse, t.encode, t.write);
+  }
   fmt::print("  peak memory  {:.0f} MiB\n", s.peak_memory_mib);
   constexpr size_t kListed = 20;
   for (size_t i = 0; i < std::min(kListed, s.failures.size()); ++i) {

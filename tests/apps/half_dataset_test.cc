@@ -93,6 +93,8 @@ TEST(HalfDataset, RerunAfterTheImagesArriveSaysRetryFailedMakesThem) {
             std::string::npos)
       << output;
   EXPECT_EQ(output.find("--restart"), std::string::npos) << output;
+  // The kept store was not made by this run: no speed of 0 images/s, nor its failures as "made".
+  EXPECT_EQ(output.find("  speed "), std::string::npos) << output;
   ASSERT_EQ(testing::RunDepthHints(job + " --retry-failed", &output), 0) << output;
   EXPECT_NE(output.find("6 of 6 images done, 0 failed (4 done by an earlier run)"),
             std::string::npos)
