@@ -14,6 +14,7 @@
 #include "commands.h"
 #include "dataset/input_text.h"
 #include "dataset/stereo_manifest.h"
+#include "pipeline/generate_check.h"
 #include "pipeline/generate_pipeline.h"
 #include "pipeline/stop_signals.h"
 #include "stereo/sgbm_sweep.h"

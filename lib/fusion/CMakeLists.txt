@@ -4,7 +4,10 @@ depth_hints_isa_objects(fusion_kernels fusion_kernels.cc DEPTH_HINTS_FUSION_ISA
   fusion_kernel_objects)
 
 add_library(dh_fusion STATIC
+  confidence.cc
   fusion.cc
+  fusion_options.cc
+  fusion_warp.cc
   ${fusion_kernel_objects}
 )
 target_include_directories(dh_fusion PUBLIC ${PROJECT_SOURCE_DIR}/lib)

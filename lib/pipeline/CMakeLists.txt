@@ -1,7 +1,9 @@
 add_library(dh_pipeline STATIC
   benchmark.cc
   evaluation_tables.cc
+  generate_inputs.cc
   generate_pipeline.cc
+  generate_summary.cc
   hint_job.cc
   inspection_curves.cc
   shard.cc

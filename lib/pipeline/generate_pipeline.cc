@@ -1,7 +1,6 @@
 #include "pipeline/generate_pipeline.h"
 
 #include <fmt/format.h>
-#include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
@@ -10,27 +9,19 @@
 #include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
-#include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
-#include <tuple>
 
-#include "dataset/csv_manifest.h"
 #include "dataset/input_text.h"
-#include "dataset/kitti_layout.h"
-#include "dataset/split_list.h"
-#include "image/image_header.h"
-#include "image/image_io.h"
+#include "image/stereo_pair.h"
+#include "pipeline/generate_check.h"
+#include "pipeline/generate_job.h"
 #include "pipeline/hint_job.h"
-#include "pipeline/stop_signals.h"
 #include "store/hint_journal.h"
 #include "store/hint_store_reader.h"
 #include "store/hint_store_writer.h"
@@ -39,7 +30,19 @@
 #include "util/output_file.h"
 #include "util/timing.h"
 
+// The run of a `generate` job: the TBB pipeline that makes its rows into the journal, and the
+// store assembled from the journal; the inputs are planned in generate_inputs.cc, the summary
+// in generate_summary.cc.
+
 namespace depth_hints {
+
+using generate_internal::CompleteStoreOf;
+using generate_internal::Job;
+using generate_internal::NearbyKittiRoot;
+using generate_internal::PairFiles;
+using generate_internal::PlanJob;
+using generate_internal::ValidateOptions;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -48,11 +51,6 @@ using Clock = std::chrono::steady_clock;
 // How often the journal is made durable against a crash of the machine (a killed process
 // loses nothing written before it died).
 constexpr double kJournalSyncSeconds = 10.0;
-
-// The images of a row's stereo pair; empty for a row that failed before any image was read.
-struct PairFiles {
-  std::string left, right;
-};
 
 // One image travelling through the pipeline.
 struct ImageTask {
@@ -68,139 +66,6 @@ struct FailedRow {
   size_t row = 0;
   std::string error;
 };
-
-// Checks what can be checked before anything is read; the sweep against the hint width is
-// checked by PlanJob once that width is known.
-void ValidateOptions(const GenerateOptions& options) {
-  const int sources =
-      !options.kitti_root.empty() + !options.manifest_path.empty() + options.layout.has_value();
-  if (sources != 1) {
-    throw std::invalid_argument(
-        "give exactly one source of images: a KITTI root with a split list, a manifest, or a "
-        "layout with its root");
-  }
-  if (!options.kitti_root.empty() && options.split_path.empty()) {
-    throw std::invalid_argument("a KITTI raw root needs a split list");
-  }
-  if (options.layout == StereoLayout::kKittiRaw) {
-    throw std::invalid_argument("the kitti-raw layout is a KITTI root with a split list");
-  }
-  if (!options.native_size && (options.hint_size.width < 16 || options.hint_size.height < 16)) {
-    throw std::invalid_argument(fmt::format("hint size {}x{} is too small (16x16 at least)",
-                                            options.hint_size.width, options.hint_size.height));
-  }
-  if (options.sweep.settings.empty() || options.sweep.settings.size() >= kHoleSetting) {
-    throw std::invalid_argument("the sweep needs 1 to 254 settings");
-  }
-  if (options.deflate_level < 0 || options.deflate_level > 9) {
-    throw std::invalid_argument("deflate level must be 0..9");
-  }
-  if (const std::string unavailable = StoreCodecUnavailable(options.codec); !unavailable.empty()) {
-    throw std::invalid_argument(unavailable);
-  }
-  std::error_code error;
-  if (!options.kitti_root.empty() && !fs::is_directory(options.kitti_root, error)) {
-    throw std::runtime_error(
-        fmt::format("KITTI root {} is not a readable folder", options.kitti_root));
-  }
-  if (options.out_path.empty()) throw std::invalid_argument("no output store given");
-  if (options.restart && options.retry_failed) {
-    throw std::invalid_argument(
-        "--restart makes every row again, --retry-failed only the failed "
-        "ones: give one of them");
-  }
-  if (fs::is_directory(options.out_path, error)) {
-    throw std::runtime_error(
-        fmt::format("output {} is a folder; give the path of the store file", options.out_path));
-  }
-}
-
-// The sweep's disparity counts are made for hints 1024 pixels wide: scaled to `width`, rounded
-// to SGBM's multiples of 16 (16 at least).
-SweepConfig SweepForWidth(SweepConfig sweep, int width) {
-  constexpr double kReferenceWidth = 1024.0;
-  for (SweepSetting& setting : sweep.settings) {
-    const double scaled = setting.num_disparities * width / kReferenceWidth;
-    setting.num_disparities = std::max(16, static_cast<int>(std::lround(scaled / 16.0)) * 16);
-  }
-  return sweep;
-}
-
-void CheckSweepFits(const SweepConfig& sweep, int width) {
-  for (const SweepSetting& setting : sweep.settings) {
-    if (setting.num_disparities >= width) {
-      throw std::invalid_argument(
-          fmt::format("sweep setting {}x{}: {} disparities do not fit an image {} px wide",
-                      setting.block_size, setting.num_disparities, setting.num_disparities, width));
-    }
-  }
-}
-
-// The stereo pairs of the job, as a manifest whatever their source.
-StereoManifest ReadInputs(const GenerateOptions& options) {
-  if (!options.manifest_path.empty()) return ReadStereoManifest(options.manifest_path);
-  if (options.layout && *options.layout != StereoLayout::kKittiRaw) {
-    return ScanStereoLayout(*options.layout, options.layout_root);
-  }
-  return KittiRawManifest(options.kitti_root, ReadSplitList(options.split_path),
-                          options.image_extension);
-}
-
-// The store rows of a manifest's lines, and their pairs' files: one row per side a line
-// makes; one failed row, named by its text, for a bad line that names no pair. Each line is
-// freed once its rows are made (a split list of a million bad lines is not held twice).
-void AddRows(std::vector<ManifestLine> lines, SideChoice sides, std::vector<ImageRecord>* rows,
-             std::vector<PairFiles>* files) {
-  rows->reserve(rows->size() + lines.size());
-  files->reserve(files->size() + lines.size());
-  for (ManifestLine& line : lines) {
-    if (!line.pair) {
-      ImageRecord record;
-      record.id = BadLineId(line.text);
-      record.status = ImageStatus::kFailed;
-      record.error = std::move(line.error);
-      line = ManifestLine();
-      rows->push_back(std::move(record));
-      files->emplace_back();
-      continue;
-    }
-    const ManifestPair& pair = *line.pair;
-    std::vector<Side> row_sides;
-    if (pair.only_side) {
-      row_sides = {*pair.only_side};
-    } else if (sides == SideChoice::kBoth) {
-      row_sides = {Side::kLeft, Side::kRight};
-    } else {
-      row_sides = {sides == SideChoice::kLeft ? Side::kLeft : Side::kRight};
-    }
-    for (const Side side : row_sides) {
-      ImageRecord record;
-      record.id = ImageId{pair.sequence, pair.frame, side};
-      record.calibration = pair.calibration;
-      if (!line.good()) {
-        record.status = ImageStatus::kFailed;
-        record.error = line.error;
-      }
-      rows->push_back(std::move(record));
-      files->push_back(line.good() ? PairFiles{pair.left_path, pair.right_path} : PairFiles{});
-    }
-    line = ManifestLine();
-  }
-}
-
-// The size of the images of the first good pair (the size of a --native store); nullopt when
-// there is none or it cannot be read (its row fails with the reason).
-std::optional<cv::Size> FirstPairSize(const std::vector<PairFiles>& files) {
-  for (const PairFiles& pair : files) {
-    if (pair.left.empty()) continue;
-    try {
-      return ReadRgbImage(pair.left).size();
-    } catch (const ImageError&) {
-      return std::nullopt;
-    }
-  }
-  return std::nullopt;
-}
 
 // The rows made from one stereo pair: both sides of a frame when the job has both, so the pair
 // is decoded and resized once for the two of them.
@@ -278,15 +143,6 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
   });
 }
 
-// What one run makes: the rows of its store and where its files go.
-struct Job {
-  StoreAttributes attributes;
-  std::vector<ImageRecord> rows;            // of this store: the whole split, or the shard's part
-  std::vector<PairFiles> files;             // of each row
-  std::optional<ShardPlacement> placement;  // set for a shard store
-  std::string store_path, partial_path, journal_path;
-};
-
 // The rows still to make (not journaled, their pair found), grouped by stereo pair (the two sides
 // of a frame, wherever the split lists them), in the order of each pair's first row.
 std::vector<std::vector<size_t>> PairsToMake(const Job& job, const std::vector<bool>& journaled) {
@@ -304,99 +160,6 @@ std::vector<std::vector<size_t>> PairsToMake(const Job& job, const std::vector<b
     }
   }
   return pairs;
-}
-
-// Throws std::runtime_error when a file generate writes (the store, its .partial, .journal and
-// summary) is one of its inputs (split list, manifest, an image of any row): it would be
-// replaced or removed before it is read. Compares files, not names (links, ../ and all).
-void CheckOutputIsNoInput(const std::string& store_path, const GenerateOptions& options,
-                          const std::vector<PairFiles>& files) {
-  FileSet outputs;
-  for (const std::string& output :
-       {store_path, store_path + ".partial", store_path + ".journal", SummaryPath(store_path)}) {
-    outputs.Add(output, output);
-  }
-  if (outputs.empty()) return;  // nothing written there yet: no input can be there
-  const auto check = [&](const std::string& input, const char* what) {
-    if (const std::string* output = outputs.Find(input)) {
-      throw std::runtime_error(fmt::format(
-          "{} (written by this generate for --out {}) is the {} {}: give --out a new file; "
-          "nothing was changed",
-          *output, options.out_path, what, input));
-    }
-  };
-  check(options.split_path, "split list");
-  check(options.manifest_path, "manifest");
-  for (const PairFiles& pair : files) {
-    check(pair.left, "left image");
-    check(pair.right, "right image");
-  }
-}
-
-Job PlanJob(const GenerateOptions& options) {
-  StereoManifest manifest = ReadInputs(options);
-  const std::string& listing = !options.manifest_path.empty() ? options.manifest_path
-                               : options.layout               ? options.layout_root
-                                                              : options.split_path;
-  if (manifest.lines.empty()) {
-    throw std::runtime_error(fmt::format("{} lists no images", listing));
-  }
-  Job job;
-  AddRows(std::move(manifest.lines), options.sides, &job.rows, &job.files);
-  cv::Size hint_size = options.hint_size;
-  if (options.native_size) hint_size = FirstPairSize(job.files).value_or(options.hint_size);
-  StoreAttributes& attributes = job.attributes;
-  attributes.camera = HintCamera::Reference(hint_size.width, hint_size.height);
-  attributes.sweep =
-      options.scale_sweep ? SweepForWidth(options.sweep, hint_size.width) : options.sweep;
-  CheckSweepFits(attributes.sweep, hint_size.width);
-  attributes.tool_version = options.tool_version;
-  attributes.hole_rule = options.fusion.hole_rule;
-  if (options.fusion.hole_rule == HoleRule::kConfidence) {
-    attributes.confidence_threshold = options.fusion.min_confidence;
-  }
-  if (options.fusion.keep_confidence) {
-    attributes.confidence_scale = ConfidenceScale(options.fusion.confidence_signal);
-  }
-  attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
-  attributes.matcher = MatcherName(options.matcher);
-  attributes.codec = options.codec;
-  if (options.layout) {
-    attributes.source_root = fs::absolute(options.layout_root).string();
-    attributes.split_path = LayoutListing(*options.layout, attributes.source_root);
-  } else {
-    attributes.source_root = options.manifest_path.empty()
-                                 ? fs::absolute(options.kitti_root).string()
-                                 : fs::absolute(options.manifest_path).parent_path().string();
-    attributes.split_path = fs::absolute(listing).string();
-  }
-  attributes.split_sha256 = manifest.sha256;
-  for (size_t row = 0; row < job.rows.size(); ++row) {
-    const PairFiles& pair = job.files[row];
-    const std::string& base = job.rows[row].id.side == Side::kLeft ? pair.left : pair.right;
-    if (!base.empty()) {
-      job.rows[row].image_path =
-          fs::path(base).lexically_relative(attributes.source_root).generic_string();
-    }
-  }
-  job.store_path = options.out_path;
-  if (options.shard) job.store_path = ShardStorePath(options.out_path, *options.shard);
-  CheckOutputIsNoInput(job.store_path, options, job.files);
-  if (options.shard) {
-    const auto [first, end] = ShardRows(job.rows.size(), *options.shard);
-    if (first == end) {
-      throw std::invalid_argument(fmt::format("shard {}/{} of {} is empty: it lists only {} images",
-                                              options.shard->index, options.shard->count, listing,
-                                              job.rows.size()));
-    }
-    job.placement =
-        ShardPlacement{options.shard->index, options.shard->count, first, job.rows.size()};
-    job.rows = std::vector<ImageRecord>(job.rows.begin() + first, job.rows.begin() + end);
-    job.files = std::vector<PairFiles>(job.files.begin() + first, job.files.begin() + end);
-  }
-  job.partial_path = job.store_path + ".partial";
-  job.journal_path = job.store_path + ".journal";
-  return job;
 }
 
 // Everything the journaled images depend on: a journal is only resumed by the same job.
@@ -523,28 +286,6 @@ void CheckStoreIsOurs(const Job& job, bool restart) {
   }
 }
 
-// A folder one level above or below `root` under which some of the first rows' images are.
-std::optional<std::string> NearbyKittiRoot(const std::string& root,
-                                           const std::vector<ImageRecord>& rows,
-                                           ImageExtension extension) {
-  std::vector<fs::path> candidates = {fs::absolute(root).lexically_normal().parent_path()};
-  std::error_code error;
-  for (const auto& entry : fs::directory_iterator(root, error)) {
-    if (entry.is_directory(error)) candidates.push_back(entry.path());
-  }
-  constexpr size_t kTried = 8;
-  for (const fs::path& candidate : candidates) {
-    for (size_t row = 0; row < std::min(rows.size(), kTried); ++row) {
-      const ImageId& id = rows[row].id;
-      if (IsBadLineId(id)) continue;
-      if (FindKittiImageFile(candidate.string(), id.sequence, id.frame, id.side, extension).path) {
-        return candidate.string();
-      }
-    }
-  }
-  return std::nullopt;
-}
-
 // --retry-failed on a complete store of this job: its done rows go to the new `journal`, chunks
 // encoded again from the store's hints (the same bytes: the same data at the same deflate
 // level), so that the run makes only the failed rows and the done ones stay as they are.
@@ -559,135 +300,7 @@ void JournalDoneRows(const Job& job, const GenerateOptions& options, HintJournal
   journal.Sync();
 }
 
-// The summary of the store at job.store_path if it is complete and of this very job (same
-// attributes and rows), else nullopt.
-std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
-  std::error_code error;
-  if (!fs::exists(job.store_path, error)) return std::nullopt;
-  try {
-    const HintStoreReader store(job.store_path);
-    if (store.size() != job.rows.size() ||
-        !AttributeDifference(store.attributes(), job.attributes).empty()) {
-      return std::nullopt;
-    }
-    GenerateSummary summary;
-    double coverage_sum = 0;
-    for (size_t row = 0; row < store.size(); ++row) {
-      const ImageRecord& record = store.record(row);
-      // A done row must have read the file this job would read (--image-ext); a failed row's
-      // file may have appeared since (what --retry-failed is for).
-      if (!(record.id == job.rows[row].id) || record.status == ImageStatus::kPending ||
-          (record.status == ImageStatus::kDone && record.image_path != job.rows[row].image_path)) {
-        return std::nullopt;
-      }
-      if (record.status == ImageStatus::kDone) {
-        ++summary.images_done;
-        coverage_sum += record.coverage;
-      } else {
-        AddFailure(&summary, {SplitLineText(record.id), record.error});
-        if (!job.files[row].left.empty()) ++summary.failed_now_makeable;
-      }
-    }
-    summary.store_path = job.store_path;
-    summary.journal_path = job.journal_path;
-    summary.images_total = store.size();
-    summary.images_resumed = summary.images_done;
-    summary.mean_coverage = summary.images_done > 0 ? coverage_sum / summary.images_done : 0.0;
-    summary.store_bytes = fs::file_size(job.store_path, error);
-    summary.was_complete = true;
-    return summary;
-  } catch (const StoreError&) {
-    return std::nullopt;  // not a store of ours: made again
-  }
-}
-
-// The output rule of the summary JSON: an existing one is this job's when generate wrote it for
-// the same store (its "made_by", or the "store" of a summary written before "made_by" was).
-OutputRule SummaryRule(const std::string& store_path, bool overwrite) {
-  OutputRule rule;
-  rule.job = JobIdentity("generate", store_path);
-  rule.overwrite = overwrite;
-  rule.made_for_job = [job = rule.job, store = EscapeText(store_path)](const std::string& path) {
-    std::ifstream file(path);
-    const nlohmann::json json = nlohmann::json::parse(file, nullptr, false);
-    if (!json.is_object()) return false;
-    const auto made_by = json.find("made_by");
-    if (made_by != json.end()) return *made_by == EscapeText(job);
-    return json.contains("images_total") && json.value("store", nlohmann::json()) == store;
-  };
-  return rule;
-}
-
-// Writes the summary JSON whole or not at all (the output rule: a temporary renamed into place).
-void WriteSummary(const GenerateSummary& summary, bool overwrite) {
-  const std::string path = SummaryPath(summary.store_path);
-  try {
-    WriteOutputFile(path, SummaryToJson(summary) + "\n",
-                    SummaryRule(summary.store_path, overwrite));
-  } catch (const OutputError& error) {
-    throw StoreError(fmt::format("cannot write the summary: {}", error.what()));
-  }
-}
-
 }  // namespace
-
-InputCheck CheckInputs(const GenerateOptions& options) {
-  ValidateOptions(options);
-  const Job job = PlanJob(options);
-  InputCheck check;
-  check.hint_size = {job.attributes.camera.width, job.attributes.camera.height};
-  check.distinct_runs = PlanSweep(job.attributes.sweep).setting_of_run.size();
-  std::map<std::string, size_t> group_of_name;
-  for (size_t row = 0; row < job.rows.size(); ++row) {
-    const ImageRecord& record = job.rows[row];
-    std::string name = record.id.sequence;
-    if (options.kitti_root.empty()) {
-      const size_t slash = name.rfind('/');
-      name = slash == std::string::npos ? "(no folder)" : name.substr(0, slash);
-    }
-    const auto [known, is_new] = group_of_name.try_emplace(name, check.groups.size());
-    if (is_new) check.groups.push_back({name});
-    InputCheck::Group& group = check.groups[known->second];
-    std::string problem = record.error;
-    if (problem.empty()) {
-      try {
-        const cv::Size left = ReadImageSize(job.files[row].left);
-        const cv::Size right = ReadImageSize(job.files[row].right);
-        if (left != right) {
-          problem = fmt::format("left and right images differ in size ({}x{} vs {}x{}): {} / {}",
-                                left.width, left.height, right.width, right.height,
-                                job.files[row].left, job.files[row].right);
-        } else if (!check.source_size) {
-          check.source_size = left;
-        }
-      } catch (const ImageError& error) {
-        problem = error.what();
-      }
-    }
-    if (problem.empty()) {
-      ++group.present;
-      ++check.present;
-    } else {
-      ++group.missing;
-      ++check.missing;
-      check.problems.push_back({SplitLineText(record.id), problem});
-    }
-  }
-  if (check.present == 0 && !options.kitti_root.empty()) {
-    check.suggested_root = NearbyKittiRoot(options.kitti_root, job.rows, options.image_extension);
-  }
-  return check;
-}
-
-std::string SuggestedRootText(const std::optional<std::string>& root) {
-  return root ? fmt::format("; the split's images are under {}: did you mean --kitti-root {}?",
-                            *root, *root)
-              : "";
-}
-
-std::string SummaryPath(const std::string& store_path) {
-  return fs::path(store_path).replace_extension(".summary.json").string();
-}
 
 GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallback& progress,
                             const StopCheck& stop, std::atomic<int>* in_flight) {
@@ -867,54 +480,6 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   summary.peak_memory_mib = PeakMemoryMiB();
   WriteSummary(summary, options.overwrite);
   return summary;
-}
-
-void AddFailure(GenerateSummary* summary, ImageFailure failure) {
-  ++summary->images_failed;
-  if (summary->failures.size() < kListedFailures) summary->failures.push_back(std::move(failure));
-}
-
-std::string SummaryToJson(const GenerateSummary& summary) {
-  nlohmann::ordered_json json;
-  json["store"] = EscapeText(summary.store_path);
-  json["made_by"] = EscapeText(JobIdentity("generate", summary.store_path));
-  json["complete"] = summary.interrupted_by == 0;
-  json["interrupted_by"] =
-      summary.interrupted_by ? nlohmann::json(SignalName(summary.interrupted_by)) : nullptr;
-  json["journal"] = EscapeText(summary.journal_path);
-  json["shard"] =
-      summary.shard
-          ? nlohmann::json(fmt::format("{}/{}", summary.shard->index, summary.shard->count))
-          : nullptr;
-  json["images_total"] = summary.images_total;
-  json["images_done"] = summary.images_done;
-  json["images_failed"] = summary.images_failed;
-  json["images_resumed"] = summary.images_resumed;
-  json["images_unread"] = summary.images_unread;
-  json["images_pending"] = summary.images_total - summary.images_done - summary.images_failed;
-  json["mean_coverage"] = summary.mean_coverage;
-  json["wall_seconds"] = summary.wall_seconds;
-  json["run_seconds"] = summary.run_seconds;
-  json["images_per_second"] = summary.images_per_second;
-  const StageSeconds& s = summary.stage_seconds;
-  json["stage_seconds"] = {{"read", s.read},
-                           {"match", s.match},
-                           {"fuse", s.fuse},
-                           {"encode", s.encode},
-                           {"write", s.write}};
-  json["store_bytes"] = summary.store_bytes;
-  json["store_bytes_per_image"] =
-      summary.images_done > 0 ? summary.store_bytes / summary.images_done : 0;
-  json["peak_memory_mib"] = summary.peak_memory_mib;
-  json["journal_entries_dropped"] = summary.journal_entries_dropped;
-  json["failures_not_listed"] = summary.images_failed - summary.failures.size();
-  json["failures"] = nlohmann::json::array();
-  for (const ImageFailure& failure : summary.failures) {
-    json["failures"].push_back(
-        {{"image", EscapeText(failure.image)}, {"reason", EscapeText(failure.reason)}});
-  }
-  // Every text is EscapeText'd; replacing invalid UTF-8 is a second guard, never an error.
-  return json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace depth_hints

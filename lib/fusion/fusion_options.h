@@ -1,0 +1,67 @@
+// The fusion's choices, without OpenCV (the store includes this header): the hole rules, the
+// confidence signals, the options of one fusion and the values a hint gives a pixel without one.
+// Plain values: safe to share between threads.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "util/cpu_features.h"
+
+namespace depth_hints {
+
+// The setting value of a pixel without a hint.
+constexpr uint8_t kHoleSetting = 255;
+// The disparity of a pixel without a hint whose winning setting found disparity exactly 0; every
+// other pixel without a hint is 0. The reference writes the depth of the first as +0.0 and of
+// the others (SGBM's "no disparity", raw -16) as -0.0.
+constexpr int16_t kZeroDisparityHole = -1;
+
+// Candidates without a disparity at a pixel (raw <= 0, "holes") are warped as the reference
+// warps depth 0: to the lookup image's corner (row 0; column 0 for a left base image, W-1 for
+// a right one).
+enum class HoleRule {
+  kReference,  // holes compete with that corner loss, as in the reference; a winning hole = no hint
+  kNeverWin,   // holes never win; no hint only where no candidate has a disparity
+  kConfidence,  // as kNeverWin, then no hint where the confidence is below a threshold
+};
+
+// What FusedHint::confidence is made from (see ConfidenceSignals).
+enum class ConfidenceSignal {
+  kLoss,
+  kMargin,
+  kIdentityMargin,
+  kHoleMargin,
+  kAgreement,
+  kCombined,
+  kCombinedHole,  // kCombined, raised where a hole loses (where the reference rule keeps the hint)
+};
+// How many signals there are (the last enumerator + 1).
+constexpr size_t kConfidenceSignalCount = static_cast<size_t>(ConfidenceSignal::kCombinedHole) + 1;
+
+// "reference", "never-win", "confidence"; and back (nullopt for another name).
+const char* HoleRuleName(HoleRule rule);
+std::optional<HoleRule> ParseHoleRule(const std::string& name);
+// "loss", "margin", "identity-margin", "hole-margin", "agreement", "combined", "combined-hole";
+// and back.
+const char* ConfidenceSignalName(ConfidenceSignal signal);
+std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name);
+
+// The threshold of the confidence rule (on the kCombinedHole scale), chosen on the synthetic
+// sample as the highest that keeps as many pixels as the reference rule there
+// (docs/hint-modes.md).
+constexpr int kDefaultMinConfidence = 70;
+
+// The choices of a fusion besides its inputs.
+struct FusionOptions {
+  HoleRule hole_rule = HoleRule::kReference;
+  ConfidenceSignal confidence_signal = ConfidenceSignal::kCombinedHole;
+  uint8_t min_confidence = 0;            // kConfidence: no hint where the confidence is below this
+  bool keep_confidence = false;          // fill FusedHint::confidence
+  bool keep_signals = false;             // fill FusedHint::signals (needs keep_confidence)
+  KernelIsa kernels = KernelIsa::kBest;  // which copy of the arithmetic runs (the same bits)
+};
+
+}  // namespace depth_hints

@@ -1,0 +1,340 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+
+#include "dataset/csv_manifest.h"
+#include "dataset/kitti_layout.h"
+#include "dataset/split_list.h"
+#include "image/image_header.h"
+#include "image/image_io.h"
+#include "pipeline/generate_check.h"
+#include "pipeline/generate_job.h"
+#include "store/hint_store_writer.h"
+#include "util/output_file.h"
+
+// The inputs of a `generate` job and their check: the options, the rows of its listing, the
+// planned store; and `generate --check`.
+
+namespace depth_hints {
+
+namespace fs = std::filesystem;
+using generate_internal::Job;
+using generate_internal::PairFiles;
+
+namespace {
+
+// The sweep's disparity counts are made for hints 1024 pixels wide: scaled to `width`, rounded
+// to SGBM's multiples of 16 (16 at least).
+SweepConfig SweepForWidth(SweepConfig sweep, int width) {
+  constexpr double kReferenceWidth = 1024.0;
+  for (SweepSetting& setting : sweep.settings) {
+    const double scaled = setting.num_disparities * width / kReferenceWidth;
+    setting.num_disparities = std::max(16, static_cast<int>(std::lround(scaled / 16.0)) * 16);
+  }
+  return sweep;
+}
+
+void CheckSweepFits(const SweepConfig& sweep, int width) {
+  for (const SweepSetting& setting : sweep.settings) {
+    if (setting.num_disparities >= width) {
+      throw std::invalid_argument(
+          fmt::format("sweep setting {}x{}: {} disparities do not fit an image {} px wide",
+                      setting.block_size, setting.num_disparities, setting.num_disparities, width));
+    }
+  }
+}
+
+// The stereo pairs of the job, as a manifest whatever their source.
+StereoManifest ReadInputs(const GenerateOptions& options) {
+  if (!options.manifest_path.empty()) return ReadStereoManifest(options.manifest_path);
+  if (options.layout && *options.layout != StereoLayout::kKittiRaw) {
+    return ScanStereoLayout(*options.layout, options.layout_root);
+  }
+  return KittiRawManifest(options.kitti_root, ReadSplitList(options.split_path),
+                          options.image_extension);
+}
+
+// The store rows of a manifest's lines, and their pairs' files: one row per side a line
+// makes; one failed row, named by its text, for a bad line that names no pair. Each line is
+// freed once its rows are made (a split list of a million bad lines is not held twice).
+void AddRows(std::vector<ManifestLine> lines, SideChoice sides, std::vector<ImageRecord>* rows,
+             std::vector<PairFiles>* files) {
+  rows->reserve(rows->size() + lines.size());
+  files->reserve(files->size() + lines.size());
+  for (ManifestLine& line : lines) {
+    if (!line.pair) {
+      ImageRecord record;
+      record.id = BadLineId(line.text);
+      record.status = ImageStatus::kFailed;
+      record.error = std::move(line.error);
+      line = ManifestLine();
+      rows->push_back(std::move(record));
+      files->emplace_back();
+      continue;
+    }
+    const ManifestPair& pair = *line.pair;
+    std::vector<Side> row_sides;
+    if (pair.only_side) {
+      row_sides = {*pair.only_side};
+    } else if (sides == SideChoice::kBoth) {
+      row_sides = {Side::kLeft, Side::kRight};
+    } else {
+      row_sides = {sides == SideChoice::kLeft ? Side::kLeft : Side::kRight};
+    }
+    for (const Side side : row_sides) {
+      ImageRecord record;
+      record.id = ImageId{pair.sequence, pair.frame, side};
+      record.calibration = pair.calibration;
+      if (!line.good()) {
+        record.status = ImageStatus::kFailed;
+        record.error = line.error;
+      }
+      rows->push_back(std::move(record));
+      files->push_back(line.good() ? PairFiles{pair.left_path, pair.right_path} : PairFiles{});
+    }
+    line = ManifestLine();
+  }
+}
+
+// The size of the images of the first good pair (the size of a --native store); nullopt when
+// there is none or it cannot be read (its row fails with the reason).
+std::optional<cv::Size> FirstPairSize(const std::vector<PairFiles>& files) {
+  for (const PairFiles& pair : files) {
+    if (pair.left.empty()) continue;
+    try {
+      return ReadRgbImage(pair.left).size();
+    } catch (const ImageError&) {
+      return std::nullopt;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+namespace generate_internal {
+
+// Checks what can be checked before anything is read; the sweep against the hint width is
+// checked by PlanJob once that width is known.
+void ValidateOptions(const GenerateOptions& options) {
+  const int sources =
+      !options.kitti_root.empty() + !options.manifest_path.empty() + options.layout.has_value();
+  if (sources != 1) {
+    throw std::invalid_argument(
+        "give exactly one source of images: a KITTI root with a split list, a manifest, or a "
+        "layout with its root");
+  }
+  if (!options.kitti_root.empty() && options.split_path.empty()) {
+    throw std::invalid_argument("a KITTI raw root needs a split list");
+  }
+  if (options.layout == StereoLayout::kKittiRaw) {
+    throw std::invalid_argument("the kitti-raw layout is a KITTI root with a split list");
+  }
+  if (!options.native_size && (options.hint_size.width < 16 || options.hint_size.height < 16)) {
+    throw std::invalid_argument(fmt::format("hint size {}x{} is too small (16x16 at least)",
+                                            options.hint_size.width, options.hint_size.height));
+  }
+  if (options.sweep.settings.empty() || options.sweep.settings.size() >= kHoleSetting) {
+    throw std::invalid_argument("the sweep needs 1 to 254 settings");
+  }
+  if (options.deflate_level < 0 || options.deflate_level > 9) {
+    throw std::invalid_argument("deflate level must be 0..9");
+  }
+  if (const std::string unavailable = StoreCodecUnavailable(options.codec); !unavailable.empty()) {
+    throw std::invalid_argument(unavailable);
+  }
+  std::error_code error;
+  if (!options.kitti_root.empty() && !fs::is_directory(options.kitti_root, error)) {
+    throw std::runtime_error(
+        fmt::format("KITTI root {} is not a readable folder", options.kitti_root));
+  }
+  if (options.out_path.empty()) throw std::invalid_argument("no output store given");
+  if (options.restart && options.retry_failed) {
+    throw std::invalid_argument(
+        "--restart makes every row again, --retry-failed only the failed "
+        "ones: give one of them");
+  }
+  if (fs::is_directory(options.out_path, error)) {
+    throw std::runtime_error(
+        fmt::format("output {} is a folder; give the path of the store file", options.out_path));
+  }
+}
+
+// Throws std::runtime_error when a file generate writes (the store, its .partial, .journal and
+// summary) is one of its inputs (split list, manifest, an image of any row): it would be
+// replaced or removed before it is read. Compares files, not names (links, ../ and all).
+void CheckOutputIsNoInput(const std::string& store_path, const GenerateOptions& options,
+                          const std::vector<PairFiles>& files) {
+  FileSet outputs;
+  for (const std::string& output :
+       {store_path, store_path + ".partial", store_path + ".journal", SummaryPath(store_path)}) {
+    outputs.Add(output, output);
+  }
+  if (outputs.empty()) return;  // nothing written there yet: no input can be there
+  const auto check = [&](const std::string& input, const char* what) {
+    if (const std::string* output = outputs.Find(input)) {
+      throw std::runtime_error(fmt::format(
+          "{} (written by this generate for --out {}) is the {} {}: give --out a new file; "
+          "nothing was changed",
+          *output, options.out_path, what, input));
+    }
+  };
+  check(options.split_path, "split list");
+  check(options.manifest_path, "manifest");
+  for (const PairFiles& pair : files) {
+    check(pair.left, "left image");
+    check(pair.right, "right image");
+  }
+}
+
+Job PlanJob(const GenerateOptions& options) {
+  StereoManifest manifest = ReadInputs(options);
+  const std::string& listing = !options.manifest_path.empty() ? options.manifest_path
+                               : options.layout               ? options.layout_root
+                                                              : options.split_path;
+  if (manifest.lines.empty()) {
+    throw std::runtime_error(fmt::format("{} lists no images", listing));
+  }
+  Job job;
+  AddRows(std::move(manifest.lines), options.sides, &job.rows, &job.files);
+  cv::Size hint_size = options.hint_size;
+  if (options.native_size) hint_size = FirstPairSize(job.files).value_or(options.hint_size);
+  StoreAttributes& attributes = job.attributes;
+  attributes.camera = HintCamera::Reference(hint_size.width, hint_size.height);
+  attributes.sweep =
+      options.scale_sweep ? SweepForWidth(options.sweep, hint_size.width) : options.sweep;
+  CheckSweepFits(attributes.sweep, hint_size.width);
+  attributes.tool_version = options.tool_version;
+  attributes.hole_rule = options.fusion.hole_rule;
+  if (options.fusion.hole_rule == HoleRule::kConfidence) {
+    attributes.confidence_threshold = options.fusion.min_confidence;
+  }
+  if (options.fusion.keep_confidence) {
+    attributes.confidence_scale = ConfidenceScale(options.fusion.confidence_signal);
+  }
+  attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
+  attributes.matcher = MatcherName(options.matcher);
+  attributes.codec = options.codec;
+  if (options.layout) {
+    attributes.source_root = fs::absolute(options.layout_root).string();
+    attributes.split_path = LayoutListing(*options.layout, attributes.source_root);
+  } else {
+    attributes.source_root = options.manifest_path.empty()
+                                 ? fs::absolute(options.kitti_root).string()
+                                 : fs::absolute(options.manifest_path).parent_path().string();
+    attributes.split_path = fs::absolute(listing).string();
+  }
+  attributes.split_sha256 = manifest.sha256;
+  for (size_t row = 0; row < job.rows.size(); ++row) {
+    const PairFiles& pair = job.files[row];
+    const std::string& base = job.rows[row].id.side == Side::kLeft ? pair.left : pair.right;
+    if (!base.empty()) {
+      job.rows[row].image_path =
+          fs::path(base).lexically_relative(attributes.source_root).generic_string();
+    }
+  }
+  job.store_path = options.out_path;
+  if (options.shard) job.store_path = ShardStorePath(options.out_path, *options.shard);
+  CheckOutputIsNoInput(job.store_path, options, job.files);
+  if (options.shard) {
+    const auto [first, end] = ShardRows(job.rows.size(), *options.shard);
+    if (first == end) {
+      throw std::invalid_argument(fmt::format("shard {}/{} of {} is empty: it lists only {} images",
+                                              options.shard->index, options.shard->count, listing,
+                                              job.rows.size()));
+    }
+    job.placement =
+        ShardPlacement{options.shard->index, options.shard->count, first, job.rows.size()};
+    job.rows = std::vector<ImageRecord>(job.rows.begin() + first, job.rows.begin() + end);
+    job.files = std::vector<PairFiles>(job.files.begin() + first, job.files.begin() + end);
+  }
+  job.partial_path = job.store_path + ".partial";
+  job.journal_path = job.store_path + ".journal";
+  return job;
+}
+
+// A folder one level above or below `root` under which some of the first rows' images are.
+std::optional<std::string> NearbyKittiRoot(const std::string& root,
+                                           const std::vector<ImageRecord>& rows,
+                                           ImageExtension extension) {
+  std::vector<fs::path> candidates = {fs::absolute(root).lexically_normal().parent_path()};
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(root, error)) {
+    if (entry.is_directory(error)) candidates.push_back(entry.path());
+  }
+  constexpr size_t kTried = 8;
+  for (const fs::path& candidate : candidates) {
+    for (size_t row = 0; row < std::min(rows.size(), kTried); ++row) {
+      const ImageId& id = rows[row].id;
+      if (IsBadLineId(id)) continue;
+      if (FindKittiImageFile(candidate.string(), id.sequence, id.frame, id.side, extension).path) {
+        return candidate.string();
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace generate_internal
+
+InputCheck CheckInputs(const GenerateOptions& options) {
+  generate_internal::ValidateOptions(options);
+  const Job job = generate_internal::PlanJob(options);
+  InputCheck check;
+  check.hint_size = {job.attributes.camera.width, job.attributes.camera.height};
+  check.distinct_runs = PlanSweep(job.attributes.sweep).setting_of_run.size();
+  std::map<std::string, size_t> group_of_name;
+  for (size_t row = 0; row < job.rows.size(); ++row) {
+    const ImageRecord& record = job.rows[row];
+    std::string name = record.id.sequence;
+    if (options.kitti_root.empty()) {
+      const size_t slash = name.rfind('/');
+      name = slash == std::string::npos ? "(no folder)" : name.substr(0, slash);
+    }
+    const auto [known, is_new] = group_of_name.try_emplace(name, check.groups.size());
+    if (is_new) check.groups.push_back({name});
+    InputCheck::Group& group = check.groups[known->second];
+    std::string problem = record.error;
+    if (problem.empty()) {
+      try {
+        const cv::Size left = ReadImageSize(job.files[row].left);
+        const cv::Size right = ReadImageSize(job.files[row].right);
+        if (left != right) {
+          problem = fmt::format("left and right images differ in size ({}x{} vs {}x{}): {} / {}",
+                                left.width, left.height, right.width, right.height,
+                                job.files[row].left, job.files[row].right);
+        } else if (!check.source_size) {
+          check.source_size = left;
+        }
+      } catch (const ImageError& error) {
+        problem = error.what();
+      }
+    }
+    if (problem.empty()) {
+      ++group.present;
+      ++check.present;
+    } else {
+      ++group.missing;
+      ++check.missing;
+      check.problems.push_back({SplitLineText(record.id), problem});
+    }
+  }
+  if (check.present == 0 && !options.kitti_root.empty()) {
+    check.suggested_root =
+        generate_internal::NearbyKittiRoot(options.kitti_root, job.rows, options.image_extension);
+  }
+  return check;
+}
+
+std::string SuggestedRootText(const std::optional<std::string>& root) {
+  return root ? fmt::format("; the split's images are under {}: did you mean --kitti-root {}?",
+                            *root, *root)
+              : "";
+}
+
+}  // namespace depth_hints
