@@ -261,7 +261,7 @@ void CheckStoreIsOurs(const Job& job, bool restart) {
   std::string difference;
   try {
     const HintStoreReader store(job.store_path);
-    difference = AttributeDifference(store.attributes(), job.attributes);
+    difference = AttributeDifference(store.attributes(), "the store", job.attributes, "this job");
     if (difference.empty() && store.size() != job.rows.size()) {
       difference = fmt::format("it has {} rows, this job {}", store.size(), job.rows.size());
     }

@@ -57,7 +57,7 @@ std::optional<GenerateSummary> CompleteStoreOf(const Job& job) {
   try {
     const HintStoreReader store(job.store_path);
     if (store.size() != job.rows.size() ||
-        !AttributeDifference(store.attributes(), job.attributes).empty()) {
+        !AttributeDifference(store.attributes(), "the store", job.attributes, "this job").empty()) {
       return std::nullopt;
     }
     GenerateSummary summary;
