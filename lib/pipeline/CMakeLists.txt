@@ -2,7 +2,9 @@ add_library(dh_pipeline STATIC
   benchmark.cc
   cross_checked_hints.cc
   evaluation_tables.cc
+  generate_inputs.cc
   generate_pipeline.cc
+  generate_summary.cc
   hint_job.cc
   inspection_curves.cc
   shard.cc
