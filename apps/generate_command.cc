@@ -146,6 +146,10 @@ int RunCheck(const GenerateOptions& options) {
   const InputCheck check = CheckInputs(options);
   fmt::print("generate --check: {} of {} images present, {} missing or unreadable\n", check.present,
              check.present + check.missing, check.missing);
+  if (check.skipped > 0) {
+    fmt::print("generate --check: --skip-missing leaves out {} lines whose images are not there\n",
+               check.skipped);
+  }
   for (const InputCheck::Group& group : check.groups) {
     fmt::print("  {:<48} {:>7} present {:>7} missing\n", group.name, group.present, group.missing);
   }
@@ -159,6 +163,11 @@ int RunCheck(const GenerateOptions& options) {
   if (check.present == 0) {
     fmt::print("generate --check: no image found{}\n", SuggestedRootText(check.suggested_root));
     return kExitError;
+  }
+  if (check.missing > check.present && !options.shard) {
+    fmt::print(
+        "generate --check: most images are missing: --skip-missing makes a store of the present "
+        "ones (or keep them as failed rows, and --retry-failed makes them once they are there)\n");
   }
   if (check.source_size) {
     fmt::print(
@@ -252,6 +261,12 @@ void PrintSummary(const GenerateSummary& s) {
             ? fmt::format("; its {} failed images are still missing or unreadable", s.images_failed)
             : "");
   }
+  if (!s.skipped_list_path.empty()) {
+    fmt::print(
+        "generate: {} lines left out by --skip-missing (their images are not there), "
+        "listed in {}\n",
+        s.lines_skipped, s.skipped_list_path);
+  }
   if (s.journal_entries_dropped > 0) {
     fmt::print(
         "generate: {} damaged entries of {} were dropped and their images made again; its {} "
@@ -271,7 +286,7 @@ void PrintSummary(const GenerateSummary& s) {
   if (s.hint_bytes > 0 && s.images_done > 0) {
     const uint64_t index_bytes = s.store_bytes - std::min(s.hint_bytes, s.store_bytes);
     size += fmt::format(", {:.0f} KB per image", s.hint_bytes / 1e3 / s.images_done);
-    if (index_bytes * 10 > s.store_bytes) {
+    if (index_bytes * 10 > s.store_bytes && index_bytes >= 1'000'000) {
       size += fmt::format(", plus {:.1f} MB of index for its {} rows", index_bytes / 1e6,
                           s.images_total);
     }
@@ -510,6 +525,10 @@ void AddGenerateCommand(CLI::App& app, int* status) {
                  "complete store of this job, whose done rows are kept as they are, or of its "
                  "journal")
       ->excludes("--restart");
+  command->add_flag("--skip-missing", o.skip_missing,
+                    "leave out the lines whose images are not there at all (a dataset still "
+                    "downloading): a store of the present frames, the lines left out listed in "
+                    "<out stem>.skipped.txt; not with --shard (use split --intersect)");
   command->add_flag("--check", args->check,
                     "read only folder listings and image headers: print per sequence the images "
                     "present and missing, the time (from the speed generate measured on this "

@@ -20,8 +20,9 @@ struct InputCheck {
     std::string name;  // a KITTI sequence, or the part of a pair's id before its last '/'
     size_t present = 0, missing = 0;
   };
-  std::vector<Group> groups;            // in listing order
-  size_t present = 0, missing = 0;      // rows whose images are all there and readable, or not
+  std::vector<Group> groups;        // in listing order
+  size_t present = 0, missing = 0;  // rows whose images are all there and readable, or not
+  size_t skipped = 0;  // with skip_missing: lines left out, their images not there (not rows)
   std::vector<ImageFailure> problems;   // one per missing row
   std::optional<cv::Size> source_size;  // of the first present image (from its header)
   cv::Size hint_size;                   // what the store would hold

@@ -9,6 +9,7 @@
 
 #include "dataset/csv_manifest.h"
 #include "dataset/kitti_layout.h"
+#include "dataset/missing_images.h"
 #include "dataset/split_list.h"
 #include "image/image_header.h"
 #include "image/image_io.h"
@@ -115,6 +116,19 @@ std::optional<cv::Size> FirstPairSize(const std::vector<PairFiles>& files) {
   return std::nullopt;
 }
 
+// Moves the text of every line whose images are not there from `lines` to `skipped`, unless no
+// usable line would be left (then none is: the run is refused as a wrong root or list, with its
+// hint).
+void LeaveOutMissing(std::vector<ManifestLine>* lines, std::vector<std::string>* skipped) {
+  const auto missing = std::stable_partition(
+      lines->begin(), lines->end(), [](const ManifestLine& line) { return !ImagesMissing(line); });
+  if (std::none_of(lines->begin(), missing, [](const ManifestLine& line) { return line.good(); })) {
+    return;
+  }
+  for (auto line = missing; line != lines->end(); ++line) skipped->push_back(line->text);
+  lines->erase(missing, lines->end());
+}
+
 }  // namespace
 
 namespace generate_internal {
@@ -163,16 +177,22 @@ void ValidateOptions(const GenerateOptions& options) {
     throw std::runtime_error(
         fmt::format("output {} is a folder; give the path of the store file", options.out_path));
   }
+  if (options.skip_missing && options.shard) {
+    throw std::invalid_argument(
+        "--skip-missing decides in each run which frames are there, so shards could disagree on "
+        "their rows: write the present lines once (depth-hints split --kitti-root ROOT "
+        "--intersect SPLIT --out PRESENT) and give every shard that list");
+  }
 }
 
-// Throws std::runtime_error when a file generate writes (the store, its .partial, .journal and
-// summary) is one of its inputs (split list, manifest, an image of any row): it would be
-// replaced or removed before it is read. Compares files, not names (links, ../ and all).
+// Throws std::runtime_error when a file generate writes (the store, its .partial, .journal,
+// summary and skipped list) is one of its inputs (split list, manifest, an image of any row): it
+// would be replaced or removed before it is read. Compares files, not names (links, ../ and all).
 void CheckOutputIsNoInput(const std::string& store_path, const GenerateOptions& options,
                           const std::vector<PairFiles>& files) {
   FileSet outputs;
-  for (const std::string& output :
-       {store_path, store_path + ".partial", store_path + ".journal", SummaryPath(store_path)}) {
+  for (const std::string& output : {store_path, store_path + ".partial", store_path + ".journal",
+                                    SummaryPath(store_path), SkippedListPath(store_path)}) {
     outputs.Add(output, output);
   }
   if (outputs.empty()) return;  // nothing written there yet: no input can be there
@@ -201,6 +221,7 @@ Job PlanJob(const GenerateOptions& options) {
     throw std::runtime_error(fmt::format("{} lists no images", listing));
   }
   Job job;
+  if (options.skip_missing) LeaveOutMissing(&manifest.lines, &job.skipped_lines);
   AddRows(std::move(manifest.lines), options.sides, &job.rows, &job.files);
   cv::Size hint_size = options.hint_size;
   if (options.native_size) hint_size = FirstPairSize(job.files).value_or(options.hint_size);
@@ -286,6 +307,7 @@ InputCheck CheckInputs(const GenerateOptions& options) {
   generate_internal::ValidateOptions(options);
   const Job job = generate_internal::PlanJob(options);
   InputCheck check;
+  check.skipped = job.skipped_lines.size();
   check.hint_size = {job.attributes.camera.width, job.attributes.camera.height};
   check.distinct_runs = PlanSweep(job.attributes.sweep).setting_of_run.size();
   std::map<std::string, size_t> group_of_name;

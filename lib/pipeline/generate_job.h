@@ -25,6 +25,8 @@ struct Job {
   std::vector<ImageRecord> rows;            // of this store: the whole split, or the shard's part
   std::vector<PairFiles> files;             // of each row
   std::optional<ShardPlacement> placement;  // set for a shard store
+  // With skip_missing: the listing's lines left out (their images are not there), as written.
+  std::vector<std::string> skipped_lines;
   std::string store_path, partial_path, journal_path;
 };
 

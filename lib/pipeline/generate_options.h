@@ -37,6 +37,10 @@ struct GenerateOptions {
   // Make the failed rows of a complete store of this job again, keeping its done rows (a
   // journal of the job is resumed as always: its failed rows are made again anyway).
   bool retry_failed = false;
+  // Leave out the lines whose images are not there at all (ImagesMissing: a frame not downloaded
+  // yet) instead of failing them: a store of the present frames; SkippedListPath lists the lines
+  // left out. Not with a shard (shards would disagree on their rows when files arrive).
+  bool skip_missing = false;
   cv::Size hint_size{1024, 320};
   // Hints at the images' own size instead of hint_size: that of the first pair, which every
   // image must have (an image of another size fails, naming both sizes).

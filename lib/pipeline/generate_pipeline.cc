@@ -18,6 +18,7 @@
 #include <stdexcept>
 
 #include "dataset/input_text.h"
+#include "dataset/split_list.h"
 #include "image/stereo_pair.h"
 #include "pipeline/generate_check.h"
 #include "pipeline/generate_job.h"
@@ -168,6 +169,12 @@ std::string JobText(const Job& job, const GenerateOptions& options) {
   for (const auto& [name, value] : AttributeValues(job.attributes)) text[name] = value;
   text["deflate_level"] = options.deflate_level;
   text["rows"] = job.rows.size();
+  // --skip-missing: which lines were left out (the rows alone could be the same number).
+  if (options.skip_missing) {
+    std::string skipped;
+    for (const std::string& line : job.skipped_lines) skipped += line + '\n';
+    text["skipped_lines_sha256"] = Sha256Hex(skipped);
+  }
   // Which kind of file each row reads (--image-ext): a journal of PNG hints is not resumed with
   // JPEG images.
   text["jpeg_rows"] = std::count_if(job.rows.begin(), job.rows.end(), [](const ImageRecord& row) {
@@ -333,10 +340,17 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   CheckStoreIsOurs(job, options.restart || fs::exists(job.journal_path, error));
   // Locked before anything is written or removed: a second run of the job stops here.
   HintJournal journal(job.journal_path, JobText(job, options), options.restart);
+  if (options.skip_missing) WriteSkippedList(job.store_path, job.skipped_lines, options.overwrite);
+  const auto note_skipped = [&](GenerateSummary* summary) {
+    if (!options.skip_missing) return;
+    summary->lines_skipped = job.skipped_lines.size();
+    summary->skipped_list_path = SkippedListPath(job.store_path);
+  };
   if (journal.created() && !options.restart) {
     std::optional<GenerateSummary> complete = CompleteStoreOf(job);
     if (complete && (!options.retry_failed || complete->images_failed == 0)) {
       journal.Remove();
+      note_skipped(&*complete);
       complete->shard = options.shard;
       complete->wall_seconds = SecondsSince(start);
       complete->peak_memory_mib = PeakMemoryMiB();
@@ -369,6 +383,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   summary.store_path = job.store_path;
   summary.journal_path = job.journal_path;
   summary.shard = options.shard;
+  note_skipped(&summary);
   summary.images_total = job.rows.size();
   summary.images_resumed = journal.entries().size();
   summary.journal_entries_dropped = journal.dropped();

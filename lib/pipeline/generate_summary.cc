@@ -47,6 +47,37 @@ void WriteSummary(const GenerateSummary& summary, bool overwrite) {
   }
 }
 
+std::string SkippedListPath(const std::string& store_path) {
+  return fs::path(store_path).replace_extension(".skipped.txt").string();
+}
+
+void WriteSkippedList(const std::string& store_path, const std::vector<std::string>& lines,
+                      bool overwrite) {
+  std::string text;
+  for (const std::string& line : lines) text += line + '\n';
+  const std::string path = SkippedListPath(store_path);
+  const OutputRule summary_rule = SummaryRule(store_path, false);
+  OutputRule rule = summary_rule;
+  rule.overwrite = overwrite;
+  rule.made_for_job = [&](const std::string& existing) {
+    std::error_code error;
+    if (fs::file_size(existing, error) == text.size()) {  // read only a file of the list's size
+      std::ifstream file(existing, std::ios::binary);
+      if (std::string((std::istreambuf_iterator<char>(file)), {}) == text) return true;
+    }
+    const std::string summary = SummaryPath(store_path);
+    if (!fs::exists(summary, error) || !summary_rule.made_for_job(summary)) return false;
+    std::ifstream summary_file(summary);
+    const nlohmann::json json = nlohmann::json::parse(summary_file, nullptr, false);
+    return json.is_object() && json.value("skipped_list", nlohmann::json()) == EscapeText(path);
+  };
+  try {
+    WriteOutputFile(path, text, rule);
+  } catch (const OutputError& error) {
+    throw StoreError(fmt::format("cannot write the list of skipped lines: {}", error.what()));
+  }
+}
+
 namespace generate_internal {
 
 // The summary of the store at job.store_path if it is complete and of this very job (same
@@ -119,6 +150,10 @@ std::string SummaryToJson(const GenerateSummary& summary) {
   json["images_failed"] = summary.images_failed;
   json["images_resumed"] = summary.images_resumed;
   json["images_unread"] = summary.images_unread;
+  json["lines_skipped"] = summary.lines_skipped;
+  json["skipped_list"] = summary.skipped_list_path.empty()
+                             ? nlohmann::json()
+                             : nlohmann::json(EscapeText(summary.skipped_list_path));
   json["images_pending"] = summary.images_total - summary.images_done - summary.images_failed;
   json["mean_coverage"] = summary.mean_coverage;
   json["wall_seconds"] = summary.wall_seconds;

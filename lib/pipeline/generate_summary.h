@@ -35,6 +35,10 @@ struct GenerateSummary {
   bool was_complete = false;  // the store was already complete for this job: kept as it is
   // With was_complete: failed rows of the store whose images are there now (--retry-failed).
   size_t failed_now_makeable = 0;
+  // With skip_missing: lines of the listing left out because their images are not there, and
+  // the file that lists them (SkippedListPath); 0 and empty otherwise.
+  size_t lines_skipped = 0;
+  std::string skipped_list_path;
   double mean_coverage = 0;  // over done images
   double wall_seconds = 0;   // of the whole command: planning, images, assembling the store
   double run_seconds = 0;    // from the first image this run started to the last it wrote
@@ -57,6 +61,15 @@ void AddFailure(GenerateSummary* summary, ImageFailure failure);
 
 // "<store stem>.summary.json" beside the store.
 std::string SummaryPath(const std::string& store_path);
+
+// "<store stem>.skipped.txt" beside the store: the lines --skip-missing left out, one per line as
+// the listing has them (for a split list, itself a split list).
+std::string SkippedListPath(const std::string& store_path);
+
+// Writes `lines` to SkippedListPath. An existing file there is this job's when it holds the same
+// lines or the summary beside it says this job made it; throws StoreError when it cannot.
+void WriteSkippedList(const std::string& store_path, const std::vector<std::string>& lines,
+                      bool overwrite);
 
 // The summary as a JSON document.
 std::string SummaryToJson(const GenerateSummary& summary);

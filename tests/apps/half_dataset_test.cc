@@ -147,5 +147,100 @@ TEST(HalfDataset, TheSpeedRecordsStoreSizeIsPerImageMade) {
   EXPECT_NEAR(part / whole, 1.0, 0.15) << part << " vs " << whole;
 }
 
+// --skip-missing: a store of the present frames, the lines left out listed beside it as the
+// split has them; a rerun keeps both.
+TEST(HalfDataset, SkipMissingMakesAStoreOfThePresentFramesAndListsTheRest) {
+  const fs::path root = testing::MakeScratchDir("half_skip");
+  const fs::path kitti = root / "kitti";
+  ASSERT_TRUE(testing::MakeSampleTree(kitti, 3));
+  fs::remove(Frame(kitti, 1, "image_02"));  // both lines of frame 1 are left out
+  const fs::path store = root / "hints.h5";
+  const std::string job = "generate" + testing::SampleInputs(kitti) + " --out " + store.string() +
+                          kSmallJob + " --skip-missing";
+  std::string output;
+  ASSERT_EQ(testing::RunDepthHints(job + " --check", &output), 0) << output;
+  EXPECT_NE(output.find("4 of 4 images present"), std::string::npos) << output;
+  EXPECT_NE(output.find("--skip-missing leaves out 2 lines"), std::string::npos) << output;
+  ASSERT_EQ(testing::RunDepthHints(job, &output), 0) << output;
+  EXPECT_NE(output.find("4 of 4 images done, 0 failed"), std::string::npos) << output;
+  const fs::path skipped = root / "hints.skipped.txt";
+  EXPECT_NE(output.find("2 lines left out by --skip-missing (their images are not there), listed "
+                        "in " +
+                        skipped.string()),
+            std::string::npos)
+      << output;
+  std::string expected;
+  std::ifstream split(kitti / "split.txt");
+  for (std::string line; std::getline(split, line);) {
+    if (line.find(" 1 ") != std::string::npos) expected += line + '\n';
+  }
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(ReadText(skipped), expected);
+  const auto summary = nlohmann::json::parse(ReadText(root / "hints.summary.json"));
+  EXPECT_EQ(summary["images_total"], 4);
+  EXPECT_EQ(summary["lines_skipped"], 2);
+  EXPECT_EQ(summary["skipped_list"], skipped.string());
+  ASSERT_EQ(testing::RunDepthHints("verify " + store.string(), &output), 0) << output;
+  ASSERT_EQ(testing::RunDepthHints(job, &output), 0) << output;
+  EXPECT_NE(output.find("was already complete"), std::string::npos) << output;
+  EXPECT_EQ(ReadText(skipped), expected);
+  // A list that another run wrote there is kept; the job refuses before making anything.
+  const fs::path other = root / "other.h5";
+  std::ofstream(root / "other.skipped.txt") << "notes of mine\n";
+  EXPECT_EQ(testing::RunDepthHints("generate" + testing::SampleInputs(kitti) + " --out " +
+                                       other.string() + kSmallJob + " --skip-missing",
+                                   &output),
+            1)
+      << output;
+  EXPECT_NE(output.find((root / "other.skipped.txt").string()), std::string::npos) << output;
+  EXPECT_EQ(ReadText(root / "other.skipped.txt"), "notes of mine\n");
+  EXPECT_FALSE(fs::exists(other));
+}
+
+// Only frames that are not there are left out: an image that is there but cannot be read still
+// fails its row; with none there at all the run is refused as a wrong root.
+TEST(HalfDataset, SkipMissingLeavesOutOnlyAbsentFrames) {
+  const fs::path root = testing::MakeScratchDir("half_skip_unreadable");
+  const fs::path kitti = root / "kitti";
+  ASSERT_TRUE(testing::MakeSampleTree(kitti, 3));
+  fs::remove(Frame(kitti, 1, "image_02"));
+  std::ofstream(Frame(kitti, 2, "image_03"), std::ios::trunc) << "half a download";
+  std::string output;
+  EXPECT_EQ(testing::RunDepthHints("generate" + testing::SampleInputs(kitti) + " --out " +
+                                       (root / "hints.h5").string() + kSmallJob + " --skip-missing",
+                                   &output),
+            3)
+      << output;
+  EXPECT_NE(output.find("2 of 4 images done, 2 failed"), std::string::npos) << output;
+  EXPECT_NE(output.find("2 lines left out by --skip-missing"), std::string::npos) << output;
+  EXPECT_NE(output.find("failed: 2000_01_01/2000_01_01_drive_0001_sync 2 l: " +
+                        Frame(kitti, 2, "image_03").string()),
+            std::string::npos)
+      << output;
+  EXPECT_EQ(testing::RunDepthHints("generate --kitti-root " + (kitti / "2000_01_01").string() +
+                                       " --split " + (kitti / "split.txt").string() + " --out " +
+                                       (root / "none.h5").string() + kSmallJob + " --skip-missing",
+                                   &output),
+            1)
+      << output;
+  EXPECT_NE(output.find("did you mean --kitti-root " + kitti.string() + "?"), std::string::npos)
+      << output;
+  EXPECT_FALSE(fs::exists(root / "none.skipped.txt"));
+}
+
+// Shards of one split must agree on their rows: --skip-missing, decided per run, is refused.
+TEST(HalfDataset, SkipMissingWithAShardIsRefusedWithTheWayToDoIt) {
+  const fs::path root = testing::MakeScratchDir("half_skip_shard");
+  ASSERT_TRUE(testing::MakeSampleTree(root / "kitti", 2));
+  std::string output;
+  EXPECT_EQ(testing::RunDepthHints("generate" + testing::SampleInputs(root / "kitti") + " --out " +
+                                       (root / "hints.h5").string() + kSmallJob +
+                                       " --skip-missing --shard 0/2",
+                                   &output),
+            1)
+      << output;
+  EXPECT_NE(output.find("split --kitti-root ROOT --intersect SPLIT"), std::string::npos) << output;
+}
+
 }  // namespace
 }  // namespace depth_hints

@@ -3,15 +3,16 @@
 // command exits 1 naming it; the same command run again replaces its own output; --overwrite
 // replaces a foreign file; an input of the run as the output is refused even with --overwrite;
 // a symbolic link at the target (or as the output folder) is refused, its destination untouched;
-// on a full disk the command exits 1 saying so, its previous output kept whole. The table is complete by construction: every subcommand of `depth-hints --help` is a row or is
-// listed as writing nothing.
+// on a full disk the command exits 1 saying so, its previous output kept whole. The table is
+// complete by construction: every subcommand of `depth-hints --help` is a row or is listed as
+// writing nothing.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <functional>
+#include <iostream>
 #include <iterator>
 #include <set>
 #include <sstream>
@@ -90,6 +91,8 @@ ino_t Inode(const fs::path& path) {
 // `file_in_folder` names the file of it the checks look at.
 struct Row {
   std::string command;
+  std::string name;      // of the test: the command, or the command and what the row checks
+  std::string out_name;  // the target's name; empty: "out" for a folder, else "out.file"
   std::function<std::string(const Inputs&, const fs::path& out)> line;
   std::string file_in_folder;  // empty: `out` is the file
   // An input of the run to give as the output file (hard-linked in for folder outputs); empty:
@@ -108,6 +111,7 @@ Row MakeRow(const std::string& command,
             const std::string& file_in_folder, std::function<fs::path(const Inputs&)> input) {
   Row row;
   row.command = command;
+  row.name = command;
   row.line = std::move(line);
   row.file_in_folder = file_in_folder;
   row.input = std::move(input);
@@ -125,6 +129,19 @@ std::vector<Row> Table() {
         return "generate" + sample_inputs(in) + kSmallJob + " --restart --out " + store.string();
       },
       "", [](const Inputs& in) { return in.split; }));
+  rows.back().out_name = "out.summary.json";
+  // --skip-missing's list of the lines left out, beside the store (its split lists a frame that
+  // is not there).
+  rows.push_back(rows.back());
+  rows.back().name = "generate_skipped_list";
+  rows.back().out_name = "out.skipped.txt";
+  const std::function<std::string(const Inputs&, const fs::path&)> generate = rows.back().line;
+  rows.back().line = [=](const Inputs& in, const fs::path& out) {
+    return generate(in, out) + " --skip-missing";
+  };
+  rows.back().prepare = [](const Inputs& in) {
+    std::ofstream(in.split, std::ios::app) << "2000_01_01/2000_01_01_drive_0001_sync 99 l\n";
+  };
   rows.push_back(MakeRow(
       "merge",
       [](const Inputs& in, const fs::path& out) {
@@ -263,16 +280,16 @@ TEST_P(OutputRuleRow, KeepsForeignFilesInputsAndLinks) {
     GTEST_SKIP() << "depth-hints-train is not built (no LibTorch): " << row.command
                  << " cannot run";
   }
-  const Inputs in = MakeInputs(row.command);
+  const Inputs in = MakeInputs(row.name);
   if (row.prepare) row.prepare(in);
   if (::testing::Test::HasFatalFailure()) return;
   const bool folder = !row.file_in_folder.empty();
   const auto target_of = [&](const fs::path& out) {
     return folder ? out / row.file_in_folder : out;
   };
-  const fs::path out_name = row.command == "generate" ? fs::path("out.summary.json")
-                            : folder                  ? fs::path("out")
-                                                      : fs::path("out.file");
+  const fs::path out_name = !row.out_name.empty() ? fs::path(row.out_name)
+                            : folder              ? fs::path("out")
+                                                  : fs::path("out.file");
   std::string output;
   const std::string foreign = "a file depth-hints did not write\n";
 
@@ -360,9 +377,7 @@ TEST_P(OutputRuleRow, KeepsForeignFilesInputsAndLinks) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Commands, OutputRuleRow, ::testing::ValuesIn(Table()),
-                         [](const ::testing::TestParamInfo<Row>& info) {
-                           return info.param.command;
-                         });
+                         [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
 
 }  // namespace
 }  // namespace depth_hints
