@@ -350,9 +350,8 @@ int Run(GenerateArgs& args) {
   } else {
     options.sweep.settings = ParseSweepSettings(args.sweep);
   }
-  options.fusion.hole_rule = *ParseHoleRule(args.holes);  // checked by CLI11
+  options.fusion.holes = {*ParseHoleRule(args.holes), args.min_confidence};  // checked by CLI11
   options.fusion.confidence_signal = *ParseConfidenceSignal(args.confidence_signal);
-  options.fusion.min_confidence = static_cast<uint8_t>(args.min_confidence);
   options.matcher = ParseMatcherKind(args.matcher);
   options.codec = *ParseStoreCodec(args.codec);  // checked by CLI11
   options.tool_version = DEPTH_HINTS_VERSION;

@@ -231,7 +231,7 @@ namespace fusion_internal {
 ConfidenceNeeds NeedsOf(const FusionOptions& options) {
   ConfidenceNeeds needs;
   needs.any =
-      options.keep_confidence || options.keep_signals || options.hole_rule == HoleRule::kConfidence;
+      options.keep_confidence || options.keep_signals || NeedsConfidence(options.holes.rule);
   if (!needs.any) return needs;
   const ConfidenceSignal signal = options.confidence_signal;
   needs.runner_up = options.keep_signals || signal == ConfidenceSignal::kMargin;
@@ -246,15 +246,14 @@ ConfidenceNeeds NeedsOf(const FusionOptions& options) {
 
 // The confidence of row y of `hint` (0 where no hint) and, if asked, its signals; under the
 // confidence rule, the pixels below the minimum lose their hint. Returns the hints dropped.
-size_t ConfidenceOfHintRow(const fusion_kernels::Kernels& kernels, const FusionInputs& inputs,
-                           const std::vector<FusionCandidate>& candidates,
-                           const ConfidenceNeeds& needs, int y, const ConfidenceRow& row,
-                           FusedHint* hint) {
+void ConfidenceOfHintRow(const fusion_kernels::Kernels& kernels, const FusionInputs& inputs,
+                         const std::vector<FusionCandidate>& candidates,
+                         const ConfidenceNeeds& needs, int y, const ConfidenceRow& row,
+                         FusedHint* hint) {
   const int width = inputs.camera.width;
   const int count = static_cast<int>(candidates.size());
   const FusionOptions& options = inputs.options;
   int16_t* disparity = hint->disparity.ptr<int16_t>(y);
-  uint8_t* setting = hint->setting.ptr<uint8_t>(y);
   uint8_t* confidence = hint->confidence.ptr<uint8_t>(y);
   std::fill_n(row.agreement, width, 0);
   if (needs.agreement) {
@@ -279,17 +278,6 @@ size_t ConfidenceOfHintRow(const fusion_kernels::Kernels& kernels, const FusionI
       agreement[x] = row.agreement[x];
     }
   }
-  size_t dropped = 0;
-  if (options.hole_rule == HoleRule::kConfidence) {
-    for (int x = 0; x < width; ++x) {
-      if (disparity[x] <= 0 || confidence[x] >= options.min_confidence) continue;
-      disparity[x] = 0;
-      setting[x] = kHoleSetting;
-      confidence[x] = 0;
-      ++dropped;
-    }
-  }
-  return dropped;
 }
 
 }  // namespace fusion_internal

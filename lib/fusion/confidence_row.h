@@ -34,11 +34,10 @@ struct ConfidenceNeeds {
 // What the options need of the sweep.
 ConfidenceNeeds NeedsOf(const FusionOptions& options);
 
-// The confidence of row y of `hint` (0 where no hint) and, if asked, its signals; under the
-// confidence rule, the pixels below the minimum lose their hint. Returns the hints dropped.
-size_t ConfidenceOfHintRow(const fusion_kernels::Kernels& kernels, const FusionInputs& inputs,
-                           const std::vector<FusionCandidate>& candidates,
-                           const ConfidenceNeeds& needs, int y, const ConfidenceRow& row,
-                           FusedHint* hint);
+// The confidence of row y of `hint` (0 where no hint) and, if asked, its signals.
+void ConfidenceOfHintRow(const fusion_kernels::Kernels& kernels, const FusionInputs& inputs,
+                         const std::vector<FusionCandidate>& candidates,
+                         const ConfidenceNeeds& needs, int y, const ConfidenceRow& row,
+                         FusedHint* hint);
 
 }  // namespace depth_hints::fusion_internal

@@ -45,6 +45,31 @@ namespace {
 // The winner's disparity before any candidate was scored.
 constexpr int16_t kNoWinner = std::numeric_limits<int16_t>::min();
 
+// The hole rule's step after the argmin on row `y` of `hint` (its confidence made, where the
+// rule needs it): the hints the rule drops lose their disparity, setting and confidence. The
+// argmin took only HolesCompete from the rule. Returns the hints dropped.
+size_t ApplyHolePolicy(const HolePolicy& policy, int y, FusedHint* hint) {
+  switch (policy.rule) {
+    case HoleRule::kReference:  // a winning hole is no hint already (Kernels::hint_row)
+    case HoleRule::kNeverWin:
+      return 0;
+    case HoleRule::kConfidence:
+      break;
+  }
+  int16_t* disparity = hint->disparity.ptr<int16_t>(y);
+  uint8_t* setting = hint->setting.ptr<uint8_t>(y);
+  uint8_t* confidence = hint->confidence.ptr<uint8_t>(y);
+  size_t dropped = 0;
+  for (int x = 0; x < hint->disparity.cols; ++x) {
+    if (disparity[x] <= 0 || confidence[x] >= policy.min_confidence) continue;
+    disparity[x] = 0;
+    setting[x] = kHoleSetting;
+    confidence[x] = 0;
+    ++dropped;
+  }
+  return dropped;
+}
+
 }  // namespace
 
 struct FusionWorkspace::Buffers {
@@ -134,7 +159,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
   }
   // With holes competing too, the skip of SpansThatDiffer stays exact: a later candidate whose
   // 3x3 window of disparities equals its predecessor's has the same loss and loses the tie.
-  const bool holes_compete = inputs.options.hole_rule == HoleRule::kReference;
+  const bool holes_compete = HolesCompete(inputs.options.holes.rule);
   for (size_t k = 0; k < candidates.size(); ++k) {
     const cv::Mat& disparity = candidates[k].disparity;
     const cv::Mat* previous = k > 0 ? &candidates[k - 1].disparity : nullptr;
@@ -198,8 +223,9 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
       row.hole = needs.hole ? b.hole_loss.ptr<float>(y) : nullptr;
       row.agreement = b.agreement.data();
       row.near_rounding = b.near_rounding.data();
-      filled -= ConfidenceOfHintRow(kernels, inputs, candidates, needs, y, row, &hint);
+      ConfidenceOfHintRow(kernels, inputs, candidates, needs, y, row, &hint);
     }
+    filled -= ApplyHolePolicy(inputs.options.holes, y, &hint);
   }
   if (!inputs.options.keep_confidence) hint.confidence.release();
   hint.coverage = static_cast<double>(filled) / (static_cast<double>(width) * height);

@@ -21,6 +21,32 @@ std::optional<HoleRule> ParseHoleRule(const std::string& name) {
   return std::nullopt;
 }
 
+bool HolesCompete(HoleRule rule) {
+  switch (rule) {
+    case HoleRule::kReference:
+      return true;
+    case HoleRule::kNeverWin:
+    case HoleRule::kConfidence:
+      return false;
+  }
+  return false;
+}
+
+bool NeedsConfidence(HoleRule rule) {
+  switch (rule) {
+    case HoleRule::kReference:
+    case HoleRule::kNeverWin:
+      return false;
+    case HoleRule::kConfidence:
+      return true;
+  }
+  return false;
+}
+
+HolePolicy RecordedHolePolicy(const HolePolicy& policy) {
+  return {policy.rule, NeedsConfidence(policy.rule) ? policy.min_confidence : 0};
+}
+
 const char* ConfidenceSignalName(ConfidenceSignal signal) {
   switch (signal) {
     case ConfidenceSignal::kLoss:

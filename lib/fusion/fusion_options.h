@@ -49,6 +49,20 @@ std::optional<HoleRule> ParseHoleRule(const std::string& name);
 const char* ConfidenceSignalName(ConfidenceSignal signal);
 std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name);
 
+// A hole rule with its parameters: what a fusion applies and a store records (store_schema.cc
+// writes and reads it, as the root attributes hole_rule and confidence_threshold).
+struct HolePolicy {
+  HoleRule rule = HoleRule::kReference;
+  int min_confidence = 0;  // kConfidence: no hint where the confidence (1..255) is below this
+};
+// Whether candidates without a disparity compete in the argmin: all that a rule decides before
+// it (the fusion applies the rest in one step after it).
+bool HolesCompete(HoleRule rule);
+// Whether the rule needs the confidence of every hint (and takes min_confidence).
+bool NeedsConfidence(HoleRule rule);
+// `policy` with the parameters its rule does not use at 0: as a store records it.
+HolePolicy RecordedHolePolicy(const HolePolicy& policy);
+
 // The threshold of the confidence rule (on the kCombinedHole scale), chosen on the synthetic
 // sample as the highest that keeps as many pixels as the reference rule there
 // (docs/hint-modes.md).
@@ -56,9 +70,8 @@ constexpr int kDefaultMinConfidence = 70;
 
 // The choices of a fusion besides its inputs.
 struct FusionOptions {
-  HoleRule hole_rule = HoleRule::kReference;
+  HolePolicy holes{};
   ConfidenceSignal confidence_signal = ConfidenceSignal::kCombinedHole;
-  uint8_t min_confidence = 0;            // kConfidence: no hint where the confidence is below this
   bool keep_confidence = false;          // fill FusedHint::confidence
   bool keep_signals = false;             // fill FusedHint::signals (needs keep_confidence)
   KernelIsa kernels = KernelIsa::kBest;  // which copy of the arithmetic runs (the same bits)

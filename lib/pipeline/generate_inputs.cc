@@ -210,10 +210,7 @@ Job PlanJob(const GenerateOptions& options) {
       options.scale_sweep ? SweepForWidth(options.sweep, hint_size.width) : options.sweep;
   CheckSweepFits(attributes.sweep, hint_size.width);
   attributes.tool_version = options.tool_version;
-  attributes.hole_rule = options.fusion.hole_rule;
-  if (options.fusion.hole_rule == HoleRule::kConfidence) {
-    attributes.confidence_threshold = options.fusion.min_confidence;
-  }
+  attributes.holes = RecordedHolePolicy(options.fusion.holes);
   if (options.fusion.keep_confidence) {
     attributes.confidence_scale = ConfidenceScale(options.fusion.confidence_signal);
   }

@@ -94,9 +94,8 @@ struct StoreAttributes {
   std::string split_path;    // the split list or manifest; for a layout, what was scanned
   std::string split_sha256;  // hex SHA-256 of its bytes (of a layout: of the listing found)
   // Schema 3; what a schema 1 or 2 store was made with: holes never won, exact inverse.
-  HoleRule hole_rule = HoleRule::kNeverWin;
+  HolePolicy holes{HoleRule::kNeverWin};     // as RecordedHolePolicy gives it
   std::string inverse_intrinsics = "exact";  // HintCamera::WarpInverseIntrinsicsName()
-  int confidence_threshold = 0;  // hole rule "confidence": no hint below this confidence
   // What a /hints/confidence value means (ConfidenceScale); empty: the store has no confidence.
   std::string confidence_scale;
   // The matcher that made the disparities, "opencv" or "native" (same bits; schema 3; stores of

@@ -24,9 +24,9 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
           {"source_root", a.source_root},
           {"split_path", a.split_path},
           {"split_sha256", a.split_sha256},
-          {"hole_rule", HoleRuleName(a.hole_rule)},
+          {"hole_rule", HoleRuleName(a.holes.rule)},
           {"inverse_intrinsics", a.inverse_intrinsics},
-          {"confidence_threshold", std::to_string(a.confidence_threshold)},
+          {"confidence_threshold", std::to_string(a.holes.min_confidence)},
           {"confidence_scale", a.confidence_scale},
           {"codec", StoreCodecName(a.codec)}};
 }

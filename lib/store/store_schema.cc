@@ -171,6 +171,28 @@ std::string IndexStorageSha256(const IndexDatasets& index, const std::string& pa
   return Sha256Hex(bytes);
 }
 
+// The hole policy, the one place a store writes and reads it: hole_rule, and the parameters
+// its rule uses (confidence_threshold for "confidence").
+void WriteHolePolicy(hid_t file, const HolePolicy& policy, const std::string& path) {
+  hdf5::WriteAttribute(file, kHoleRule, std::string(HoleRuleName(policy.rule)), path);
+  if (NeedsConfidence(policy.rule)) {
+    hdf5::WriteAttribute(file, kConfidenceThreshold, int32_t{policy.min_confidence}, path);
+  }
+}
+
+HolePolicy ReadHolePolicy(hid_t file, const std::string& path) {
+  const std::string rule = hdf5::ReadStringAttribute(file, kHoleRule, path);
+  const std::optional<HoleRule> hole_rule = ParseHoleRule(rule);
+  if (!hole_rule) {
+    throw StoreError(path, fmt::format("bad hint store: unknown {} '{}'", kHoleRule, rule));
+  }
+  HolePolicy policy{*hole_rule};
+  if (NeedsConfidence(policy.rule)) {
+    policy.min_confidence = hdf5::ReadIntAttribute(file, kConfidenceThreshold, path);
+  }
+  return policy;
+}
+
 }  // namespace
 
 void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::string& path) {
@@ -199,12 +221,8 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
   hdf5::WriteAttribute(file, "matcher", attributes.matcher, path);
   hdf5::WriteAttribute(file, "codec", std::string(StoreCodecName(attributes.codec)), path);
   hdf5::WriteAttribute(file, "align_corners", std::string("true"), path);
-  hdf5::WriteAttribute(file, kHoleRule, std::string(HoleRuleName(attributes.hole_rule)), path);
+  WriteHolePolicy(file, attributes.holes, path);
   hdf5::WriteAttribute(file, kInverseIntrinsics, attributes.inverse_intrinsics, path);
-  if (attributes.hole_rule == HoleRule::kConfidence) {
-    hdf5::WriteAttribute(file, kConfidenceThreshold, int32_t{attributes.confidence_threshold},
-                         path);
-  }
   if (!attributes.confidence_scale.empty()) {
     hdf5::WriteAttribute(file, kConfidenceScale, attributes.confidence_scale, path);
   }
@@ -262,16 +280,8 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
     attributes.*field.member = hdf5::ReadStringAttribute(file, field.name, path);
   }
   if (version >= 3) {
-    const std::string rule = hdf5::ReadStringAttribute(file, kHoleRule, path);
-    const std::optional<HoleRule> hole_rule = ParseHoleRule(rule);
-    if (!hole_rule) {
-      throw StoreError(path, fmt::format("bad hint store: unknown {} '{}'", kHoleRule, rule));
-    }
-    attributes.hole_rule = *hole_rule;
+    attributes.holes = ReadHolePolicy(file, path);
     attributes.inverse_intrinsics = hdf5::ReadStringAttribute(file, kInverseIntrinsics, path);
-    if (attributes.hole_rule == HoleRule::kConfidence) {
-      attributes.confidence_threshold = hdf5::ReadIntAttribute(file, kConfidenceThreshold, path);
-    }
     if (hdf5::HasAttribute(file, kConfidenceScale, path)) {
       attributes.confidence_scale = hdf5::ReadStringAttribute(file, kConfidenceScale, path);
     }

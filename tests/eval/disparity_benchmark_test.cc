@@ -95,7 +95,7 @@ NativeHints MakeNativeHints(const std::filesystem::path& left, const std::filesy
   FusionWorkspace workspace;
   const FusedHint hint =
       MakeHint(pair, Side::kLeft, matcher, HintCamera::Reference(pair.left.cols, pair.left.rows),
-               FusionOptions{HoleRule::kNeverWin}, &workspace);  // as measured below
+               FusionOptions{{HoleRule::kNeverWin}}, &workspace);  // as measured below
   NativeHints hints;
   hints.fused = DisparityAtSize(hint.disparity, pair.source_size);
   for (const cv::Mat& run : matcher.MatchAll(pair.left, pair.right, Side::kLeft)) {

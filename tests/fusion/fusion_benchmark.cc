@@ -124,8 +124,7 @@ const FusionInputs* SweepInputs(benchmark::State& state, KernelIsa kernels, Hole
   }
   *inputs = sweep.inputs;
   inputs->options.kernels = kernels;
-  inputs->options.hole_rule = rule;
-  inputs->options.min_confidence = kDefaultMinConfidence;
+  inputs->options.holes = {rule, kDefaultMinConfidence};
   inputs->options.keep_confidence = extra != Extra::kNone;
   inputs->options.keep_signals = extra == Extra::kSignals;
   return inputs;

@@ -53,7 +53,7 @@ class PlainFusion {
         int winner = -1;
         for (size_t k = 0; k < candidates.size(); ++k) {
           const bool hole = candidates[k].disparity.at<int16_t>(y, x) <= 0;
-          if (hole && in_.options.hole_rule == HoleRule::kNeverWin) continue;
+          if (hole && in_.options.holes.rule == HoleRule::kNeverWin) continue;
           const float loss = Loss(warped[k], x, y);
           if (loss < best) best = loss, winner = static_cast<int>(k);
         }
@@ -192,7 +192,7 @@ std::vector<FusionCandidate> RandomCandidates(int w, int h, int count, std::mt19
 FusionInputs MakeInputs(const cv::Mat& base, const cv::Mat& lookup, Side side,
                         HoleRule rule = HoleRule::kNeverWin) {
   FusionInputs inputs;
-  inputs.options.hole_rule = rule;
+  inputs.options.holes.rule = rule;
   inputs.base_rgb = base;
   inputs.lookup_rgb = lookup;
   inputs.side = side;
@@ -373,8 +373,7 @@ TEST(Fusion, ConfidenceRuleDropsTheLeastConfidentPixelsOfTheNeverWinHint) {
   never_win.options.keep_confidence = true;
   const FusedHint all = FuseCandidates(never_win, candidates);
   FusionInputs confident = never_win;
-  confident.options.hole_rule = HoleRule::kConfidence;
-  confident.options.min_confidence = 100;
+  confident.options.holes = {HoleRule::kConfidence, 100};
   const FusedHint kept = FuseCandidates(confident, candidates);
   int dropped = 0;
   for (int y = 0; y < 16; ++y) {
@@ -509,7 +508,7 @@ TEST(Fusion, BestKernelsGiveTheBaselineBits) {
           inputs.options.keep_confidence = true;
           inputs.options.keep_signals = true;
           inputs.options.confidence_signal = signal;
-          inputs.options.min_confidence = 60;
+          inputs.options.holes.min_confidence = 60;
           const FusedHint a = FuseCandidates(inputs, candidates);
           inputs.options.kernels = KernelIsa::kBaseline;
           const FusedHint b = FuseCandidates(inputs, candidates);

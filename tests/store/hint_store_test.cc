@@ -305,14 +305,14 @@ with h5py.File('hints.h5', 'r+') as f:
   const std::string message = StoreErrorMessage([&] { reader.ReadMetricDepth(0); });
   EXPECT_NE(message.find("has no calibration"), std::string::npos) << message;
   // Before schema 3 holes never won and the inverse intrinsics were exact.
-  EXPECT_EQ(reader.attributes().hole_rule, HoleRule::kNeverWin);
+  EXPECT_EQ(reader.attributes().holes.rule, HoleRule::kNeverWin);
   EXPECT_EQ(reader.attributes().inverse_intrinsics, "exact");
 }
 
 TEST(HintStoreTest, Schema3AttributesRoundTripAndAnUnknownHoleRuleIsRefused) {
   const auto dir = MakeScratchDir("schema3");
   const TestStore store = WriteTestStore(dir, {16, 8}, 2, 11);
-  EXPECT_EQ(HintStoreReader(store.path).attributes().hole_rule, store.attributes.hole_rule);
+  EXPECT_EQ(HintStoreReader(store.path).attributes().holes.rule, store.attributes.holes.rule);
   std::string output;
   ASSERT_EQ(RunPython(dir, R"(
 import h5py

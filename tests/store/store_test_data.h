@@ -41,7 +41,7 @@ inline StoreAttributes TestAttributes(int width, int height) {
   attributes.source_root = "/data/kitti_raw/ü";
   attributes.split_path = "splits/eigen_zhou/train_files.txt";
   attributes.split_sha256 = "9f86d081884c7d659a2feaa0c55ad015a3bf4f1b2b0b822cd15d6c15b0f00a08";
-  attributes.hole_rule = HoleRule::kReference;  // not the default of old stores
+  attributes.holes.rule = HoleRule::kReference;  // not the default of old stores
   attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
   return attributes;
 }
