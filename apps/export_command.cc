@@ -5,8 +5,8 @@
 
 #include "commands.h"
 #include "dataset/input_text.h"
+#include "store/hint_export.h"
 #include "store/hint_store_reader.h"
-#include "store/npy_export.h"
 
 namespace depth_hints::cli {
 namespace {
@@ -27,22 +27,29 @@ void AddExportCommand(CLI::App& app, int* status) {
   auto args = std::make_shared<Args>();
   CLI::App* command = app.add_subcommand(
       "export",
-      "Write a store out in the reference's layout for its Python trainer (exit 3 when some "
-      "images of the store have no hint, each counted and the first 20 named)");
-  command->add_option("--format", args->format, "output format")
-      ->check(CLI::IsMember({"npy"}))
+      "Write a store out in the reference's layout, for its Python trainer (npy) or as KITTI "
+      "disparity PNGs (png16); exit 3 when some images of the store have no hint, each counted "
+      "and the first 20 named");
+  std::vector<std::string> format_names;
+  for (const ExportFormatEntry& entry : kExportFormats) format_names.emplace_back(entry.name);
+  command
+      ->add_option("--format", args->format,
+                   "npy: float32 (1,H,W) depth, the reference's files; png16: KITTI disparity "
+                   "(uint16 = disparity x 256, 0 = no hint) and a JSON with the camera beside it")
+      ->check(CLI::IsMember(format_names))
       ->capture_default_str();
   command->add_option("STORE", args->store, "hint store (.h5)")->required();
   command
       ->add_option("OUT_DIR", args->out_dir,
-                   "folder for <sequence>/image_0X/<frame>.npy (float32 (1,H,W) depth)")
+                   "folder for <sequence>/image_0X/<frame>.npy (or .png and .json)")
       ->required();
   command->add_flag("--json", args->json,
                     "print the result as JSON, with every image that has no hint");
   AddOverwriteOption(command, &args->overwrite);
   command->callback([args, status] {
     const HintStoreReader store(args->store);
-    const NpyExport exported = ExportNpy(store, args->out_dir, args->overwrite);
+    const HintExport exported =
+        ExportHints(store, args->out_dir, *ParseExportFormat(args->format), args->overwrite);
     size_t failed = 0;
     for (const size_t row : exported.without_hint) {
       failed += store.record(row).status == ImageStatus::kFailed;

@@ -2,11 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <filesystem>
 #include <string_view>
-#include <unordered_map>
 
-#include "dataset/input_text.h"
+#include "store/hint_store.h"
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, ".npy export writes '<f4' from memory");
 
@@ -49,65 +47,6 @@ void WriteNpyDepth(const std::string& path, const cv::Mat& depth, const OutputRu
                                 sizeof(float) * static_cast<size_t>(depth.cols)));
   }
   file.Commit();
-}
-
-NpyExport ExportNpy(const HintStoreReader& store, const std::string& out_dir, bool overwrite) {
-  namespace fs = std::filesystem;
-  NpyExport result;
-  std::vector<size_t> done;
-  std::unordered_map<std::string, size_t> row_of_file;
-  for (size_t row = 0; row < store.size(); ++row) {
-    const ImageRecord& record = store.record(row);
-    if (record.status != ImageStatus::kDone) {
-      result.without_hint.push_back(row);
-      continue;
-    }
-    const std::string unsafe = UnsafeNameReason(record.id.sequence);
-    if (!unsafe.empty() || IsBadLineId(record.id)) {
-      throw StoreError(
-          store.path(),
-          fmt::format(
-              "row {}: its sequence '{}' cannot be a folder name: {}; the store is damaged, "
-              "nothing was exported",
-              row, ShortText(record.id.sequence),
-              unsafe.empty() ? "its frame is negative" : unsafe));
-    }
-    const std::string file = (fs::path(record.id.sequence) / CameraFolder(record.id.side) /
-                              (FrameFileStem(record.id.frame) + ".npy"))
-                                 .string();
-    const auto [first, is_new] = row_of_file.emplace(file, row);
-    if (!is_new) {
-      throw StoreError(
-          store.path(),
-          fmt::format(
-              "row {} lists the same image as row {} ({}); the store is damaged, nothing was "
-              "exported",
-              row, first->second, ShortText(ToString(record.id))));
-    }
-    done.push_back(row);
-  }
-  const std::string job = JobIdentity("export", store.path());
-  ClaimOutputFolder(out_dir, job, overwrite);
-  FileSet inputs;
-  inputs.Add(store.path(), "the store");
-  OutputRule rule;  // the folder is this job's: its files are replaced, the store never
-  rule.job = job;
-  rule.overwrite = true;
-  rule.inputs = &inputs;
-  for (const size_t row : done) {
-    const ImageRecord& record = store.record(row);
-    const fs::path folder = fs::path(out_dir) / record.id.sequence / CameraFolder(record.id.side);
-    std::error_code error;
-    fs::create_directories(folder, error);
-    if (error) {
-      throw StoreError(folder.string(),
-                       fmt::format("cannot create folder for .npy files: {}", error.message()));
-    }
-    WriteNpyDepth((folder / (FrameFileStem(record.id.frame) + ".npy")).string(),
-                  store.ReadDepth(row), rule);
-    ++result.written;
-  }
-  return result;
 }
 
 }  // namespace depth_hints

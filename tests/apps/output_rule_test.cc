@@ -3,15 +3,16 @@
 // command exits 1 naming it; the same command run again replaces its own output; --overwrite
 // replaces a foreign file; an input of the run as the output is refused even with --overwrite;
 // a symbolic link at the target (or as the output folder) is refused, its destination untouched;
-// on a full disk the command exits 1 saying so, its previous output kept whole. The table is complete by construction: every subcommand of `depth-hints --help` is a row or is
-// listed as writing nothing.
+// on a full disk the command exits 1 saying so, its previous output kept whole. The table is
+// complete by construction: every subcommand of `depth-hints --help` is a row or is listed as
+// writing nothing.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <functional>
+#include <iostream>
 #include <iterator>
 #include <set>
 #include <sstream>
@@ -90,6 +91,7 @@ ino_t Inode(const fs::path& path) {
 // `file_in_folder` names the file of it the checks look at.
 struct Row {
   std::string command;
+  std::string variant;  // a second row of the same command (its test name: command_variant)
   std::function<std::string(const Inputs&, const fs::path& out)> line;
   std::string file_in_folder;  // empty: `out` is the file
   // An input of the run to give as the output file (hard-linked in for folder outputs); empty:
@@ -156,6 +158,14 @@ std::vector<Row> Table() {
       },
       "2000_01_01/2000_01_01_drive_0001_sync/image_02/0000000000.npy",
       [](const Inputs& in) { return in.store; }));
+  rows.push_back(MakeRow(
+      "export",
+      [](const Inputs& in, const fs::path& out) {
+        return "export --format png16 " + in.store.string() + " " + out.string();
+      },
+      "2000_01_01/2000_01_01_drive_0001_sync/image_02/0000000000.png",
+      [](const Inputs& in) { return in.store; }));
+  rows.back().variant = "png16";
   rows.push_back(MakeRow(
       "picture",
       [](const Inputs& in, const fs::path& out) {
@@ -263,7 +273,7 @@ TEST_P(OutputRuleRow, KeepsForeignFilesInputsAndLinks) {
     GTEST_SKIP() << "depth-hints-train is not built (no LibTorch): " << row.command
                  << " cannot run";
   }
-  const Inputs in = MakeInputs(row.command);
+  const Inputs in = MakeInputs(row.command + row.variant);
   if (row.prepare) row.prepare(in);
   if (::testing::Test::HasFatalFailure()) return;
   const bool folder = !row.file_in_folder.empty();
@@ -361,7 +371,8 @@ TEST_P(OutputRuleRow, KeepsForeignFilesInputsAndLinks) {
 
 INSTANTIATE_TEST_SUITE_P(Commands, OutputRuleRow, ::testing::ValuesIn(Table()),
                          [](const ::testing::TestParamInfo<Row>& info) {
-                           return info.param.command;
+                           return info.param.command +
+                                  (info.param.variant.empty() ? "" : "_" + info.param.variant);
                          });
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <random>
 
+#include "store/hint_export.h"
 #include "store/hint_store_reader.h"
 #include "store_test_data.h"
 
@@ -82,7 +83,7 @@ TEST(NpyExportTest, ExportsDoneRowsInTheReferenceLayout) {
   for (const ImageRecord& record : store.records) done += record.status == ImageStatus::kDone;
   ASSERT_GT(done, 0u);
   ASSERT_LT(done, store.records.size());
-  const NpyExport exported = ExportNpy(reader, out.string());
+  const HintExport exported = ExportHints(reader, out.string());
   EXPECT_EQ(exported.written, done);
   EXPECT_EQ(exported.without_hint.size(), store.records.size() - done);
 
@@ -120,7 +121,7 @@ TEST(NpyExportTest, ErrorsNameTheFile) {
   const std::string blocked = (dir / "a_file").string();
   WriteBytes(blocked, "x", 1);
   try {
-    ExportNpy(HintStoreReader(store.path), blocked);
+    ExportHints(HintStoreReader(store.path), blocked);
     ADD_FAILURE() << "no OutputError";
   } catch (const OutputError& error) {
     EXPECT_NE(std::string(error.what()).find(blocked), std::string::npos) << error.what();
@@ -142,7 +143,7 @@ TEST(NpyExportTest, RefusesSequencesThatLeaveTheFolderAndRepeatedImages) {
     WriteAllDoneStore(path, attributes, records, 5);
     const std::filesystem::path out = case_dir / "ex" / "deep" / "t";
     try {
-      ExportNpy(HintStoreReader(path), out.string());
+      ExportHints(HintStoreReader(path), out.string());
       ADD_FAILURE() << "no StoreError for sequence '" << sequence << "'";
     } catch (const StoreError& error) {
       EXPECT_NE(std::string(error.what()).find("row 1: its sequence"), std::string::npos)
@@ -158,7 +159,7 @@ TEST(NpyExportTest, RefusesSequencesThatLeaveTheFolderAndRepeatedImages) {
   const std::string path = (dir / "twice.h5").string();
   WriteAllDoneStore(path, attributes, records, 6);
   try {
-    ExportNpy(HintStoreReader(path), (dir / "twice").string());
+    ExportHints(HintStoreReader(path), (dir / "twice").string());
     ADD_FAILURE() << "no StoreError for a repeated image";
   } catch (const StoreError& error) {
     EXPECT_NE(std::string(error.what()).find("row 2 lists the same image as row 0"),
