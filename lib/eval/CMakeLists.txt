@@ -1,5 +1,3 @@
-find_package(xtensor REQUIRED)
-
 add_library(dh_eval STATIC
   confidence_evaluation.cc
   depth_evaluation.cc
@@ -16,5 +14,5 @@ add_library(dh_eval STATIC
 )
 target_include_directories(dh_eval PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(dh_eval PUBLIC dh_store dh_stereo dh_image dh_dataset dh_util fmt::fmt
-  nlohmann_json::nlohmann_json ${OpenCV_LIBS} PRIVATE xtensor)
+  nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_link_libraries(dh_eval PRIVATE dh_warnings)

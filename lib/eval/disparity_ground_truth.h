@@ -1,6 +1,6 @@
 // Readers of benchmark ground truth, each giving CV_32FC1 disparity in pixels (or depth in
-// metres) with 0 where there is none. All throw GroundTruthError naming the file when it is
-// missing, unreadable or not of the expected kind.
+// metres) with 0 where there is none: image/disparity_file.h's, whose errors they throw as
+// GroundTruthError naming the file when it is missing, unreadable or not of the expected kind.
 #pragma once
 
 #include <opencv2/core.hpp>

@@ -1,6 +1,7 @@
 add_library(dh_pipeline STATIC
   benchmark.cc
   evaluation_tables.cc
+  extra_candidate.cc
   generate_pipeline.cc
   hint_job.cc
   inspection_curves.cc

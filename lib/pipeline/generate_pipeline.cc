@@ -29,6 +29,7 @@
 #include "dataset/split_list.h"
 #include "image/image_header.h"
 #include "image/image_io.h"
+#include "pipeline/extra_candidate.h"
 #include "pipeline/hint_job.h"
 #include "pipeline/stop_signals.h"
 #include "store/hint_journal.h"
@@ -263,8 +264,15 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
     ImageTask* task = tasks[side];
     RecordFailure({task}, files.left, [&] {
       HintTimings timings;
+      std::optional<FusionCandidate> extra;
+      if (!options.extra_candidates.empty()) {
+        extra = FusionCandidate{
+            ExtraCandidateDisparity(ExtraCandidatePath(options.extra_candidates, task->record.id),
+                                    hint_size),
+            static_cast<uint8_t>(matcher.config().settings.size())};
+      }
       const FusedHint hint = MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
-                                      &workspaces->local(), &timings);
+                                      &workspaces->local(), &timings, extra ? &*extra : nullptr);
       task->seconds.match = timings.match;
       task->seconds.fuse = timings.fuse;
       const auto encode_start = Clock::now();
@@ -360,6 +368,10 @@ Job PlanJob(const GenerateOptions& options) {
   }
   attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
   attributes.matcher = MatcherName(options.matcher);
+  if (!options.extra_candidates.empty()) {
+    attributes.extra_candidates =
+        fs::absolute(options.extra_candidates).lexically_normal().string();
+  }
   attributes.codec = options.codec;
   if (options.layout) {
     attributes.source_root = fs::absolute(options.layout_root).string();

@@ -6,7 +6,7 @@ namespace depth_hints {
 
 FusedHint MakeHint(const StereoPair& pair, Side side, const SweepMatcher& matcher,
                    const HintCamera& camera, const FusionOptions& fusion,
-                   FusionWorkspace* workspace, HintTimings* timings) {
+                   FusionWorkspace* workspace, HintTimings* timings, const FusionCandidate* extra) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<cv::Mat> runs = matcher.MatchAll(pair.left, pair.right, side);
   const auto matched = std::chrono::steady_clock::now();
@@ -14,6 +14,7 @@ FusedHint MakeHint(const StereoPair& pair, Side side, const SweepMatcher& matche
   for (size_t run = 0; run < runs.size(); ++run) {
     candidates.push_back({runs[run], static_cast<uint8_t>(matcher.plan().setting_of_run[run])});
   }
+  if (extra != nullptr) candidates.push_back(*extra);
   FusionInputs inputs;
   inputs.base_rgb = side == Side::kLeft ? pair.left : pair.right;
   inputs.lookup_rgb = side == Side::kLeft ? pair.right : pair.left;

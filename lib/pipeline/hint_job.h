@@ -17,8 +17,10 @@ struct HintTimings {
 
 // The fused hint of `side` of a loaded pair, fused with `fusion` in `workspace` (one per
 // thread), warping with camera.WarpInverseIntrinsics(); adds its step times to `timings` if given.
+// `extra` (generate --extra-candidates) competes after the sweep's candidates.
 FusedHint MakeHint(const StereoPair& pair, Side side, const SweepMatcher& matcher,
                    const HintCamera& camera, const FusionOptions& fusion,
-                   FusionWorkspace* workspace, HintTimings* timings = nullptr);
+                   FusionWorkspace* workspace, HintTimings* timings = nullptr,
+                   const FusionCandidate* extra = nullptr);
 
 }  // namespace depth_hints

@@ -2,17 +2,20 @@
 
 #include <fmt/format.h>
 
+#include <limits>
+
 #include "dataset/hint_camera.h"
 #include "fusion/fusion.h"
 
 namespace depth_hints {
 
 HintConsistency CheckHintConsistency(const cv::Mat& disparity, const cv::Mat& setting,
-                                     const SweepConfig& sweep) {
+                                     const SweepConfig& sweep, bool extra_candidate) {
   std::vector<int> raw_limit;  // SGBM's raw output stays below (min + num) * 16
   for (const SweepSetting& s : sweep.settings) {
     raw_limit.push_back((sweep.common.min_disparity + s.num_disparities) * kDisparityScale);
   }
+  if (extra_candidate) raw_limit.push_back(std::numeric_limits<int16_t>::max() + 1);
   size_t hints = 0, negative = 0, hole_with_setting = 0, hint_without_setting = 0,
          unknown_setting = 0, beyond_range = 0;
   for (int y = 0; y < disparity.rows; ++y) {

@@ -18,8 +18,9 @@ struct HintConsistency {
   double coverage = 0;  // share of pixels with a disparity > 0
 };
 
-// `disparity` CV_16SC1 (1/16 px, 0 = no hint), `setting` CV_8UC1 of the same size.
+// `disparity` CV_16SC1 (1/16 px, 0 = no hint), `setting` CV_8UC1 of the same size. With
+// `extra_candidate`, setting sweep.settings.size() is the extra candidate's (any disparity).
 HintConsistency CheckHintConsistency(const cv::Mat& disparity, const cv::Mat& setting,
-                                     const SweepConfig& sweep);
+                                     const SweepConfig& sweep, bool extra_candidate = false);
 
 }  // namespace depth_hints

@@ -103,6 +103,9 @@ struct StoreAttributes {
   // schema 1 and 2 were all made by OpenCV and read as "opencv").
   std::string matcher = "opencv";
   StoreCodec codec = StoreCodec::kDeflate;
+  // generate --extra-candidates: the folder of the extra candidate maps (root attribute
+  // `extra_candidates`; absent: none); a pixel it wins has setting index sweep.settings.size().
+  std::string extra_candidates;
 };
 
 // An I/O or format problem with a store: the one failure lib/store throws for what is in a file

@@ -28,7 +28,8 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
           {"inverse_intrinsics", a.inverse_intrinsics},
           {"confidence_threshold", std::to_string(a.confidence_threshold)},
           {"confidence_scale", a.confidence_scale},
-          {"codec", StoreCodecName(a.codec)}};
+          {"codec", StoreCodecName(a.codec)},
+          {"extra_candidates", a.extra_candidates}};
 }
 
 std::string AttributeDifference(const StoreAttributes& a, const std::string& a_label,

@@ -61,6 +61,7 @@ constexpr char kHoleRule[] = "hole_rule";
 constexpr char kInverseIntrinsics[] = "inverse_intrinsics";
 constexpr char kConfidenceThreshold[] = "confidence_threshold";
 constexpr char kConfidenceScale[] = "confidence_scale";
+constexpr char kExtraCandidates[] = "extra_candidates";
 
 // The calibration columns of schema 2: where a record keeps each value, where the index keeps
 // each dataset.
@@ -208,6 +209,9 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
   if (!attributes.confidence_scale.empty()) {
     hdf5::WriteAttribute(file, kConfidenceScale, attributes.confidence_scale, path);
   }
+  if (!attributes.extra_candidates.empty()) {
+    hdf5::WriteAttribute(file, kExtraCandidates, attributes.extra_candidates, path);
+  }
   hdf5::WriteAttribute(file, "created_utc", UtcNow(), path);
 }
 
@@ -278,6 +282,9 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
   }
   if (hdf5::HasAttribute(file, "matcher", path)) {
     attributes.matcher = hdf5::ReadStringAttribute(file, "matcher", path);
+  }
+  if (hdf5::HasAttribute(file, kExtraCandidates, path)) {
+    attributes.extra_candidates = hdf5::ReadStringAttribute(file, kExtraCandidates, path);
   }
   if (hdf5::HasAttribute(file, "codec", path)) {
     const std::string name = hdf5::ReadStringAttribute(file, "codec", path);

@@ -256,7 +256,7 @@ class Verifier {
       Add(StoreHealth::kDamaged, name, error.WithoutPath());
       return;
     }
-    CheckHint(row, name, index.coverage[row], disparity, setting, attributes.sweep);
+    CheckHint(row, name, index.coverage[row], disparity, setting, attributes);
     if (confidence_.get() != H5I_INVALID_HID) CheckConfidence(row, name, disparity, size);
   }
 
@@ -305,8 +305,10 @@ class Verifier {
 
   // The hint against itself (CheckHintConsistency) and its index entry's coverage.
   void CheckHint(size_t row, const std::string& name, float index_coverage,
-                 const cv::Mat& disparity, const cv::Mat& setting, const SweepConfig& sweep) {
-    const HintConsistency consistency = CheckHintConsistency(disparity, setting, sweep);
+                 const cv::Mat& disparity, const cv::Mat& setting,
+                 const StoreAttributes& attributes) {
+    const HintConsistency consistency = CheckHintConsistency(disparity, setting, attributes.sweep,
+                                                             !attributes.extra_candidates.empty());
     for (const std::string& problem : consistency.problems) {
       Add(StoreHealth::kDamaged, name, fmt::format("row {}: {}", row, problem));
     }
