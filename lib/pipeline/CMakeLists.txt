@@ -1,6 +1,7 @@
 add_library(dh_pipeline STATIC
   benchmark.cc
   evaluation_tables.cc
+  extra_candidate.cc
   generate_inputs.cc
   generate_pipeline.cc
   generate_summary.cc

@@ -238,6 +238,10 @@ Job PlanJob(const GenerateOptions& options) {
   attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
   attributes.matcher = MatcherName(options.matcher);
   attributes.codec = options.codec;
+  if (!options.extra_candidates.empty()) {
+    attributes.extra_candidates =
+        fs::absolute(options.extra_candidates).lexically_normal().string();
+  }
   if (options.layout) {
     attributes.source_root = fs::absolute(options.layout_root).string();
     attributes.split_path = LayoutListing(*options.layout, attributes.source_root);

@@ -20,6 +20,7 @@
 #include "dataset/input_text.h"
 #include "dataset/split_list.h"
 #include "image/stereo_pair.h"
+#include "pipeline/extra_candidate.h"
 #include "pipeline/generate_check.h"
 #include "pipeline/generate_job.h"
 #include "pipeline/hint_job.h"
@@ -129,8 +130,15 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
     ImageTask* task = tasks[side];
     RecordFailure({task}, files.left, [&] {
       HintTimings timings;
+      std::optional<FusionCandidate> extra;
+      if (!options.extra_candidates.empty()) {
+        extra = FusionCandidate{
+            ExtraCandidateDisparity(ExtraCandidatePath(options.extra_candidates, task->record.id),
+                                    hint_size),
+            static_cast<uint8_t>(matcher.config().settings.size())};
+      }
       const FusedHint hint = MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
-                                      &workspaces->local(), &timings);
+                                      &workspaces->local(), &timings, extra ? &*extra : nullptr);
       task->seconds.match = timings.match;
       task->seconds.fuse = timings.fuse;
       const auto encode_start = Clock::now();

@@ -174,6 +174,14 @@ std::vector<Row> Table() {
       "2000_01_01/2000_01_01_drive_0001_sync/image_02/0000000000.npy",
       [](const Inputs& in) { return in.store; }));
   rows.push_back(MakeRow(
+      "export",
+      [](const Inputs& in, const fs::path& out) {
+        return "export --format png16 " + in.store.string() + " " + out.string();
+      },
+      "2000_01_01/2000_01_01_drive_0001_sync/image_02/0000000000.png",
+      [](const Inputs& in) { return in.store; }));
+  rows.back().name = "export_png16";
+  rows.push_back(MakeRow(
       "picture",
       [](const Inputs& in, const fs::path& out) {
         return "picture " + in.store.string() + " --out " + out.string();
