@@ -148,6 +148,10 @@ int RunCheck(const GenerateOptions& options) {
   const InputCheck check = CheckInputs(options);
   fmt::print("generate --check: {} of {} images present, {} missing or unreadable\n", check.present,
              check.present + check.missing, check.missing);
+  if (check.skipped > 0) {
+    fmt::print("generate --check: --skip-missing leaves out {} lines whose images are not there\n",
+               check.skipped);
+  }
   for (const InputCheck::Group& group : check.groups) {
     fmt::print("  {:<48} {:>7} present {:>7} missing\n", group.name, group.present, group.missing);
   }
@@ -161,6 +165,11 @@ int RunCheck(const GenerateOptions& options) {
   if (check.present == 0) {
     fmt::print("generate --check: no image found{}\n", SuggestedRootText(check.suggested_root));
     return kExitError;
+  }
+  if (check.missing > check.present && !options.shard) {
+    fmt::print(
+        "generate --check: most images are missing: --skip-missing makes a store of the present "
+        "ones (or keep them as failed rows, and --retry-failed makes them once they are there)\n");
   }
   if (check.source_size) {
     fmt::print(
@@ -254,6 +263,12 @@ void PrintSummary(const GenerateSummary& s) {
             ? fmt::format("; its {} failed images are still missing or unreadable", s.images_failed)
             : "");
   }
+  if (!s.skipped_list_path.empty()) {
+    fmt::print(
+        "generate: {} lines left out by --skip-missing (their images are not there), "
+        "listed in {}\n",
+        s.lines_skipped, s.skipped_list_path);
+  }
   if (s.journal_entries_dropped > 0) {
     fmt::print(
         "generate: {} damaged entries of {} were dropped and their images made again; its {} "
@@ -273,7 +288,7 @@ void PrintSummary(const GenerateSummary& s) {
   if (s.hint_bytes > 0 && s.images_done > 0) {
     const uint64_t index_bytes = s.store_bytes - std::min(s.hint_bytes, s.store_bytes);
     size += fmt::format(", {:.0f} KB per image", s.hint_bytes / 1e3 / s.images_done);
-    if (index_bytes * 10 > s.store_bytes) {
+    if (index_bytes * 10 > s.store_bytes && index_bytes >= 1'000'000) {
       size += fmt::format(", plus {:.1f} MB of index for its {} rows", index_bytes / 1e6,
                           s.images_total);
     }
@@ -367,13 +382,14 @@ int Run(GenerateArgs& args) {
   } else {
     options.sweep.settings = ParseSweepSettings(args.sweep);
   }
-  options.fusion.hole_rule = *ParseHoleRule(args.holes);  // checked by CLI11
-  options.fusion.confidence_signal = *ParseConfidenceSignal(args.confidence_signal);
-  const bool cross_check_rule = options.fusion.hole_rule == HoleRule::kCrossCheck;
-  options.fusion.min_confidence = static_cast<uint8_t>(args.min_confidence.value_or(
-      cross_check_rule ? kDefaultCrossCheckMinConfidence : kDefaultMinConfidence));
+  const HoleRule rule = *ParseHoleRule(args.holes);  // checked by CLI11
+  const bool cross_check_rule = rule == HoleRule::kCrossCheck;
+  options.fusion.holes = {
+      rule, args.min_confidence.value_or(cross_check_rule ? kDefaultCrossCheckMinConfidence
+                                                          : kDefaultMinConfidence)};
   options.cross_check_pixels =
       args.cross_check.value_or(cross_check_rule ? kDefaultCrossCheckPixels : 0.0f);
+  options.fusion.confidence_signal = *ParseConfidenceSignal(args.confidence_signal);
   options.matcher = ParseMatcherKind(args.matcher);
   options.codec = *ParseStoreCodec(args.codec);  // checked by CLI11
   options.tool_version = DEPTH_HINTS_VERSION;
@@ -459,6 +475,12 @@ void AddGenerateCommand(CLI::App& app, int* status) {
                    "--min-confidence (docs/hint-modes.md)")
       ->check(CLI::IsMember({"reference", "never-win", "confidence", "cross-check"}))
       ->capture_default_str();
+  command
+      ->add_option("--extra-candidates", o.extra_candidates,
+                   "folder of one more candidate per image, fused with the sweep's: "
+                   "DIR/<sequence>/image_02|image_03/<frame>.png (16-bit, disparity x 256), .npy "
+                   "(float32) or .pfm, the base view's disparity (docs/hint-modes.md)")
+      ->check(CLI::ExistingDirectory);
   command->add_flag("--keep-confidence", o.fusion.keep_confidence,
                     "also store each pixel's confidence (/hints/confidence, uint8, 0 = no hint, "
                     "1..255 higher = more likely right)");
@@ -525,6 +547,10 @@ void AddGenerateCommand(CLI::App& app, int* status) {
                  "complete store of this job, whose done rows are kept as they are, or of its "
                  "journal")
       ->excludes("--restart");
+  command->add_flag("--skip-missing", o.skip_missing,
+                    "leave out the lines whose images are not there at all (a dataset still "
+                    "downloading): a store of the present frames, the lines left out listed in "
+                    "<out stem>.skipped.txt; not with --shard (use split --intersect)");
   command->add_flag("--check", args->check,
                     "read only folder listings and image headers: print per sequence the images "
                     "present and missing, the time (from the speed generate measured on this "

@@ -2,6 +2,7 @@ add_library(dh_pipeline STATIC
   benchmark.cc
   cross_checked_hints.cc
   evaluation_tables.cc
+  extra_candidate.cc
   generate_inputs.cc
   generate_pipeline.cc
   generate_summary.cc

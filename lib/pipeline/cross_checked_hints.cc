@@ -28,7 +28,7 @@ std::vector<FusedHint> MakeCrossCheckedHints(
     }
   }
   FusionOptions never_win = fusion;
-  never_win.hole_rule = HoleRule::kNeverWin;
+  never_win.holes = {HoleRule::kNeverWin, 0};
   never_win.keep_confidence = true;
   never_win.keep_reference_rule = true;
   std::vector<FusedHint> fused(views.size());
@@ -50,8 +50,9 @@ std::vector<FusedHint> MakeCrossCheckedHints(
   }
   std::vector<FusedHint> hints;
   for (size_t i = 0; i < sides.size(); ++i) {
-    hints.push_back(SelectCheckedHint(std::move(fused[i]), passes[i], fusion.hole_rule,
-                                      fusion.min_confidence, fusion.keep_confidence));
+    hints.push_back(SelectCheckedHint(std::move(fused[i]), passes[i], fusion.holes.rule,
+                                      static_cast<uint8_t>(fusion.holes.min_confidence),
+                                      fusion.keep_confidence));
   }
   return hints;
 }

@@ -11,7 +11,7 @@
 
 namespace depth_hints {
 
-// The hint of each of `sides` (one or two distinct sides of `pair`) under fusion.hole_rule; side
+// The hint of each of `sides` (one or two distinct sides of `pair`) under fusion.holes; side
 // i is cross-checked with tolerance `max_pixels` where `checked[i]` (its other view is listed in
 // the job: that view is fused too if it is not one of `sides`). Adds each hint's match and fuse
 // times to `timings[i]`, the other view's to the side that needed it.

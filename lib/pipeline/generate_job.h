@@ -26,6 +26,8 @@ struct Job {
   std::vector<PairFiles> files;             // of each row
   std::vector<bool> other_side_listed;      // of each row: its pair's other side is a row too
   std::optional<ShardPlacement> placement;  // set for a shard store
+  // With skip_missing: the listing's lines left out (their images are not there), as written.
+  std::vector<std::string> skipped_lines;
   std::string store_path, partial_path, journal_path;
 };
 

@@ -94,9 +94,8 @@ struct StoreAttributes {
   std::string split_path;    // the split list or manifest; for a layout, what was scanned
   std::string split_sha256;  // hex SHA-256 of its bytes (of a layout: of the listing found)
   // Schema 3; what a schema 1 or 2 store was made with: holes never won, exact inverse.
-  HoleRule hole_rule = HoleRule::kNeverWin;
+  HolePolicy holes{HoleRule::kNeverWin};     // as RecordedHolePolicy gives it
   std::string inverse_intrinsics = "exact";  // HintCamera::WarpInverseIntrinsicsName()
-  int confidence_threshold = 0;  // hole rule "confidence": no hint below this confidence
   // What a /hints/confidence value means (ConfidenceScale); empty: the store has no confidence.
   std::string confidence_scale;
   // generate --cross-check's tolerance in pixels (root attribute cross_check_pixels, float32);
@@ -106,6 +105,9 @@ struct StoreAttributes {
   // schema 1 and 2 were all made by OpenCV and read as "opencv").
   std::string matcher = "opencv";
   StoreCodec codec = StoreCodec::kDeflate;
+  // generate --extra-candidates: the folder of the extra candidate maps (root attribute
+  // `extra_candidates`; absent: none); a pixel it wins has setting index sweep.settings.size().
+  std::string extra_candidates;
 };
 
 // An I/O or format problem with a store: the one failure lib/store throws for what is in a file

@@ -24,12 +24,13 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
           {"source_root", a.source_root},
           {"split_path", a.split_path},
           {"split_sha256", a.split_sha256},
-          {"hole_rule", HoleRuleName(a.hole_rule)},
+          {"hole_rule", HoleRuleName(a.holes.rule)},
           {"inverse_intrinsics", a.inverse_intrinsics},
-          {"confidence_threshold", std::to_string(a.confidence_threshold)},
+          {"confidence_threshold", std::to_string(a.holes.min_confidence)},
           {"confidence_scale", a.confidence_scale},
           {"cross_check_pixels", fmt::format("{:.9g}", a.cross_check_pixels)},
-          {"codec", StoreCodecName(a.codec)}};
+          {"codec", StoreCodecName(a.codec)},
+          {"extra_candidates", a.extra_candidates}};
 }
 
 std::string AttributeDifference(const StoreAttributes& a, const std::string& a_label,

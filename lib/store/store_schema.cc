@@ -62,6 +62,7 @@ constexpr char kInverseIntrinsics[] = "inverse_intrinsics";
 constexpr char kConfidenceThreshold[] = "confidence_threshold";
 constexpr char kCrossCheckPixels[] = "cross_check_pixels";
 constexpr char kConfidenceScale[] = "confidence_scale";
+constexpr char kExtraCandidates[] = "extra_candidates";
 
 // The calibration columns of schema 2: where a record keeps each value, where the index keeps
 // each dataset.
@@ -172,6 +173,28 @@ std::string IndexStorageSha256(const IndexDatasets& index, const std::string& pa
   return Sha256Hex(bytes);
 }
 
+// The hole policy, the one place a store writes and reads it: hole_rule, and the parameters
+// its rule uses (confidence_threshold for "confidence").
+void WriteHolePolicy(hid_t file, const HolePolicy& policy, const std::string& path) {
+  hdf5::WriteAttribute(file, kHoleRule, std::string(HoleRuleName(policy.rule)), path);
+  if (NeedsConfidence(policy.rule)) {
+    hdf5::WriteAttribute(file, kConfidenceThreshold, int32_t{policy.min_confidence}, path);
+  }
+}
+
+HolePolicy ReadHolePolicy(hid_t file, const std::string& path) {
+  const std::string rule = hdf5::ReadStringAttribute(file, kHoleRule, path);
+  const std::optional<HoleRule> hole_rule = ParseHoleRule(rule);
+  if (!hole_rule) {
+    throw StoreError(path, fmt::format("bad hint store: unknown {} '{}'", kHoleRule, rule));
+  }
+  HolePolicy policy{*hole_rule};
+  if (NeedsConfidence(policy.rule)) {
+    policy.min_confidence = hdf5::ReadIntAttribute(file, kConfidenceThreshold, path);
+  }
+  return policy;
+}
+
 }  // namespace
 
 void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::string& path) {
@@ -200,18 +223,16 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
   hdf5::WriteAttribute(file, "matcher", attributes.matcher, path);
   hdf5::WriteAttribute(file, "codec", std::string(StoreCodecName(attributes.codec)), path);
   hdf5::WriteAttribute(file, "align_corners", std::string("true"), path);
-  hdf5::WriteAttribute(file, kHoleRule, std::string(HoleRuleName(attributes.hole_rule)), path);
+  WriteHolePolicy(file, attributes.holes, path);
   hdf5::WriteAttribute(file, kInverseIntrinsics, attributes.inverse_intrinsics, path);
-  if (attributes.hole_rule == HoleRule::kConfidence ||
-      attributes.hole_rule == HoleRule::kCrossCheck) {
-    hdf5::WriteAttribute(file, kConfidenceThreshold, int32_t{attributes.confidence_threshold},
-                         path);
-  }
   if (!attributes.confidence_scale.empty()) {
     hdf5::WriteAttribute(file, kConfidenceScale, attributes.confidence_scale, path);
   }
   if (attributes.cross_check_pixels > 0) {
     hdf5::WriteAttribute(file, kCrossCheckPixels, attributes.cross_check_pixels, path);
+  }
+  if (!attributes.extra_candidates.empty()) {
+    hdf5::WriteAttribute(file, kExtraCandidates, attributes.extra_candidates, path);
   }
   hdf5::WriteAttribute(file, "created_utc", UtcNow(), path);
 }
@@ -267,17 +288,8 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
     attributes.*field.member = hdf5::ReadStringAttribute(file, field.name, path);
   }
   if (version >= 3) {
-    const std::string rule = hdf5::ReadStringAttribute(file, kHoleRule, path);
-    const std::optional<HoleRule> hole_rule = ParseHoleRule(rule);
-    if (!hole_rule) {
-      throw StoreError(path, fmt::format("bad hint store: unknown {} '{}'", kHoleRule, rule));
-    }
-    attributes.hole_rule = *hole_rule;
+    attributes.holes = ReadHolePolicy(file, path);
     attributes.inverse_intrinsics = hdf5::ReadStringAttribute(file, kInverseIntrinsics, path);
-    if (attributes.hole_rule == HoleRule::kConfidence ||
-        attributes.hole_rule == HoleRule::kCrossCheck) {
-      attributes.confidence_threshold = hdf5::ReadIntAttribute(file, kConfidenceThreshold, path);
-    }
     if (hdf5::HasAttribute(file, kConfidenceScale, path)) {
       attributes.confidence_scale = hdf5::ReadStringAttribute(file, kConfidenceScale, path);
     }
@@ -287,6 +299,9 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
   }
   if (hdf5::HasAttribute(file, "matcher", path)) {
     attributes.matcher = hdf5::ReadStringAttribute(file, "matcher", path);
+  }
+  if (hdf5::HasAttribute(file, kExtraCandidates, path)) {
+    attributes.extra_candidates = hdf5::ReadStringAttribute(file, kExtraCandidates, path);
   }
   if (hdf5::HasAttribute(file, "codec", path)) {
     const std::string name = hdf5::ReadStringAttribute(file, "codec", path);
