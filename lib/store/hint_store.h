@@ -14,17 +14,17 @@
 // created_utc. Schema 3 adds the root attributes hole_rule ("reference" | "never-win": see
 // HoleRule) and inverse_intrinsics (how the warp's inverse intrinsics were made: see
 // HintCamera::WarpInverseIntrinsics), and the index column image_path; with hole_rule
-// "confidence" or "cross-check", confidence_threshold (int32). Optional (generate
-// --keep-confidence): /hints/confidence uint8 [N,H,W], chunked and filtered as the others: 0 where
-// there is no hint, else 1..255, higher = more likely right; the root attribute confidence_scale
-// says in words how the value is made from the sweep (see ConfidenceScale in fusion.h). Schema 2 is
-// schema 3 without them (its holes never won, its inverse was exact); schema 1 is schema 2 without
-// the calibration columns. Schema 3 also has `matcher` ("opencv" | "native"; absent from stores
-// made before it) and `codec` (see StoreCodec; absent: "deflate"). All are read. Schema 4 is schema
-// 3 sealed (docs/store-format.md, "Integrity"): the root attribute attributes_sha256 (see
-// attribute_digest.h), HDF5's Fletcher-32 filter after SZIP on an SZIP disparity, the numeric index
-// columns in chunks with Fletcher-32, and the attributes text_sha256 and text_storage_sha256 of
-// /index/sequence (see store_schema.h).
+// "confidence" | "cross-check", confidence_threshold (int32). Optional (--keep-confidence):
+// /hints/confidence uint8 [N,H,W], chunked and filtered as the others: 0 where there is no hint,
+// else 1..255, higher = more likely right; the root attribute confidence_scale says in words how
+// the value is made from the sweep (see ConfidenceScale in fusion.h). Schema 2 is schema 3
+// without them (its holes never won, its inverse was exact); schema 1 is schema 2 without the
+// calibration columns. Schema 3 also has `matcher` ("opencv" | "native"; absent from
+// stores made before it) and `codec` (see StoreCodec; absent: "deflate"). All are read.
+// Schema 4 is schema 3 sealed (docs/store-format.md, "Integrity"): the root attribute
+// attributes_sha256 (see attribute_digest.h), HDF5's Fletcher-32 filter after SZIP on an SZIP
+// disparity, the numeric index columns in chunks with Fletcher-32, and the attributes
+// text_sha256 and text_storage_sha256 of /index/sequence (see store_schema.h).
 #pragma once
 
 #include <cstdint>
