@@ -80,7 +80,10 @@ def main():
     out = {}
     for arg in sys.argv[2:]:
         name, _, spec = arg.partition("=")
-        path, _, threshold = spec.partition("@")
+        # A store's name may hold '@' itself: only a number after the last one is a threshold.
+        path, at, threshold = spec.rpartition("@")
+        if not at or not threshold.isdigit():
+            path, threshold = spec, ""
         out[name] = score(root, path, int(threshold) if threshold else 0)
     print(json.dumps(out, indent=2))
 

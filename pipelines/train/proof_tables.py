@@ -3,8 +3,8 @@
 
 Usage: proof_tables.py WORK_DIR RUN...
 
-A run is a loss or a variant (depth-hints_conf, depth-hints_refmask), with ".seedN" for a
-further seed of the same; runs of one name are shown as mean +- sample standard deviation over
+A run is a loss or a variant (depth-hints_conf, depth-hints_refmask, depth-hints@MODE: trained
+on the hints of hole rule MODE), with ".seedN" for a further seed of the same; runs of one name are shown as mean +- sample standard deviation over
 their seeds, then one row per seed. Runs whose evaluation is missing (a cut-short proof) are
 left out and named.
 """
@@ -127,7 +127,7 @@ def seed_table(groups, sources):
 def reprojection_curves(groups):
     lines = []
     for name, runs in groups:
-        if name not in ("photometric", "depth-hints"):
+        if name not in ("photometric", "depth-hints") and "@" not in name:
             continue
         for r in runs:
             curve = " ".join(f"{e['reprojection']:.3f}" for e in r["epochs"])
@@ -177,11 +177,14 @@ def main():
     if missing:
         print("Not finished (left out): " + ", ".join(missing) + "\n")
     if real:
-        hints = overall(f"{work}/real/hints.eval.json", "fused")
         print("Part 1, real KITTI frames (TRAINING images: the 16 pairs trained on, scored on "
               "the frames with LiDAR, Eigen protocol, Garg crop, 80 m cap, stereo scale 5.4):\n")
-        print(f"The hints themselves: coverage {hints['coverage']:.3f}, " + ", ".join(
-            f"{h} {hints[m]:.3f}" for m, h in zip(METRICS, HEADS)) + "\n")
+        modes = sorted({name.split("@")[1] for name, _ in real if "@" in name})
+        for mode in ["reference"] + modes:
+            suffix = "" if mode == "reference" else f"@{mode}"
+            hints = overall(f"{work}/real/hints{suffix}.eval.json", "fused")
+            print(f"The hints themselves (--holes {mode}): coverage {hints['coverage']:.3f}, " +
+                  ", ".join(f"{h} {hints[m]:.3f}" for m, h in zip(METRICS, HEADS)) + "\n")
         print(table(real, [("network", "all")]))
         print("\n" + seed_table(real, [("network", "all")]))
     if synth:

@@ -6,20 +6,22 @@
 #   2. synth - a synthetic street (train drive) with hints from `generate`, evaluated on pairs of
 #              another street (test drive) against the known depth, overall and on thin
 #              structures alone.
-# Runs: photometric and depth-hints with every seed of SEEDS; l_ps, l_sum, depth-hints with
-# confidence-filtered hints (depth-hints_conf: --min-hint-confidence MIN_HINT_CONFIDENCE; a run
-# named depth-hints_confN uses N) and
-# depth-hints with the reference trainer's mask (depth-hints_refmask: --mask reference) with the
-# first seed. The hints are generate's defaults (hole rule reference) with --keep-confidence. The
-# synthetic training street's hints are also made with the other hole rules and scored against
-# its exact disparity (synth/hint_accuracy.json).
+# Runs: photometric, depth-hints, and depth-hints trained on the hints of another hole rule
+# (depth-hints@confidence, depth-hints@cross-check: generate --holes MODE with its defaults) with
+# every seed of SEEDS; depth-hints with confidence-filtered hints (depth-hints_conf:
+# --min-hint-confidence MIN_HINT_CONFIDENCE; a run named depth-hints_confN uses N) and with the
+# reference trainer's mask (depth-hints_refmask: --mask reference) with the first seed; l_ps and
+# l_sum when named in RUNS. The depth-hints hints are generate's defaults (hole rule reference)
+# with --keep-confidence. The synthetic training street's hints are also made with the other hole
+# rules and scored against its exact disparity (synth/hint_accuracy.json).
 # Writes <work>/proof.md (the tables) beside every run's checkpoints and logs; each run is
 # evaluated as soon as it is trained, so a cut-short proof keeps what it finished.
 #
 # Usage: pipelines/train/prove_depth_hints.sh [WORK_DIR]      (default build/proof)
 # Settings (environment): DEPTH_HINTS (the binary), SHARED (../shared), SIZE, BATCH,
 # REAL_STEPS, SYNTH_STEPS, LR_STEP, THREADS, SYNTH_TRAIN_FRAMES, SYNTH_TEST_FRAMES, SYNTH_SIZE,
-# SEEDS, MIN_HINT_CONFIDENCE, RUNS (the run names, default all), PARTS (default "synth real"),
+# SEEDS, MIN_HINT_CONFIDENCE, RUNS (the run names), SEEDED (the runs made with every seed),
+# HINT_MODES (the --holes modes of the depth-hints@MODE runs), PARTS (default "synth real"),
 # JOBS (runs at once), STAGES (any of "data train evaluate"). CI runs a smoke version with a few steps:
 #   SMOKE=1 pipelines/train/prove_depth_hints.sh build/proof-smoke
 set -euo pipefail
@@ -53,18 +55,18 @@ lr_step="${LR_STEP:-0}"  # epochs between learning-rate drops; 0: constant (shor
 synth_train_frames="${SYNTH_TRAIN_FRAMES:-100}"
 synth_test_frames="${SYNTH_TEST_FRAMES:-50}"
 synth_size="${SYNTH_SIZE:-640x192}"
-# Run names: a loss, or a loss with a suffix for a variant; ".seedN" for the seeds after the
-# first (of photometric and depth-hints only), run right after the first seed's.
-runs=""
-for run in ${RUNS:-photometric depth-hints depth-hints_refmask depth-hints_conf l_ps l_sum}; do
-  runs="$runs $run"
-  if [[ "$run" == depth-hints ]]; then
-    for seed in ${seeds#"$first_seed"}; do
-      for loss in photometric depth-hints; do
-        [[ " ${RUNS:-photometric depth-hints} " == *" $loss "* ]] && runs="$runs $loss.seed$seed"
-      done
-    done
-  fi
+hint_modes="${HINT_MODES:-confidence cross-check}"
+# Run names: a loss, a loss with a suffix for a variant (_refmask, _confN), or depth-hints@MODE
+# for hints of another hole rule; ".seedN" for the seeds after the first, of the SEEDED runs only,
+# run after every first seed's.
+main_runs="photometric depth-hints"
+for mode in $hint_modes; do main_runs="$main_runs depth-hints@$mode"; done
+runs="${RUNS:-$main_runs depth-hints_refmask depth-hints_conf}"
+seeded="${SEEDED:-$main_runs}"
+for seed in ${seeds#"$first_seed"}; do
+  for run in $runs; do
+    [[ " $seeded " == *" $run "* ]] && runs="$runs $run.seed$seed"
+  done
 done
 stages="${STAGES:-data train evaluate}"
 [[ -x "$bin" ]] || { echo "prove: no depth-hints binary at $bin (build it, or set DEPTH_HINTS)" >&2; exit 1; }
@@ -82,6 +84,11 @@ if has_stage data; then
   "$bin" generate --kitti-root "$real_root" --split "$real_split" --out "$work/real_hints.h5" \
     --size 1024x320 --keep-confidence "${confidence_options[@]}" --quiet \
     > "$work/real_generate.txt"
+  for mode in $hint_modes; do
+    "$bin" generate --kitti-root "$real_root" --split "$real_split" \
+      --out "$work/real_hints@$mode.h5" --size 1024x320 --holes "$mode" --quiet \
+      > "$work/real_generate@$mode.txt"
+  done
   log "synthetic streets: $synth_train_frames training frames, $synth_test_frames test frames"
   "$bin" sample --out "$synth_train" --frames "$synth_train_frames" --seed 11 --drive 1 \
     --width "${synth_size%x*}" --height "${synth_size#*x}" > /dev/null
@@ -90,6 +97,11 @@ if has_stage data; then
   "$bin" generate --kitti-root "$synth_train" --split "$synth_train/split.txt" \
     --out "$work/synth_hints.h5" --size "$synth_size" --keep-confidence \
     "${confidence_options[@]}" --quiet > "$work/synth_generate.txt"
+  for mode in $hint_modes; do
+    "$bin" generate --kitti-root "$synth_train" --split "$synth_train/split.txt" \
+      --out "$work/synth_hints@$mode.h5" --size "$synth_size" --holes "$mode" --quiet \
+      > "$work/synth_generate@$mode.txt"
+  done
   # The test drive's store only names its images for `evaluate` (its hints are not trained on).
   "$bin" generate --kitti-root "$synth_test" --split "$synth_test/split.txt" \
     --out "$work/synth_test_hints.h5" --size "$synth_size" --quiet > "$work/synth_test_generate.txt"
@@ -102,18 +114,23 @@ if has_stage data; then
       ${rule_options[@]+"${rule_options[@]}"} --quiet > "$work/synth_generate_$rule.txt"
   done
   mkdir -p "$work/synth"
+  mode_stores=()
+  for mode in $hint_modes; do mode_stores+=("$mode, trained on=$work/synth_hints@$mode.h5"); done
   /usr/bin/python3 "$repo/pipelines/train/hint_accuracy.py" "$synth_train" \
     "reference=$work/synth_hints.h5" "never-win=$work/synth_hints_never-win.h5" \
     "confidence=$work/synth_hints_confidence.h5" \
     "reference, confidence at least $min_confidence=$work/synth_hints.h5@$min_confidence" \
+    ${mode_stores[@]+"${mode_stores[@]}"} \
     > "$work/synth/hint_accuracy.json"
 fi
 
 train() {  # part run
   local part=$1 run=$2
-  local name="${run%.seed*}" seed="$first_seed" extra=() root split hints steps
+  local name="${run%.seed*}" seed="$first_seed" extra=() root split hints steps mode=""
   [[ "$run" == *.seed* ]] && seed="${run##*.seed}"
-  local loss="${name%_refmask}"
+  [[ "$name" == *@* ]] && mode="@${name#*@}"
+  local loss="${name%@*}"
+  loss="${loss%_refmask}"
   loss="${loss%_conf*}"
   case "$name" in
     *_refmask) extra=(--mask reference) ;;
@@ -121,9 +138,9 @@ train() {  # part run
     *_conf[0-9]*) extra=(--min-hint-confidence "${name##*_conf}") ;;
   esac
   if [[ "$part" == real ]]; then
-    root="$real_root" split="$real_split" hints="$work/real_hints.h5" steps="$real_steps"
+    root="$real_root" split="$real_split" hints="$work/real_hints$mode.h5" steps="$real_steps"
   else
-    root="$synth_train" split="$synth_train/split.txt" hints="$work/synth_hints.h5"
+    root="$synth_train" split="$synth_train/split.txt" hints="$work/synth_hints$mode.h5"
     steps="$synth_steps"
   fi
   local out="$work/$part/$run"
@@ -174,6 +191,10 @@ if has_stage evaluate; then
   if [[ " $parts " == *" real "* ]]; then
     "$bin" evaluate "$work/real_hints.h5" --kitti-root "$real_root" --json --quiet \
       > "$work/real/hints.eval.json"
+    for mode in $hint_modes; do
+      "$bin" evaluate "$work/real_hints@$mode.h5" --kitti-root "$real_root" --json --quiet \
+        > "$work/real/hints@$mode.eval.json"
+    done
   fi
   /usr/bin/python3 "$repo/pipelines/train/proof_tables.py" "$work" $runs > "$work/proof.md"
   cat "$work/proof.md"
