@@ -5,6 +5,7 @@ depth_hints_isa_objects(fusion_kernels fusion_kernels.cc DEPTH_HINTS_FUSION_ISA
 
 add_library(dh_fusion STATIC
   confidence.cc
+  consistent_candidates.cc
   cross_check.cc
   fusion.cc
   fusion_options.cc

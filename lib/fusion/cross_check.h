@@ -15,8 +15,8 @@ namespace depth_hints {
 // --cross-check's tolerance (px) for --holes cross-check when none is given, and that mode's
 // threshold on the cross-check confidence; both chosen on the synthetic sample
 // (docs/hint-modes.md).
-constexpr float kDefaultCrossCheckPixels = 2.0f;
-constexpr int kDefaultCrossCheckMinConfidence = 42;
+constexpr float kDefaultCrossCheckPixels = 3.0f;
+constexpr int kDefaultCrossCheckMinConfidence = 46;
 
 // CV_8UC1: 1 where `disparity` (raw 1/16 px, CV_16SC1, <= 0 = no hint) of view `side` has a
 // hint, the matched pixel of the other view (x - d for a left view, x + d for a right one,

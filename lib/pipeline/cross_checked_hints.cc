@@ -2,8 +2,10 @@
 
 #include <tbb/parallel_for.h>
 
+#include <chrono>
 #include <stdexcept>
 
+#include "fusion/consistent_candidates.h"
 #include "fusion/cross_check.h"
 
 namespace depth_hints {
@@ -32,10 +34,11 @@ std::vector<FusedHint> MakeCrossCheckedHints(
   never_win.keep_confidence = true;
   never_win.keep_reference_rule = true;
   std::vector<FusedHint> fused(views.size());
+  std::vector<std::vector<FusionCandidate>> candidates(views.size());
   std::vector<HintTimings> view_timings(views.size());
   tbb::parallel_for(size_t{0}, views.size(), [&](size_t view) {
     fused[view] = MakeHint(pair, views[view], matcher, camera, never_win, &workspaces->local(),
-                           &view_timings[view]);
+                           &view_timings[view], nullptr, &candidates[view]);
   });
   for (size_t view = 0; view < views.size(); ++view) {
     (*timings)[owner[view]].match += view_timings[view].match;
@@ -46,6 +49,24 @@ std::vector<FusedHint> MakeCrossCheckedHints(
     if (checked[i]) {
       passes[i] =
           CrossCheckPasses(fused[i].disparity, fused[1 - i].disparity, sides[i], max_pixels);
+    }
+  }
+  if (fusion.holes.rule == HoleRule::kCrossCheck) {
+    // Consistent-candidate fusion of the hints that fail, against the other view's first hint.
+    std::vector<FusedHint> refused(sides.size());
+    tbb::parallel_for(size_t{0}, sides.size(), [&](size_t i) {
+      if (!checked[i]) return;
+      const auto start = std::chrono::steady_clock::now();
+      const cv::Mat refuse = (fused[i].disparity > 0) & (passes[i] == 0);
+      refused[i] = FuseCandidates(
+          HintFusionInputs(pair, sides[i], camera, never_win),
+          ConsistentCandidates(candidates[i], fused[1 - i].disparity, refuse, sides[i], max_pixels),
+          &workspaces->local());
+      (*timings)[i].fuse +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    });
+    for (size_t i = 0; i < sides.size(); ++i) {
+      if (checked[i]) AdoptConsistentHints(refused[i], &fused[i], &passes[i]);
     }
   }
   std::vector<FusedHint> hints;

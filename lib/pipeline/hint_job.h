@@ -1,6 +1,8 @@
 // The work of one image: match the sweep on its loaded stereo pair (image/stereo_pair.h), fuse.
 #pragma once
 
+#include <vector>
+
 #include "dataset/hint_camera.h"
 #include "dataset/image_id.h"
 #include "fusion/fusion.h"
@@ -17,10 +19,16 @@ struct HintTimings {
 
 // The fused hint of `side` of a loaded pair, fused with `fusion` in `workspace` (one per
 // thread), warping with camera.WarpInverseIntrinsics(); adds its step times to `timings` if given.
-// `extra` (generate --extra-candidates) competes after the sweep's candidates.
+// `extra` (generate --extra-candidates) competes after the sweep's candidates. The candidates
+// fused are moved to `candidates` if given.
 FusedHint MakeHint(const StereoPair& pair, Side side, const SweepMatcher& matcher,
                    const HintCamera& camera, const FusionOptions& fusion,
                    FusionWorkspace* workspace, HintTimings* timings = nullptr,
-                   const FusionCandidate* extra = nullptr);
+                   const FusionCandidate* extra = nullptr,
+                   std::vector<FusionCandidate>* candidates = nullptr);
+
+// What FuseCandidates needs to fuse candidates of `side` of a loaded pair.
+FusionInputs HintFusionInputs(const StereoPair& pair, Side side, const HintCamera& camera,
+                              const FusionOptions& fusion);
 
 }  // namespace depth_hints

@@ -1,6 +1,7 @@
 // generate --cross-check and --holes cross-check end to end on the synthetic sample, whose exact
 // disparity is known: the check removes wrong hints more than right ones, the mode is more
-// accurate than the reference rule, shards make the same hints as one run, and a row without its
+// accurate than the reference rule, a failing hint gives way to the candidates consistent with
+// the other view, shards make the same hints as one run, and a row without its
 // other side is named in the summary and keeps the reference rule's hint.
 #include "fusion/cross_check.h"
 
@@ -141,6 +142,42 @@ TEST_F(CrossCheckSample, TheModeIsMoreAccurateThanTheReferenceRule) {
   EXPECT_LT(mode.epe(), ref.epe());  // measured 0.313 vs 0.324 at coverage 0.8357 both
   EXPECT_LT(mode.bad / mode.hinted, ref.bad / ref.hinted);
   EXPECT_GT(mode.coverage(), 0.99 * ref.coverage());
+}
+
+// A store row's hint in raw 1/16 px, as the fusion made it.
+cv::Mat RawDisparity(const HintStoreReader& store, size_t row) {
+  cv::Mat raw;
+  store.ReadDisparity(row).convertTo(raw, CV_16SC1, 16.0);
+  return raw;
+}
+
+TEST_F(CrossCheckSample, FailingHintsGiveWayToConsistentCandidates) {
+  // Hints above 128 (the highest cross-check confidence of a failing hint) pass the check:
+  // never-win's passing hints, and where a hint fails, the winner of the candidates that agree
+  // with the other view's hint, which passes against that hint by construction.
+  const std::string checked = Generate("consistent_checked", " --holes never-win --cross-check 3");
+  const std::string unchecked = Generate("consistent_unchecked", " --holes never-win");
+  const std::string passing =
+      Generate("consistent_passing", " --holes cross-check --cross-check 3 --min-confidence 129");
+  const HintStoreReader checked_store(checked), unchecked_store(unchecked), passing_store(passing);
+  int adopted = 0, failing = 0;
+  for (size_t row = 0; row < passing_store.size(); ++row) {
+    const ImageRecord& record = passing_store.record(row);
+    const size_t other_row = record.id.side == Side::kLeft ? row + 1 : row - 1;  // frame order
+    ASSERT_EQ(passing_store.record(other_row).id.frame, record.id.frame);
+    const cv::Mat hint = RawDisparity(passing_store, row);
+    const cv::Mat kept = RawDisparity(checked_store, row);
+    const cv::Mat failed = (RawDisparity(unchecked_store, row) > 0) & (kept <= 0);
+    const cv::Mat new_hints = (hint > 0) & failed;
+    EXPECT_EQ(cv::countNonZero((hint > 0) & (kept > 0) & (hint != kept)), 0) << row;
+    const cv::Mat passes =
+        CrossCheckPasses(hint, RawDisparity(unchecked_store, other_row), record.id.side, 3.0f);
+    EXPECT_EQ(cv::countNonZero(new_hints & (passes == 0)), 0) << row;
+    adopted += cv::countNonZero(new_hints);
+    failing += cv::countNonZero(failed);
+  }
+  std::printf("%d of %d failing hints replaced by consistent ones\n", adopted, failing);
+  EXPECT_GT(adopted, 0);  // measured 668 of 19134
 }
 
 TEST_F(CrossCheckSample, ShardsMakeTheHintsOfOneRun) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "fusion/consistent_candidates.h"
+
 namespace depth_hints {
 namespace {
 
@@ -100,6 +102,40 @@ TEST(CrossCheck, EachHoleRuleKeepsItsHints) {
   EXPECT_TRUE(kept.reference_keeps.empty());
   EXPECT_TRUE(SelectCheckedHint(NeverWinHint(), passes, HoleRule::kCrossCheck, 50, false)
                   .confidence.empty());
+}
+
+TEST(ConsistentCandidates, KeepOnlyDisparitiesThatAgreeWhereAHintFailed) {
+  // Left pixels 6 and 7 failed; the right view says 1 px at right pixel 6 and 4 px at 2.
+  const cv::Mat right = Row({0, 0, 64, 0, 0, 0, 16, 0, 0, 0});
+  const cv::Mat refuse =
+      cv::Mat(std::vector<uint8_t>{0, 0, 0, 0, 0, 0, 1, 1, 0, 0}, true).reshape(1, 1);
+  const std::vector<FusionCandidate> candidates = {
+      {Row({16, 16, 16, 16, 16, 16, 64, 16, 16, 16}), 0},
+      {Row({16, 16, 16, 16, 16, 16, 16, 48, 16, 16}), 5}};
+  const std::vector<FusionCandidate> consistent =
+      ConsistentCandidates(candidates, right, refuse, Side::kLeft, 1.0f);
+  ASSERT_EQ(consistent.size(), 2u);
+  // Candidate 0: 4 px at 6 matches right pixel 2 (4 px), 1 px at 7 matches right 6 (1 px).
+  EXPECT_EQ(cv::countNonZero(consistent[0].disparity != Row({0, 0, 0, 0, 0, 0, 64, 16, 0, 0})), 0);
+  // Candidate 1: 1 px at 6 matches right 5 (none), 3 px at 7 matches right 4 (none).
+  EXPECT_EQ(cv::countNonZero(consistent[1].disparity), 0);
+  EXPECT_EQ(consistent[1].setting, 5);
+
+  FusedHint fused = NeverWinHint();
+  FusedHint refused = NeverWinHint();
+  refused.disparity = Row({0, 0, 0, 48, 0});
+  refused.setting.at<uint8_t>(0, 3) = 7;
+  refused.confidence.at<uint8_t>(0, 3) = 99;
+  refused.reference_keeps.at<uint8_t>(0, 3) = 1;
+  cv::Mat passes = cv::Mat::zeros(1, 5, CV_8UC1);
+  EXPECT_EQ(AdoptConsistentHints(refused, &fused, &passes), 1u);
+  EXPECT_EQ(fused.disparity.at<int16_t>(0, 3), 48);
+  EXPECT_EQ(fused.setting.at<uint8_t>(0, 3), 7);
+  EXPECT_EQ(fused.confidence.at<uint8_t>(0, 3), 99);
+  EXPECT_EQ(fused.reference_keeps.at<uint8_t>(0, 3), 1);
+  EXPECT_EQ(fused.disparity.at<int16_t>(0, 2), 16);  // elsewhere as it was
+  EXPECT_EQ(cv::countNonZero(passes), 1);
+  EXPECT_EQ(passes.at<uint8_t>(0, 3), 1);
 }
 
 }  // namespace
