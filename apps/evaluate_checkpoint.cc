@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "store/hint_store_reader.h"
+#include "store/store_attributes.h"
 #include "train/network_evaluation.h"
 
 namespace depth_hints::cli {

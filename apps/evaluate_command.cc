@@ -9,6 +9,7 @@
 #include "eval/confidence_evaluation.h"
 #include "eval/disparity_evaluation.h"
 #include "eval/store_evaluation.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints::cli {
 

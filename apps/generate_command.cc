@@ -19,6 +19,7 @@
 #include "pipeline/stop_signals.h"
 #include "stereo/sgbm_sweep.h"
 #include "store/hint_store_reader.h"
+#include "store/store_attributes.h"
 #include "util/output_file.h"
 #include "util/progress.h"
 

@@ -13,6 +13,7 @@
 #include "report/base_image.h"
 #include "report/hint_picture.h"
 #include "store/hint_store_reader.h"
+#include "store/store_attributes.h"
 #include "util/output_file.h"
 
 namespace depth_hints::cli {
@@ -75,8 +76,8 @@ ColourScale ScaleOf(const PictureArgs& args, MapUnits units, const cv::Mat& valu
   char rest = 0;
   if (std::sscanf(args.range.c_str(), "%f:%f%c", &low, &high, &rest) != 2 || !(high > low) ||
       low < 0) {
-    throw CLI::ValidationError("--range", fmt::format("'{}' is not LOW:HIGH with 0 <= LOW < HIGH",
-                                                      args.range));
+    throw CLI::ValidationError(
+        "--range", fmt::format("'{}' is not LOW:HIGH with 0 <= LOW < HIGH", args.range));
   }
   return {units, low, high, args.colour_map};
 }
@@ -104,8 +105,8 @@ Picture DrawPicture(const PictureArgs& args, FileSet& inputs) {
     const HintStoreReader other(args.compare);
     if (other.attributes().camera.width != store.attributes().camera.width ||
         other.attributes().camera.height != store.attributes().camera.height) {
-      throw std::runtime_error(fmt::format("{} holds hints of another size than {}", args.compare,
-                                           args.store));
+      throw std::runtime_error(
+          fmt::format("{} holds hints of another size than {}", args.compare, args.store));
     }
     const size_t other_row = ChosenRow(other, ToString(record.id));
     panels.push_back({"hint of " + args.compare, HintValues(other, other_row, units).first});
@@ -119,8 +120,8 @@ Picture DrawPicture(const PictureArgs& args, FileSet& inputs) {
         args.kitti_root.empty() ? store.attributes().source_root : args.kitti_root;
     try {
       truth = HintErrorAgainstTruth(
-          store, row, LayoutOfListing(store.attributes().split_path).value_or(StereoLayout::kKittiRaw),
-          root);
+          store, row,
+          LayoutOfListing(store.attributes().split_path).value_or(StereoLayout::kKittiRaw), root);
     } catch (const GroundTruthError& error) {
       std::cerr << "picture: no ground-truth overlay: " << error.what() << "\n";
     } catch (const CalibrationError& error) {
@@ -128,14 +129,15 @@ Picture DrawPicture(const PictureArgs& args, FileSet& inputs) {
     }
   }
   const std::optional<TruthOverlay> overlay =
-      truth ? std::optional(TruthOverlay{
-                    truth->caption + (args.compare.empty() ? "" : " (the hint of " + args.store + ")"),
-                    truth->error, truth->top, truth->units})
-            : std::nullopt;
-  return {HintPicture(title, ReadRgbImage(*input.path), panels, style,
-                      overlay ? &*overlay : nullptr),
-          fmt::format("{} ({}){}", ToString(record.id), *input.path,
-                      overlay ? ", with its error at the ground truth's points" : "")};
+      truth
+          ? std::optional(TruthOverlay{
+                truth->caption + (args.compare.empty() ? "" : " (the hint of " + args.store + ")"),
+                truth->error, truth->top, truth->units})
+          : std::nullopt;
+  return {
+      HintPicture(title, ReadRgbImage(*input.path), panels, style, overlay ? &*overlay : nullptr),
+      fmt::format("{} ({}){}", ToString(record.id), *input.path,
+                  overlay ? ", with its error at the ground truth's points" : "")};
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The camera model in which hints are expressed: the reference's normalised intrinsics
 // (fx = 0.58 W, fy = 1.92 H, cx = 0.5 W, cy = 0.5 H) and a baseline of 0.1, so that
 // depth = fx * baseline / disparity is in the reference trainer's units.
+// A HintCamera is a plain value: safe to share between threads.
 #pragma once
 
 #include <array>

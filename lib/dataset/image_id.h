@@ -1,4 +1,5 @@
 // Names of the images a hint is made for: a KITTI raw sequence, a frame number and a side.
+// Plain values and pure functions: safe from any thread.
 #pragma once
 
 #include <string>

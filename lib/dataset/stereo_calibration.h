@@ -1,4 +1,5 @@
 // The calibration of a rectified stereo pair, as far as depth from disparity needs it.
+// A plain value: safe to share between threads.
 #pragma once
 
 #include <cmath>

@@ -9,6 +9,7 @@ add_library(dh_eval STATIC
   disparity_metrics.cc
   hint_depth.cc
   hint_error_map.cc
+  layout_truth.cc
   lidar_ground_truth.cc
   report_fields.cc
   sparsification.cc

@@ -10,6 +10,7 @@
 #include "eval/lidar_ground_truth.h"
 #include "eval/masked_pixels.h"
 #include "eval/store_evaluation.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints {
 namespace {

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "dataset/csv.h"
-#include "eval/disparity_ground_truth.h"
+#include "eval/layout_truth.h"
 #include "eval/report_fields.h"
 
 namespace depth_hints {
@@ -17,12 +17,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string TruthDescription(StereoLayout layout) {
-  return layout == StereoLayout::kKitti2015
-             ? "KITTI 2015 disp_occ_0 (left images; the layout has no right ground truth)"
-             : "Middlebury 2014 disp0GT.pfm (left images; no right ground truth)";
-}
 
 DisparityImageEvaluation Evaluate(const HintStoreReader& store, size_t row, StereoLayout layout,
                                   const std::string& root) {
@@ -63,13 +57,10 @@ std::string Figure(double value, const char* format_text) {
 
 }  // namespace
 
-BadPixelRule BadPixelRuleOf(StereoLayout layout) {
-  return layout == StereoLayout::kKitti2015 ? BadPixelRule::KittiD1()
-                                            : BadPixelRule::Middlebury(2.f);
-}
+BadPixelRule BadPixelRuleOf(StereoLayout layout) { return LayoutTruthOf(layout).rule; }
 
 cv::Mat ReadDisparityTruth(StereoLayout layout, const std::string& path) {
-  return layout == StereoLayout::kKitti2015 ? ReadKitti16BitPng(path) : ReadPfmDisparity(path);
+  return LayoutTruthOf(layout).read(path);
 }
 
 DisparityScore DisparityEvaluation::Overall() const {
@@ -100,7 +91,7 @@ DisparityEvaluation EvaluateStoreDisparity(const HintStoreReader& store, StereoL
   evaluation.protocol = fmt::format(
       "Ground truth: {} under {}; hints as disparity in pixels of the ground truth's size; "
       "coverage, EPE and {} over the pixels with ground truth",
-      TruthDescription(layout), root, evaluation.rule.Name());
+      LayoutTruthOf(layout).description, root, evaluation.rule.Name());
   size_t failed = 0;
   for (size_t row = 0; row < store.size(); ++row) {
     evaluation.images.push_back(Evaluate(store, row, layout, root));

@@ -17,10 +17,12 @@
 namespace depth_hints {
 
 // The ground-truth disparity (pixels, 0 = none) of `layout` in `path` (DisparityTruthPath of
-// dataset/stereo_manifest.h); throws GroundTruthError.
+// dataset/stereo_manifest.h), as LayoutTruthOf says; throws GroundTruthError, and
+// std::invalid_argument for kitti-raw.
 cv::Mat ReadDisparityTruth(StereoLayout layout, const std::string& path);
 
-// KITTI 2015's D1 for kitti-2015, Middlebury's bad-2.0 otherwise.
+// LayoutTruthOf's rule: KITTI 2015's D1 for kitti-2015, Middlebury's bad-2.0 for
+// middlebury-2014; throws std::invalid_argument for kitti-raw.
 BadPixelRule BadPixelRuleOf(StereoLayout layout);
 
 struct DisparityImageEvaluation {

@@ -13,6 +13,7 @@
 #include "eval/ground_truth_error.h"
 #include "eval/hint_depth.h"
 #include "eval/lidar_ground_truth.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints {
 namespace {

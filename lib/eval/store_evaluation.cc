@@ -11,6 +11,7 @@
 #include "eval/lidar_ground_truth.h"
 #include "image/stereo_pair.h"
 #include "stereo/sgbm_sweep.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints {
 namespace {

@@ -1,5 +1,6 @@
 // The fusion's confidence pass over one row of a hint (fusion.cc): the buffers it reads, what the
 // chosen signal needs from the sweep, and the pass itself. For fusion.cc only.
+// Each call uses only its arguments (rows of one fusion, on one thread).
 #pragma once
 
 #include <cstddef>

@@ -1,6 +1,7 @@
 // The fusion's per-row arithmetic (fusion.h): the image as floats, base statistics, warp, DSSIM +
 // L1 loss, argmin. Compiled twice, for the x86-64 baseline and for AVX2 + FMA; both copies give the
 // same bits. Only plain pointers and numbers cross this interface (see fusion_kernels.cc).
+// Pure functions of their arguments: safe from any thread.
 #pragma once
 
 #include <cstddef>

@@ -1,6 +1,7 @@
 // The warp and loss steps of the fusion (fusion.cc): the images as padded float planes, the base
 // image's statistics, the camera rays, the warp of one candidate and its loss row, and the spans
 // of a row where a candidate's loss can differ from its predecessor's. For fusion.cc only.
+// Each call uses only its arguments; a PaddedPlanes belongs to one FusionWorkspace (one thread).
 #pragma once
 
 #include <array>

@@ -1,4 +1,5 @@
 // Reading and writing 8-bit RGB images with the pixels Pillow would give.
+// Reentrant: any number of threads may read and write (different) files at once.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,5 @@
 // Lanczos resizing that reproduces Pillow exactly, for images that must match PIL-made data.
+// Pure functions: safe from any thread.
 #pragma once
 
 #include <opencv2/core.hpp>

@@ -1,5 +1,6 @@
 // The inner sum of the Lanczos resize (pillow_resize.cc), compiled once per instruction set
 // (baseline, AVX2): plain integer loops, so both copies give the same bytes.
+// Pure functions of their arguments: safe from any thread.
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,6 @@
 // A stereo pair's two images decoded as RGB and resized to the hint resolution with the
 // Pillow-exact resize; one error type, naming the file, for whatever is wrong with the files.
+// Reentrant: threads may load pairs at once; a StereoPair is a plain value (one per task).
 #pragma once
 
 #include <opencv2/core.hpp>

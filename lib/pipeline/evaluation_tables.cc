@@ -6,6 +6,7 @@
 #include "eval/depth_evaluation.h"
 #include "eval/disparity_evaluation.h"
 #include "eval/store_evaluation.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints {
 namespace {

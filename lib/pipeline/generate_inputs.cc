@@ -15,6 +15,7 @@
 #include "pipeline/generate_check.h"
 #include "pipeline/generate_job.h"
 #include "store/hint_store_writer.h"
+#include "store/store_attributes.h"
 #include "util/output_file.h"
 
 // The inputs of a `generate` job and their check: the options, the rows of its listing, the

@@ -1,6 +1,7 @@
 // The job a `generate` run makes (generate_pipeline.h), planned from its options: its store's
 // rows and attributes, the files of each row and where the store, its journal and partial file
 // go. For lib/pipeline's generate_*.cc only.
+// A Job is built once, then only read: safe to share between the run's threads.
 #pragma once
 
 #include <optional>
@@ -10,6 +11,7 @@
 #include "dataset/image_id.h"
 #include "pipeline/generate_options.h"
 #include "store/hint_store.h"
+#include "store/store_attributes.h"
 #include "store/store_shard.h"
 
 namespace depth_hints::generate_internal {

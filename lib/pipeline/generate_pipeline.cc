@@ -25,6 +25,7 @@
 #include "store/hint_journal.h"
 #include "store/hint_store_reader.h"
 #include "store/hint_store_writer.h"
+#include "store/store_attributes.h"
 #include "store/store_identity.h"
 #include "util/memory.h"
 #include "util/output_file.h"

@@ -1,6 +1,7 @@
 // Sharded runs: shard K of N makes rows [floor(K*M/N), floor((K+1)*M/N)) of a split list of M
 // rows, so N shards cover every row exactly once, in split order, and each writes its own
 // shard store "<out stem>.shard-K-of-N<ext>" (K zero-padded to the width of N).
+// Plain values and pure functions: safe from any thread.
 #pragma once
 
 #include <cstddef>

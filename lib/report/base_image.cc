@@ -7,6 +7,7 @@
 #include "dataset/csv_manifest.h"
 #include "dataset/kitti_layout.h"
 #include "dataset/stereo_manifest.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints {
 

@@ -16,6 +16,7 @@
 #include "report/hint_picture.h"
 #include "report/inspection_report.h"
 #include "report/report_table.h"
+#include "store/store_attributes.h"
 #include "util/output_file.h"
 
 namespace depth_hints {
@@ -313,7 +314,8 @@ WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
   }
 
   written.index_html = (dir / "index.html").string();
-  WriteOutputFile(written.index_html, IndexHtml(inspection, charts, sheets, options.evaluation_tables), rule);
+  WriteOutputFile(written.index_html,
+                  IndexHtml(inspection, charts, sheets, options.evaluation_tables), rule);
   return written;
 }
 

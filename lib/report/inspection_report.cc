@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dataset/input_text.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints {
 namespace {

@@ -6,6 +6,8 @@
 #include <map>
 #include <numeric>
 
+#include "store/store_attributes.h"
+
 namespace depth_hints {
 namespace {
 

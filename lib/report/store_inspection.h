@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "store/hint_store_reader.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints {
 
@@ -58,7 +59,7 @@ struct ImageScore {
   size_t row = 0;
   ImageId id;
   ImageStatus status = ImageStatus::kPending;
-  std::string error;  // of a failed image
+  std::string error;       // of a failed image
   std::string image_path;  // the base image read, relative to the source root (schema 3)
   float coverage = 0.f;
   double band_hole_share = 0, other_hole_share = 0;
@@ -74,8 +75,8 @@ struct StoreInspection {
   StoreAttributes attributes;
   int blind_band_columns = 0;
   GroupStatistics all;
-  std::vector<GroupStatistics> sequences;        // sorted by name
-  std::vector<size_t> coverage_histogram;        // done images per kCoverageBins bins of [0, 1]
+  std::vector<GroupStatistics> sequences;  // sorted by name
+  std::vector<size_t> coverage_histogram;  // done images per kCoverageBins bins of [0, 1]
   // Done images per extension of the image file read (".png", ".jpg"; "" when not recorded).
   std::map<std::string, size_t> image_extensions;
   std::vector<ImageScore> lowest_coverage;       // done images, lowest first

@@ -1,6 +1,7 @@
 // The arithmetic of the native SGBM sweep (native_sgbm.h): every setting of a sweep matched in
 // one pass over an image pair. Compiled twice, for the x86-64 baseline and for AVX2; both give
 // the same bits. Only plain pointers and integers cross this interface (see sgbm_kernels.cc).
+// Pure functions of their arguments: safe from any thread.
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,5 @@
 // The SGM parameter sweep: which OpenCV StereoSGBM settings make the candidate disparities.
+// Plain values: safe to share between threads.
 #pragma once
 
 #include <string>

@@ -8,7 +8,9 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "fusion/fusion.h"
 #include "store/hint_store.h"
+#include "store/store_codec.h"
 
 namespace depth_hints {
 

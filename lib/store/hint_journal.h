@@ -4,6 +4,7 @@
 // back was written whole; an entry damaged later is skipped alone. HDF5 is not involved: a killed
 // HDF5 1.10 writer can leave a file that no longer opens, while this file only ever grows by whole,
 // checked entries.
+// A HintJournal is not thread-safe: one thread writes it (generate's writing stage).
 #pragma once
 
 #include <cstdint>

@@ -17,28 +17,26 @@
 // "confidence", confidence_threshold (int32). Optional (generate --keep-confidence):
 // /hints/confidence uint8 [N,H,W], chunked and filtered as the others: 0 where there is no hint,
 // else 1..255, higher = more likely right; the root attribute confidence_scale says in words how
-// the value is made from the sweep (see ConfidenceScale in fusion.h). Schema 2 is schema 3
-// without them (its holes never won, its inverse was exact); schema 1 is schema 2 without the
+// the value is made from the sweep (see ConfidenceScale in fusion/confidence.h). Schema 2 is schema
+// 3 without them (its holes never won, its inverse was exact); schema 1 is schema 2 without the
 // calibration columns. Schema 3 also has `matcher` ("opencv" | "native"; absent from
 // stores made before it) and `codec` (see StoreCodec; absent: "deflate"). All are read.
 // Schema 4 is schema 3 sealed (docs/store-format.md, "Integrity"): the root attribute
 // attributes_sha256 (see attribute_digest.h), HDF5's Fletcher-32 filter after SZIP on an SZIP
 // disparity, the numeric index columns in chunks with Fletcher-32, and the attributes
 // text_sha256 and text_storage_sha256 of /index/sequence (see store_schema.h).
+// ImageRecord and StoreError are plain values: safe to pass between threads.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
-#include <opencv2/core.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
-#include "dataset/hint_camera.h"
 #include "dataset/image_id.h"
 #include "dataset/stereo_calibration.h"
-#include "fusion/fusion.h"
-#include "stereo/sweep_config.h"
 
 namespace depth_hints {
 
@@ -47,25 +45,11 @@ constexpr int kStoreSchemaVersion = 4;
 // a store declaring more before they allocate anything for its index.
 constexpr size_t kMaxStoreRows = 1'000'000;
 
-// How the hint chunks are compressed, root attribute `codec`. Readers need not care: HDF5
-// decodes both with its built-in filters.
-enum class StoreCodec {
-  kDeflate,  // every dataset shuffle + deflate: read by every HDF5 and h5py build
-  // /hints/disparity with HDF5's SZIP filter (libaec; nearest-neighbour coding, 8 pixels per
-  // block); the uint8 maps shuffle + deflate, which compresses them better. Needs an HDF5 built
-  // with SZIP to read.
-  kSzip,
-};
-
-inline const char* StoreCodecName(StoreCodec codec) {
-  return codec == StoreCodec::kSzip ? "szip" : "deflate";
-}
-inline std::optional<StoreCodec> ParseStoreCodec(const std::string& name) {
-  if (name == "deflate") return StoreCodec::kDeflate;
-  if (name == "szip") return StoreCodec::kSzip;
-  return std::nullopt;
-}
 constexpr int kOldestReadableSchemaVersion = 1;
+
+// The root attributes (store_attributes.h, included only where they are read or written, so
+// that a new attribute recompiles few objects).
+struct StoreAttributes;
 
 enum class ImageStatus : int8_t { kPending = 0, kDone = 1, kFailed = 2 };
 // "pending", "done", "failed".
@@ -83,25 +67,6 @@ struct ImageRecord {
   // The base image file read (or to be read), relative to the store's source_root; empty in
   // stores before schema 3 and for a line that names no image.
   std::string image_path;
-};
-
-// Root attributes: what a reader needs, and what is needed to reproduce the store.
-struct StoreAttributes {
-  HintCamera camera;  // hint resolution, normalised intrinsics, baseline
-  SweepConfig sweep;
-  std::string tool_version;
-  std::string source_root;   // the KITTI root (layout root, manifest folder) of the images
-  std::string split_path;    // the split list or manifest; for a layout, what was scanned
-  std::string split_sha256;  // hex SHA-256 of its bytes (of a layout: of the listing found)
-  // Schema 3; what a schema 1 or 2 store was made with: holes never won, exact inverse.
-  HolePolicy holes{HoleRule::kNeverWin};     // as RecordedHolePolicy gives it
-  std::string inverse_intrinsics = "exact";  // HintCamera::WarpInverseIntrinsicsName()
-  // What a /hints/confidence value means (ConfidenceScale); empty: the store has no confidence.
-  std::string confidence_scale;
-  // The matcher that made the disparities, "opencv" or "native" (same bits; schema 3; stores of
-  // schema 1 and 2 were all made by OpenCV and read as "opencv").
-  std::string matcher = "opencv";
-  StoreCodec codec = StoreCodec::kDeflate;
 };
 
 // An I/O or format problem with a store: the one failure lib/store throws for what is in a file

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "fusion/fusion.h"
 #include "store/hint_store.h"
 
 namespace depth_hints {

@@ -9,6 +9,7 @@
 
 #include "store/attribute_digest.h"
 #include "store/hdf5_util.h"
+#include "store/store_attributes.h"
 #include "store/store_schema.h"
 
 namespace depth_hints {

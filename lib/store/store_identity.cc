@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "dataset/input_text.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints {
 

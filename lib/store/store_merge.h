@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "store/hint_store.h"
+#include "store/store_codec.h"
 
 namespace depth_hints {
 

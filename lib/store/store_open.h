@@ -7,6 +7,7 @@
 
 #include "store/hdf5_util.h"
 #include "store/hint_store.h"
+#include "store/store_attributes.h"
 #include "store/store_schema.h"
 #include "store/store_shard.h"
 

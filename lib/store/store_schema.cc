@@ -10,6 +10,7 @@
 #include "dataset/input_text.h"
 #include "dataset/split_list.h"
 #include "image/image_io.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints::store_schema {
 namespace {

@@ -1,5 +1,6 @@
 // Renders both views of one frame of a built street, parallel over rows (internal to
 // lib/synthetic).
+// A Scene is only read while rendering: RenderFrame may run on many threads at once.
 #pragma once
 
 #include "synthetic/scene.h"

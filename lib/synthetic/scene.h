@@ -1,5 +1,6 @@
 // The synthetic street as a list of textured primitives (internal to lib/synthetic): its types,
 // its cross-section and BuildScene, a deterministic function of the options' seed and length.
+// A built Scene is only read afterwards: safe to share between threads.
 #pragma once
 
 #include <cstdint>

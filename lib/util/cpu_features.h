@@ -1,6 +1,7 @@
 // Which copy of code compiled once per instruction set runs here: the x86-64 baseline copy or
 // the AVX2 + FMA one (DEPTH_HINTS_AVX2_FLAGS in cmake/CompilerOptions.cmake); both give the same
 // bits, so the choice changes only the speed.
+// The functions read only the CPU and the environment: safe from any thread.
 #pragma once
 
 namespace depth_hints {

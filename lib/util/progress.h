@@ -2,6 +2,7 @@
 // fixed interval otherwise (batch jobs, log files). Rate and ETA count only the items this run
 // finishes: items done before it started (a resumed job's) are given as `already_done`. Items are
 // images unless named otherwise (the trainer counts steps).
+// A ProgressReporter is not thread-safe: report from one thread (generate's writing stage).
 #pragma once
 
 #include <chrono>

@@ -1,4 +1,5 @@
 // Elapsed time on the steady clock, for the timings jobs report.
+// Reentrant.
 #pragma once
 
 #include <chrono>

@@ -11,6 +11,7 @@
 
 #include "cli_support.h"
 #include "store/hint_store_reader.h"
+#include "store/store_attributes.h"
 #include "store_equality.h"
 #include "test_support.h"
 

@@ -18,6 +18,7 @@
 #include "small_disk.h"
 #include "store/hint_journal.h"
 #include "store/hint_store_reader.h"
+#include "store/store_attributes.h"
 #include "store_equality.h"
 #include "test_support.h"
 

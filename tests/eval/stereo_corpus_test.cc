@@ -13,6 +13,7 @@
 #include "eval/disparity_ground_truth.h"
 #include "eval/disparity_metrics.h"
 #include "store/hint_store_reader.h"
+#include "store/store_attributes.h"
 #include "test_support.h"
 
 namespace depth_hints {
@@ -107,8 +108,7 @@ TEST(StereoCorpusTest, Kitti2015NativeHintsAgainstDispOcc) {
   fs::copy(root, copy, fs::copy_options::recursive);
   const fs::path broken = copy / "training/disp_occ_0/000001_10.png";
   fs::resize_file(broken, fs::file_size(broken) / 2);
-  EXPECT_EQ(RunCli("evaluate --quiet --root " + copy.string() + " " + store_path.string() +
-                       " 2>&1",
+  EXPECT_EQ(RunCli("evaluate --quiet --root " + copy.string() + " " + store_path.string() + " 2>&1",
                    &output),
             3)
       << output;

@@ -9,6 +9,7 @@
 #include "eval/hint_depth.h"
 #include "store/hint_store_writer.h"
 #include "store/npy_export.h"
+#include "store/store_attributes.h"
 #include "test_support.h"
 
 namespace depth_hints {

@@ -2,6 +2,7 @@
 #include <fmt/ranges.h>
 
 #include "store/hint_encoding.h"
+#include "store/store_attributes.h"
 #include "store_test_data.h"
 
 namespace depth_hints::testing {

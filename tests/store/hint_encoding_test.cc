@@ -12,6 +12,7 @@
 
 #include "store/hint_store_reader.h"
 #include "store/hint_store_writer.h"
+#include "store/store_attributes.h"
 #include "store_test_data.h"
 
 namespace depth_hints::testing {
@@ -116,7 +117,8 @@ TEST(HintEncodingTest, ChunksDecodeThroughHdf5sFiltersAndAreSmallerThanItsOwn) {
     writer.Close();
   }
   std::string output;
-  ASSERT_EQ(RunPython(dir, R"(
+  ASSERT_EQ(RunPython(dir,
+                      R"(
 import h5py
 with h5py.File('hints.h5', 'r') as ours, h5py.File('theirs.h5', 'w') as theirs:
     compared = 0
@@ -124,7 +126,7 @@ with h5py.File('hints.h5', 'r') as ours, h5py.File('theirs.h5', 'w') as theirs:
         d = ours['hints'][name]
         t = theirs.create_dataset(name, shape=d.shape, dtype=d.dtype, chunks=d.chunks,
                                   shuffle=True, compression='gzip', compression_opts=)" +
-                                 std::to_string(kDefaultDeflateLevel) + R"(,
+                          std::to_string(kDefaultDeflateLevel) + R"(,
                                   fillvalue=d.fillvalue)
         ours_plist, theirs_plist = d.id.get_create_plist(), t.id.get_create_plist()
         assert ours_plist.get_nfilters() == theirs_plist.get_nfilters() == 2

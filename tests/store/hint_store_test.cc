@@ -7,6 +7,7 @@
 #include "store/hint_encoding.h"
 #include "store/hint_store_reader.h"
 #include "store/hint_store_writer.h"
+#include "store/store_attributes.h"
 #include "store_test_data.h"
 
 namespace depth_hints::testing {

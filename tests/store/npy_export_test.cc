@@ -6,6 +6,7 @@
 #include <random>
 
 #include "store/hint_store_reader.h"
+#include "store/store_attributes.h"
 #include "store_test_data.h"
 
 namespace depth_hints::testing {

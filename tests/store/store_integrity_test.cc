@@ -13,6 +13,7 @@
 #include "store/hint_encoding.h"
 #include "store/hint_store_reader.h"
 #include "store/hint_store_writer.h"
+#include "store/store_attributes.h"
 #include "store/store_merge.h"
 #include "store/store_verify.h"
 #include "store_damage.h"

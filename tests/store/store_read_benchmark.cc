@@ -12,6 +12,7 @@
 
 #include "store/hint_encoding.h"
 #include "store/hint_store_reader.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints {
 namespace {
@@ -53,26 +54,31 @@ int RegisterStores() {
       ReadRows(state, path,
                [](const HintStoreReader& store, size_t row) { return store.ReadDepth(row).data; });
     })->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("EncodeHint/" + path).c_str(), [path](benchmark::State& state) {
-      const HintStoreReader store(path);
-      FusedHint hint;
-      for (size_t row = 0; row < store.size() && hint.disparity.empty(); ++row) {
-        if (store.record(row).status == ImageStatus::kDone) hint = store.ReadHint(row);
-      }
-      if (hint.disparity.empty()) {
-        state.SkipWithError(("no done row in " + path).c_str());
-        return;
-      }
-      const int level = static_cast<int>(state.range(0));
-      size_t bytes = 0;
-      for (auto _ : state) {
-        const EncodedHint encoded = EncodeHint(hint, level, store.attributes().codec);
-        bytes = encoded.disparity_chunk.size() + encoded.setting_chunk.size() +
-                encoded.confidence_chunk.size();
-      }
-      state.SetItemsProcessed(state.iterations());
-      state.counters["bytes"] = static_cast<double>(bytes);
-    })->ArgName("level")->DenseRange(1, 6)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(
+        ("EncodeHint/" + path).c_str(),
+        [path](benchmark::State& state) {
+          const HintStoreReader store(path);
+          FusedHint hint;
+          for (size_t row = 0; row < store.size() && hint.disparity.empty(); ++row) {
+            if (store.record(row).status == ImageStatus::kDone) hint = store.ReadHint(row);
+          }
+          if (hint.disparity.empty()) {
+            state.SkipWithError(("no done row in " + path).c_str());
+            return;
+          }
+          const int level = static_cast<int>(state.range(0));
+          size_t bytes = 0;
+          for (auto _ : state) {
+            const EncodedHint encoded = EncodeHint(hint, level, store.attributes().codec);
+            bytes = encoded.disparity_chunk.size() + encoded.setting_chunk.size() +
+                    encoded.confidence_chunk.size();
+          }
+          state.SetItemsProcessed(state.iterations());
+          state.counters["bytes"] = static_cast<double>(bytes);
+        })
+        ->ArgName("level")
+        ->DenseRange(1, 6)
+        ->Unit(benchmark::kMillisecond);
     ++count;
   }
   return count;

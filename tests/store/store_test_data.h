@@ -15,6 +15,7 @@
 #include "store/hint_encoding.h"
 #include "store/hint_store.h"
 #include "store/hint_store_writer.h"
+#include "store/store_attributes.h"
 #include "test_support.h"
 
 namespace depth_hints::testing {
