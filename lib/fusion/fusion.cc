@@ -52,6 +52,7 @@ size_t ApplyHolePolicy(const HolePolicy& policy, int y, FusedHint* hint) {
   switch (policy.rule) {
     case HoleRule::kReference:  // a winning hole is no hint already (Kernels::hint_row)
     case HoleRule::kNeverWin:
+    case HoleRule::kCrossCheck:  // the pipeline's step after both views (fusion/cross_check.h)
       return 0;
     case HoleRule::kConfidence:
       break;
@@ -201,6 +202,7 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
     hint.signals.hole_margin = cv::Mat::zeros(height, width, CV_32F);
     hint.signals.agreement = cv::Mat::zeros(height, width, CV_8U);
   }
+  if (inputs.options.keep_reference_rule) hint.reference_keeps.create(height, width, CV_8UC1);
   size_t filled = 0;
   // Per candidate, its row of disparities and its setting.
   std::vector<const int16_t*> rows(candidates.size());
@@ -215,6 +217,13 @@ FusedHint FuseCandidates(const FusionInputs& inputs, const std::vector<FusionCan
     filled += kernels.hint_row(rows.data(), settings.data(), count, best_index.ptr<uint8_t>(y),
                                width, kHoleSetting, kZeroDisparityHole,
                                hint.disparity.ptr<int16_t>(y), hint.setting.ptr<uint8_t>(y));
+    if (inputs.options.keep_reference_rule) {
+      const int16_t* disparity = hint.disparity.ptr<int16_t>(y);
+      const float* best = best_loss.ptr<float>(y);
+      const float* hole = b.hole_loss.ptr<float>(y);
+      uint8_t* keeps = hint.reference_keeps.ptr<uint8_t>(y);
+      for (int x = 0; x < width; ++x) keeps[x] = disparity[x] > 0 && hole[x] > best[x];
+    }
     if (needs.any) {
       ConfidenceRow row;
       row.best = best_loss.ptr<float>(y);

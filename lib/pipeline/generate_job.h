@@ -26,7 +26,10 @@ struct Job {
   StoreAttributes attributes;
   std::vector<ImageRecord> rows;            // of this store: the whole split, or the shard's part
   std::vector<PairFiles> files;             // of each row
+  std::vector<bool> other_side_listed;      // of each row: its pair's other side is a row too
   std::optional<ShardPlacement> placement;  // set for a shard store
+  // With skip_missing: the listing's lines left out (their images are not there), as written.
+  std::vector<std::string> skipped_lines;
   std::string store_path, partial_path, journal_path;
 };
 
@@ -38,6 +41,9 @@ void ValidateOptions(const GenerateOptions& options);
 // Reads the job's listing and plans its rows and attributes; throws for what no row can be made
 // with (an empty listing, a sweep too wide, an empty shard, an output that is an input).
 Job PlanJob(const GenerateOptions& options);
+
+// With the cross-check, counts the found rows of the job checked or made one-sided.
+void CountCrossChecked(const Job& job, GenerateSummary* summary);
 
 // A folder one level above or below `root` under which some of the first rows' images are.
 std::optional<std::string> NearbyKittiRoot(const std::string& root,

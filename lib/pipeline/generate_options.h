@@ -37,12 +37,23 @@ struct GenerateOptions {
   // Make the failed rows of a complete store of this job again, keeping its done rows (a
   // journal of the job is resumed as always: its failed rows are made again anyway).
   bool retry_failed = false;
+  // Leave out the lines whose images are not there at all (ImagesMissing: a frame not downloaded
+  // yet) instead of failing them: a store of the present frames; SkippedListPath lists the lines
+  // left out. Not with a shard (shards would disagree on their rows when files arrive).
+  bool skip_missing = false;
   cv::Size hint_size{1024, 320};
   // Hints at the images' own size instead of hint_size: that of the first pair, which every
   // image must have (an image of another size fails, naming both sizes).
   bool native_size = false;
   SweepConfig sweep = SweepConfig::Reference();
   FusionOptions fusion;  // the hole rule, and whether the store keeps the confidence
+  // > 0: the left-right cross-check with this tolerance in pixels (fusion/cross_check.h), for
+  // every row whose pair's other side is a row of the job too (of the whole split, for a
+  // shard); needed by HoleRule::kCrossCheck.
+  float cross_check_pixels = 0;
+  // --extra-candidates: a folder of one more candidate per image (pipeline/extra_candidate.h);
+  // empty: the sweep's candidates alone.
+  std::string extra_candidates;
   MatcherKind matcher = kDefaultMatcher;  // both give the same bits; native is faster
   // Scale the sweep's disparity counts by hint width / 1024 (the width the reference sweep is
   // made for), rounded to multiples of 16; for a sweep that was not given explicitly.

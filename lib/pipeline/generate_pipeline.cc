@@ -18,7 +18,10 @@
 #include <stdexcept>
 
 #include "dataset/input_text.h"
+#include "dataset/split_list.h"
 #include "image/stereo_pair.h"
+#include "pipeline/cross_checked_hints.h"
+#include "pipeline/extra_candidate.h"
 #include "pipeline/generate_check.h"
 #include "pipeline/generate_job.h"
 #include "pipeline/hint_job.h"
@@ -58,6 +61,7 @@ struct ImageTask {
   size_t row = 0;
   ImageRecord record;
   PairFiles files;
+  bool other_side_listed = false;   // its pair's other side is a row of the job too
   std::optional<EncodedHint> hint;  // set when the image succeeded
   StageSeconds seconds;
 };
@@ -125,12 +129,40 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
     loaded = true;
   });
   if (!loaded) return;
+  std::vector<FusedHint> checked_hints;
+  std::vector<HintTimings> checked_timings(tasks.size());
+  if (options.cross_check_pixels > 0) {
+    bool made = false;
+    RecordFailure(tasks, files.left, [&] {
+      std::vector<Side> sides;
+      std::vector<bool> checked;
+      for (const ImageTask* task : tasks) {
+        sides.push_back(task->record.id.side);
+        checked.push_back(task->other_side_listed);
+      }
+      checked_hints =
+          MakeCrossCheckedHints(pair, sides, checked, matcher, camera, options.fusion,
+                                options.cross_check_pixels, workspaces, &checked_timings);
+      made = true;
+    });
+    if (!made) return;
+  }
   tbb::parallel_for(size_t{0}, tasks.size(), [&](size_t side) {
     ImageTask* task = tasks[side];
     RecordFailure({task}, files.left, [&] {
-      HintTimings timings;
-      const FusedHint hint = MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
-                                      &workspaces->local(), &timings);
+      HintTimings timings = checked_timings[side];
+      std::optional<FusionCandidate> extra;
+      if (!options.extra_candidates.empty()) {
+        extra = FusionCandidate{
+            ExtraCandidateDisparity(ExtraCandidatePath(options.extra_candidates, task->record.id),
+                                    hint_size),
+            static_cast<uint8_t>(matcher.config().settings.size())};
+      }
+      const FusedHint hint =
+          checked_hints.empty()
+              ? MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
+                         &workspaces->local(), &timings, extra ? &*extra : nullptr)
+              : std::move(checked_hints[side]);
       task->seconds.match = timings.match;
       task->seconds.fuse = timings.fuse;
       const auto encode_start = Clock::now();
@@ -169,6 +201,12 @@ std::string JobText(const Job& job, const GenerateOptions& options) {
   for (const auto& [name, value] : AttributeValues(job.attributes)) text[name] = value;
   text["deflate_level"] = options.deflate_level;
   text["rows"] = job.rows.size();
+  // --skip-missing: which lines were left out (the rows alone could be the same number).
+  if (options.skip_missing) {
+    std::string skipped;
+    for (const std::string& line : job.skipped_lines) skipped += line + '\n';
+    text["skipped_lines_sha256"] = Sha256Hex(skipped);
+  }
   // Which kind of file each row reads (--image-ext): a journal of PNG hints is not resumed with
   // JPEG images.
   text["jpeg_rows"] = std::count_if(job.rows.begin(), job.rows.end(), [](const ImageRecord& row) {
@@ -334,11 +372,19 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   CheckStoreIsOurs(job, options.restart || fs::exists(job.journal_path, error));
   // Locked before anything is written or removed: a second run of the job stops here.
   HintJournal journal(job.journal_path, JobText(job, options), options.restart);
+  if (options.skip_missing) WriteSkippedList(job.store_path, job.skipped_lines, options.overwrite);
+  const auto note_skipped = [&](GenerateSummary* summary) {
+    if (!options.skip_missing) return;
+    summary->lines_skipped = job.skipped_lines.size();
+    summary->skipped_list_path = SkippedListPath(job.store_path);
+  };
   if (journal.created() && !options.restart) {
     std::optional<GenerateSummary> complete = CompleteStoreOf(job);
     if (complete && (!options.retry_failed || complete->images_failed == 0)) {
       journal.Remove();
+      note_skipped(&*complete);
       complete->shard = options.shard;
+      generate_internal::CountCrossChecked(job, &*complete);
       complete->wall_seconds = SecondsSince(start);
       complete->peak_memory_mib = PeakMemoryMiB();
       return *complete;
@@ -370,6 +416,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
   summary.store_path = job.store_path;
   summary.journal_path = job.journal_path;
   summary.shard = options.shard;
+  note_skipped(&summary);
   summary.images_total = job.rows.size();
   summary.images_resumed = journal.entries().size();
   summary.journal_entries_dropped = journal.dropped();
@@ -436,6 +483,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
                         ImageTask& image = task->images.emplace_back();
                         image.row = row;
                         image.files = job.files[row];
+                        image.other_side_listed = job.other_side_listed[row];
                         image.record = job.rows[row];
                       }
                       ++next_pair;
@@ -477,6 +525,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
       summary.images_done - summary.images_resumed + summary.images_failed - summary.images_unread;
   summary.images_per_second = finished / std::max(summary.run_seconds, 1e-9);
   summary.mean_coverage = summary.images_done > 0 ? coverage_sum / summary.images_done : 0.0;
+  generate_internal::CountCrossChecked(job, &summary);
   summary.store_bytes = summary.interrupted_by ? 0 : fs::file_size(job.store_path, error);
   summary.peak_memory_mib = PeakMemoryMiB();
   WriteSummary(summary, options.overwrite);

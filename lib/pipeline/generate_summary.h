@@ -35,6 +35,10 @@ struct GenerateSummary {
   bool was_complete = false;  // the store was already complete for this job: kept as it is
   // With was_complete: failed rows of the store whose images are there now (--retry-failed).
   size_t failed_now_makeable = 0;
+  // With skip_missing: lines of the listing left out because their images are not there, and
+  // the file that lists them (SkippedListPath); 0 and empty otherwise.
+  size_t lines_skipped = 0;
+  std::string skipped_list_path;
   double mean_coverage = 0;  // over done images
   double wall_seconds = 0;   // of the whole command: planning, images, assembling the store
   double run_seconds = 0;    // from the first image this run started to the last it wrote
@@ -46,6 +50,10 @@ struct GenerateSummary {
   uint64_t hint_bytes = 0;     // of store_bytes, the done images' hints (the rest: index, metadata)
   double peak_memory_mib = 0;  // peak resident set of the process
   size_t journal_entries_dropped = 0;  // damaged entries of the resumed journal, made again
+  // With the cross-check: rows found (not images_unread) whose other side is in the job
+  // (checked) or not (made without the check), and the first kListedFailures of the latter.
+  size_t images_cross_checked = 0, images_one_sided = 0;
+  std::vector<std::string> one_sided;
   // The first kListedFailures failed images (images_failed counts them all; the store's index
   // holds every one), so that a job of a million bad lines keeps a small summary.
   std::vector<ImageFailure> failures;
@@ -57,6 +65,15 @@ void AddFailure(GenerateSummary* summary, ImageFailure failure);
 
 // "<store stem>.summary.json" beside the store.
 std::string SummaryPath(const std::string& store_path);
+
+// "<store stem>.skipped.txt" beside the store: the lines --skip-missing left out, one per line as
+// the listing has them (for a split list, itself a split list).
+std::string SkippedListPath(const std::string& store_path);
+
+// Writes `lines` to SkippedListPath. An existing file there is this job's when it holds the same
+// lines or the summary beside it says this job made it; throws StoreError when it cannot.
+void WriteSkippedList(const std::string& store_path, const std::vector<std::string>& lines,
+                      bool overwrite);
 
 // The summary as a JSON document.
 std::string SummaryToJson(const GenerateSummary& summary);

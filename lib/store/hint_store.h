@@ -14,7 +14,7 @@
 // created_utc. Schema 3 adds the root attributes hole_rule ("reference" | "never-win": see
 // HoleRule) and inverse_intrinsics (how the warp's inverse intrinsics were made: see
 // HintCamera::WarpInverseIntrinsics), and the index column image_path; with hole_rule
-// "confidence", confidence_threshold (int32). Optional (generate --keep-confidence):
+// "confidence" | "cross-check", confidence_threshold (int32). Optional (--keep-confidence):
 // /hints/confidence uint8 [N,H,W], chunked and filtered as the others: 0 where there is no hint,
 // else 1..255, higher = more likely right; the root attribute confidence_scale says in words how
 // the value is made from the sweep (see ConfidenceScale in fusion/confidence.h). Schema 2 is schema

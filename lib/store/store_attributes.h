@@ -24,10 +24,16 @@ struct StoreAttributes {
   std::string inverse_intrinsics = "exact";  // HintCamera::WarpInverseIntrinsicsName()
   // What a /hints/confidence value means (ConfidenceScale); empty: the store has no confidence.
   std::string confidence_scale;
+  // generate --cross-check's tolerance in pixels (root attribute cross_check_pixels, float32);
+  // 0: no cross-check (the attribute is absent).
+  float cross_check_pixels = 0;
   // The matcher that made the disparities, "opencv" or "native" (same bits; schema 3; stores of
   // schema 1 and 2 were all made by OpenCV and read as "opencv").
   std::string matcher = "opencv";
   StoreCodec codec = StoreCodec::kDeflate;
+  // generate --extra-candidates: the folder of the extra candidate maps (root attribute
+  // `extra_candidates`; absent: none); a pixel it wins has setting index sweep.settings.size().
+  std::string extra_candidates;
 };
 
 }  // namespace depth_hints
