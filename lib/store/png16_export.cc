@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "image/image_io.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints {
 

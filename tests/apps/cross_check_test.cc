@@ -14,6 +14,7 @@
 #include "cli_support.h"
 #include "pipeline/generate_pipeline.h"
 #include "store/hint_store_reader.h"
+#include "store/store_attributes.h"
 #include "test_support.h"
 
 namespace depth_hints {

@@ -9,6 +9,7 @@
 #include "cli_support.h"
 #include "eval/disparity_ground_truth.h"
 #include "store/hint_store_reader.h"
+#include "store/store_attributes.h"
 #include "test_support.h"
 
 namespace depth_hints {
