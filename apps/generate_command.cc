@@ -467,12 +467,18 @@ void AddGenerateCommand(CLI::App& app, int* status) {
                    "(docs/hint-modes.md)")
       ->check(CLI::IsMember({"reference", "never-win", "confidence"}))
       ->capture_default_str();
+  CLI::Option* extra_candidates =
+      command
+          ->add_option("--extra-candidates", o.extra_candidates,
+                       "folder of one more candidate per image, fused with the sweep's: "
+                       "DIR/<sequence>/image_02|image_03/<frame>.png (16-bit, disparity x 256), "
+                       ".npy (float32) or .pfm, the base view's disparity (docs/hint-modes.md)")
+          ->check(CLI::ExistingDirectory);
   command
-      ->add_option("--extra-candidates", o.extra_candidates,
-                   "folder of one more candidate per image, fused with the sweep's: "
-                   "DIR/<sequence>/image_02|image_03/<frame>.png (16-bit, disparity x 256), .npy "
-                   "(float32) or .pfm, the base view's disparity (docs/hint-modes.md)")
-      ->check(CLI::ExistingDirectory);
+      ->add_flag("--no-sweep", o.no_sweep,
+                 "no SGBM sweep: the extra candidate alone, through the same hole rule and "
+                 "confidence")
+      ->needs(extra_candidates);
   command->add_flag("--keep-confidence", o.fusion.keep_confidence,
                     "also store each pixel's confidence (/hints/confidence, uint8, 0 = no hint, "
                     "1..255 higher = more likely right)");

@@ -244,6 +244,7 @@ Job PlanJob(const GenerateOptions& options) {
   if (!options.extra_candidates.empty()) {
     attributes.extra_candidates =
         fs::absolute(options.extra_candidates).lexically_normal().string();
+    attributes.extra_candidates_only = options.no_sweep;
   }
   if (options.layout) {
     attributes.source_root = fs::absolute(options.layout_root).string();

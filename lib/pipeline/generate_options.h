@@ -50,6 +50,7 @@ struct GenerateOptions {
   // --extra-candidates: a folder of one more candidate per image (pipeline/extra_candidate.h);
   // empty: the sweep's candidates alone.
   std::string extra_candidates;
+  bool no_sweep = false;  // --no-sweep: the extra candidate alone (needs extra_candidates)
   MatcherKind matcher = kDefaultMatcher;  // both give the same bits; native is faster
   // Scale the sweep's disparity counts by hint width / 1024 (the width the reference sweep is
   // made for), rounded to multiples of 16; for a sweep that was not given explicitly.

@@ -137,8 +137,9 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
                                     hint_size),
             static_cast<uint8_t>(matcher.config().settings.size())};
       }
-      const FusedHint hint = MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
-                                      &workspaces->local(), &timings, extra ? &*extra : nullptr);
+      const FusedHint hint =
+          MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
+                   &workspaces->local(), &timings, extra ? &*extra : nullptr, !options.no_sweep);
       task->seconds.match = timings.match;
       task->seconds.fuse = timings.fuse;
       const auto encode_start = Clock::now();

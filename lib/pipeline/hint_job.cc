@@ -6,9 +6,11 @@ namespace depth_hints {
 
 FusedHint MakeHint(const StereoPair& pair, Side side, const SweepMatcher& matcher,
                    const HintCamera& camera, const FusionOptions& fusion,
-                   FusionWorkspace* workspace, HintTimings* timings, const FusionCandidate* extra) {
+                   FusionWorkspace* workspace, HintTimings* timings, const FusionCandidate* extra,
+                   bool run_sweep) {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<cv::Mat> runs = matcher.MatchAll(pair.left, pair.right, side);
+  const std::vector<cv::Mat> runs =
+      run_sweep ? matcher.MatchAll(pair.left, pair.right, side) : std::vector<cv::Mat>{};
   const auto matched = std::chrono::steady_clock::now();
   std::vector<FusionCandidate> candidates;
   for (size_t run = 0; run < runs.size(); ++run) {

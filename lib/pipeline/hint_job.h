@@ -17,10 +17,11 @@ struct HintTimings {
 
 // The fused hint of `side` of a loaded pair, fused with `fusion` in `workspace` (one per
 // thread), warping with camera.WarpInverseIntrinsics(); adds its step times to `timings` if given.
-// `extra` (generate --extra-candidates) competes after the sweep's candidates.
+// `extra` (generate --extra-candidates) competes after the sweep's candidates; without
+// `run_sweep` (--no-sweep) it is the only candidate.
 FusedHint MakeHint(const StereoPair& pair, Side side, const SweepMatcher& matcher,
                    const HintCamera& camera, const FusionOptions& fusion,
                    FusionWorkspace* workspace, HintTimings* timings = nullptr,
-                   const FusionCandidate* extra = nullptr);
+                   const FusionCandidate* extra = nullptr, bool run_sweep = true);
 
 }  // namespace depth_hints

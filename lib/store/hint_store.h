@@ -106,6 +106,9 @@ struct StoreAttributes {
   // generate --extra-candidates: the folder of the extra candidate maps (root attribute
   // `extra_candidates`; absent: none); a pixel it wins has setting index sweep.settings.size().
   std::string extra_candidates;
+  // generate --no-sweep: the extra candidate was the only one (root attribute
+  // `extra_candidates_only` "true"; absent: false); the sweep attributes then say what was not run.
+  bool extra_candidates_only = false;
 };
 
 // An I/O or format problem with a store: the one failure lib/store throws for what is in a file

@@ -29,7 +29,8 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
           {"confidence_threshold", std::to_string(a.confidence_threshold)},
           {"confidence_scale", a.confidence_scale},
           {"codec", StoreCodecName(a.codec)},
-          {"extra_candidates", a.extra_candidates}};
+          {"extra_candidates", a.extra_candidates},
+          {"extra_candidates_only", a.extra_candidates_only ? "true" : "false"}};
 }
 
 std::string AttributeDifference(const StoreAttributes& a, const std::string& a_label,

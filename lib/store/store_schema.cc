@@ -62,6 +62,7 @@ constexpr char kInverseIntrinsics[] = "inverse_intrinsics";
 constexpr char kConfidenceThreshold[] = "confidence_threshold";
 constexpr char kConfidenceScale[] = "confidence_scale";
 constexpr char kExtraCandidates[] = "extra_candidates";
+constexpr char kExtraCandidatesOnly[] = "extra_candidates_only";
 
 // The calibration columns of schema 2: where a record keeps each value, where the index keeps
 // each dataset.
@@ -212,6 +213,9 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
   if (!attributes.extra_candidates.empty()) {
     hdf5::WriteAttribute(file, kExtraCandidates, attributes.extra_candidates, path);
   }
+  if (attributes.extra_candidates_only) {
+    hdf5::WriteAttribute(file, kExtraCandidatesOnly, std::string("true"), path);
+  }
   hdf5::WriteAttribute(file, "created_utc", UtcNow(), path);
 }
 
@@ -285,6 +289,10 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
   }
   if (hdf5::HasAttribute(file, kExtraCandidates, path)) {
     attributes.extra_candidates = hdf5::ReadStringAttribute(file, kExtraCandidates, path);
+  }
+  if (hdf5::HasAttribute(file, kExtraCandidatesOnly, path)) {
+    attributes.extra_candidates_only =
+        hdf5::ReadStringAttribute(file, kExtraCandidatesOnly, path) == "true";
   }
   if (hdf5::HasAttribute(file, "codec", path)) {
     const std::string name = hdf5::ReadStringAttribute(file, "codec", path);

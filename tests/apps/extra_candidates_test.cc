@@ -8,6 +8,7 @@
 
 #include "cli_support.h"
 #include "eval/disparity_ground_truth.h"
+#include "pipeline/extra_candidate.h"
 #include "store/hint_store_reader.h"
 #include "test_support.h"
 
@@ -70,14 +71,56 @@ TruthScore ScoreAgainstSampleTruth(const fs::path& store_path, const fs::path& k
   return score;
 }
 
-TEST(ExtraCandidates, TheSyntheticTruthAsCandidateLowersEpe) {
-  const fs::path dir = testing::MakeScratchDir("extra_candidates_sample");
-  const fs::path kitti = dir / "kitti";
-  ASSERT_TRUE(testing::MakeSampleTree(kitti, 2));
-  const fs::path candidates = dir / "truth";
-  ASSERT_EQ(CopySampleTruthAsCandidates(kitti, candidates).size(), 4u);
+// With --no-sweep the exact disparity is the only candidate: every hint is the candidate at the
+// hint size (ExtraCandidateDisparity), under the extra candidate's setting.
+// A sample tree of 2 frames (kitti), its exact disparity as candidates (candidates, the files
+// in `copied`) and the generate command of both without --out (job).
+class ExtraCandidatesOnSample : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = testing::MakeScratchDir(std::string("extra_candidates_") +
+                                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    kitti = dir / "kitti";
+    ASSERT_TRUE(testing::MakeSampleTree(kitti, 2));
+    candidates = dir / "truth";
+    copied = CopySampleTruthAsCandidates(kitti, candidates);
+    ASSERT_EQ(copied.size(), 4u);
+    job = "generate" + testing::SampleInputs(kitti) + testing::kSmallJob;
+  }
+
+  fs::path dir, kitti, candidates;
+  std::vector<fs::path> copied;
+  std::string job;
   std::string output;
-  const std::string job = "generate" + testing::SampleInputs(kitti) + testing::kSmallJob;
+};
+
+TEST_F(ExtraCandidatesOnSample, TheSyntheticTruthAloneWithNoSweepIsTheTruth) {
+  EXPECT_EQ(RunDepthHints(job + " --no-sweep --out " + (dir / "x.h5").string(), &output), 1);
+  EXPECT_NE(output.find("--no-sweep requires --extra-candidates"), std::string::npos) << output;
+  ASSERT_EQ(RunDepthHints(job + " --extra-candidates " + candidates.string() +
+                              " --no-sweep --out " + (dir / "alone.h5").string(),
+                          &output),
+            0)
+      << output;
+  const HintStoreReader store((dir / "alone.h5").string());
+  for (size_t row = 0; row < store.size(); ++row) {
+    const ImageRecord& record = store.record(row);
+    ASSERT_EQ(record.status, ImageStatus::kDone) << record.error;
+    const cv::Mat candidate = ExtraCandidateDisparity(
+        ExtraCandidatePath(candidates.string(), record.id),
+        {store.attributes().camera.width, store.attributes().camera.height});
+    const FusedHint hint = store.ReadHint(row);
+    ASSERT_GT(cv::countNonZero(candidate > 0), 0);
+    EXPECT_EQ(cv::countNonZero((hint.disparity != candidate) & (candidate > 0)), 0) << row;
+    EXPECT_EQ(cv::countNonZero((hint.disparity > 0) & (candidate <= 0)), 0) << row;
+    EXPECT_EQ(cv::countNonZero((hint.setting != kSmallJobExtraSetting) & (hint.disparity > 0)), 0)
+        << row;
+  }
+  EXPECT_TRUE(store.attributes().extra_candidates_only);
+  EXPECT_EQ(RunDepthHints("verify " + (dir / "alone.h5").string(), &output), 0) << output;
+}
+
+TEST_F(ExtraCandidatesOnSample, TheSyntheticTruthAsCandidateLowersEpe) {
   ASSERT_EQ(RunDepthHints(job + " --out " + (dir / "sweep.h5").string(), &output), 0) << output;
   ASSERT_EQ(RunDepthHints(job + " --extra-candidates " + candidates.string() + " --out " +
                               (dir / "extra.h5").string(),
@@ -97,16 +140,9 @@ TEST(ExtraCandidates, TheSyntheticTruthAsCandidateLowersEpe) {
   EXPECT_EQ(RunDepthHints("verify " + (dir / "extra.h5").string(), &output), 0) << output;
 }
 
-TEST(ExtraCandidates, AMissingCandidateFailsItsRowAloneNamingTheFile) {
-  const fs::path dir = testing::MakeScratchDir("extra_candidates_missing");
-  const fs::path kitti = dir / "kitti";
-  ASSERT_TRUE(testing::MakeSampleTree(kitti, 2));
-  const std::vector<fs::path> copied = CopySampleTruthAsCandidates(kitti, dir / "truth");
-  ASSERT_EQ(copied.size(), 4u);
+TEST_F(ExtraCandidatesOnSample, AMissingCandidateFailsItsRowAloneNamingTheFile) {
   fs::remove(copied[1]);
-  std::string output;
-  EXPECT_EQ(RunDepthHints("generate" + testing::SampleInputs(kitti) + testing::kSmallJob +
-                              " --extra-candidates " + (dir / "truth").string() + " --out " +
+  EXPECT_EQ(RunDepthHints(job + " --extra-candidates " + candidates.string() + " --out " +
                               (dir / "extra.h5").string(),
                           &output),
             3)
