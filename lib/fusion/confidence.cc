@@ -232,11 +232,12 @@ ConfidenceNeeds NeedsOf(const FusionOptions& options) {
   ConfidenceNeeds needs;
   needs.any =
       options.keep_confidence || options.keep_signals || NeedsConfidence(options.holes.rule);
+  needs.hole = options.keep_reference_rule;
   if (!needs.any) return needs;
   const ConfidenceSignal signal = options.confidence_signal;
   needs.runner_up = options.keep_signals || signal == ConfidenceSignal::kMargin;
   needs.identity = options.keep_signals || signal == ConfidenceSignal::kIdentityMargin;
-  needs.hole = options.keep_signals || signal == ConfidenceSignal::kHoleMargin ||
+  needs.hole = needs.hole || options.keep_signals || signal == ConfidenceSignal::kHoleMargin ||
                signal == ConfidenceSignal::kCombinedHole;
   needs.agreement = options.keep_signals || signal == ConfidenceSignal::kAgreement ||
                     signal == ConfidenceSignal::kCombined ||

@@ -44,6 +44,9 @@ struct FusedHint {
   // likely right (ConfidenceFromSignals of the chosen signal); empty otherwise.
   cv::Mat confidence{};
   ConfidenceSignals signals{};  // with FusionOptions::keep_signals
+  // With FusionOptions::keep_reference_rule, CV_8UC1: 1 where the hint has a disparity and the
+  // lowest hole loss is above the winner's (where the reference rule keeps it), else 0.
+  cv::Mat reference_keeps{};
 };
 
 struct FusionInputs {

@@ -10,12 +10,15 @@ const char* HoleRuleName(HoleRule rule) {
       return "never-win";
     case HoleRule::kConfidence:
       return "confidence";
+    case HoleRule::kCrossCheck:
+      return "cross-check";
   }
   return "";
 }
 
 std::optional<HoleRule> ParseHoleRule(const std::string& name) {
-  for (HoleRule rule : {HoleRule::kReference, HoleRule::kNeverWin, HoleRule::kConfidence}) {
+  for (HoleRule rule :
+       {HoleRule::kReference, HoleRule::kNeverWin, HoleRule::kConfidence, HoleRule::kCrossCheck}) {
     if (name == HoleRuleName(rule)) return rule;
   }
   return std::nullopt;
@@ -27,6 +30,7 @@ bool HolesCompete(HoleRule rule) {
       return true;
     case HoleRule::kNeverWin:
     case HoleRule::kConfidence:
+    case HoleRule::kCrossCheck:
       return false;
   }
   return false;
@@ -38,6 +42,7 @@ bool NeedsConfidence(HoleRule rule) {
     case HoleRule::kNeverWin:
       return false;
     case HoleRule::kConfidence:
+    case HoleRule::kCrossCheck:
       return true;
   }
   return false;

@@ -26,6 +26,9 @@ enum class HoleRule {
   kReference,  // holes compete with that corner loss, as in the reference; a winning hole = no hint
   kNeverWin,   // holes never win; no hint only where no candidate has a disparity
   kConfidence,  // as kNeverWin, then no hint where the confidence is below a threshold
+  // The fusion as kNeverWin; the pipeline then keeps the hints that pass the left-right check or
+  // are confident (fusion/cross_check.h).
+  kCrossCheck,
 };
 
 // What FusedHint::confidence is made from (see ConfidenceSignals).
@@ -41,7 +44,7 @@ enum class ConfidenceSignal {
 // How many signals there are (the last enumerator + 1).
 constexpr size_t kConfidenceSignalCount = static_cast<size_t>(ConfidenceSignal::kCombinedHole) + 1;
 
-// "reference", "never-win", "confidence"; and back (nullopt for another name).
+// "reference", "never-win", "confidence", "cross-check"; and back (nullopt for another name).
 const char* HoleRuleName(HoleRule rule);
 std::optional<HoleRule> ParseHoleRule(const std::string& name);
 // "loss", "margin", "identity-margin", "hole-margin", "agreement", "combined", "combined-hole";
@@ -53,7 +56,9 @@ std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name);
 // writes and reads it, as the root attributes hole_rule and confidence_threshold).
 struct HolePolicy {
   HoleRule rule = HoleRule::kReference;
-  int min_confidence = 0;  // kConfidence: no hint where the confidence (1..255) is below this
+  // kConfidence: no hint where the confidence (1..255) is below this; kCrossCheck: where the
+  // cross-check confidence is (fusion/cross_check.h).
+  int min_confidence = 0;
 };
 // Whether candidates without a disparity compete in the argmin: all that a rule decides before
 // it (the fusion applies the rest in one step after it).
@@ -74,6 +79,7 @@ struct FusionOptions {
   ConfidenceSignal confidence_signal = ConfidenceSignal::kCombinedHole;
   bool keep_confidence = false;          // fill FusedHint::confidence
   bool keep_signals = false;             // fill FusedHint::signals (needs keep_confidence)
+  bool keep_reference_rule = false;      // fill FusedHint::reference_keeps
   KernelIsa kernels = KernelIsa::kBest;  // which copy of the arithmetic runs (the same bits)
 };
 

@@ -1,5 +1,6 @@
 add_library(dh_pipeline STATIC
   benchmark.cc
+  cross_checked_hints.cc
   evaluation_tables.cc
   extra_candidate.cc
   generate_inputs.cc

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -11,6 +12,7 @@
 #include "dataset/kitti_layout.h"
 #include "dataset/missing_images.h"
 #include "dataset/split_list.h"
+#include "fusion/cross_check.h"
 #include "image/image_header.h"
 #include "image/image_io.h"
 #include "pipeline/generate_check.h"
@@ -168,6 +170,17 @@ void ValidateOptions(const GenerateOptions& options) {
         fmt::format("KITTI root {} is not a readable folder", options.kitti_root));
   }
   if (options.out_path.empty()) throw std::invalid_argument("no output store given");
+  if (!(options.cross_check_pixels >= 0 && options.cross_check_pixels <= 1000)) {
+    throw std::invalid_argument(fmt::format(
+        "--cross-check {} is no tolerance in pixels (0 to 1000)", options.cross_check_pixels));
+  }
+  if (options.fusion.holes.rule == HoleRule::kCrossCheck && options.cross_check_pixels == 0) {
+    throw std::invalid_argument("--holes cross-check needs the cross-check's tolerance");
+  }
+  if (options.cross_check_pixels > 0 && !options.extra_candidates.empty()) {
+    throw std::invalid_argument(
+        "--cross-check and --extra-candidates cannot be combined yet: give one of them");
+  }
   if (options.restart && options.retry_failed) {
     throw std::invalid_argument(
         "--restart makes every row again, --retry-failed only the failed "
@@ -212,6 +225,24 @@ void CheckOutputIsNoInput(const std::string& store_path, const GenerateOptions& 
   }
 }
 
+// Per row, whether its pair's other side is a row too (the left and the right of one frame).
+std::vector<bool> OtherSideListed(const std::vector<ImageRecord>& rows,
+                                  const std::vector<PairFiles>& files) {
+  std::map<std::pair<std::string, std::string>, std::array<bool, 2>> sides_of_pair;
+  const auto side_index = [](Side side) { return side == Side::kLeft ? 0 : 1; };
+  for (size_t row = 0; row < rows.size(); ++row) {
+    if (files[row].left.empty()) continue;
+    sides_of_pair[{files[row].left, files[row].right}][side_index(rows[row].id.side)] = true;
+  }
+  std::vector<bool> listed(rows.size(), false);
+  for (size_t row = 0; row < rows.size(); ++row) {
+    if (files[row].left.empty()) continue;
+    listed[row] = sides_of_pair[{files[row].left, files[row].right}]
+                               [side_index(OtherSide(rows[row].id.side))];
+  }
+  return listed;
+}
+
 Job PlanJob(const GenerateOptions& options) {
   StereoManifest manifest = ReadInputs(options);
   const std::string& listing = !options.manifest_path.empty() ? options.manifest_path
@@ -234,7 +265,11 @@ Job PlanJob(const GenerateOptions& options) {
   attributes.holes = RecordedHolePolicy(options.fusion.holes);
   if (options.fusion.keep_confidence) {
     attributes.confidence_scale = ConfidenceScale(options.fusion.confidence_signal);
+    if (options.cross_check_pixels > 0) {
+      attributes.confidence_scale = CrossCheckScale(attributes.confidence_scale);
+    }
   }
+  attributes.cross_check_pixels = options.cross_check_pixels;
   attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
   attributes.matcher = MatcherName(options.matcher);
   attributes.codec = options.codec;
@@ -261,6 +296,7 @@ Job PlanJob(const GenerateOptions& options) {
           fs::path(base).lexically_relative(attributes.source_root).generic_string();
     }
   }
+  job.other_side_listed = OtherSideListed(job.rows, job.files);
   job.store_path = options.out_path;
   if (options.shard) job.store_path = ShardStorePath(options.out_path, *options.shard);
   CheckOutputIsNoInput(job.store_path, options, job.files);
@@ -275,10 +311,27 @@ Job PlanJob(const GenerateOptions& options) {
         ShardPlacement{options.shard->index, options.shard->count, first, job.rows.size()};
     job.rows = std::vector<ImageRecord>(job.rows.begin() + first, job.rows.begin() + end);
     job.files = std::vector<PairFiles>(job.files.begin() + first, job.files.begin() + end);
+    job.other_side_listed = std::vector<bool>(job.other_side_listed.begin() + first,
+                                              job.other_side_listed.begin() + end);
   }
   job.partial_path = job.store_path + ".partial";
   job.journal_path = job.store_path + ".journal";
   return job;
+}
+
+void CountCrossChecked(const Job& job, GenerateSummary* summary) {
+  if (job.attributes.cross_check_pixels <= 0) return;
+  for (size_t row = 0; row < job.rows.size(); ++row) {
+    if (job.files[row].left.empty()) continue;
+    if (job.other_side_listed[row]) {
+      ++summary->images_cross_checked;
+      continue;
+    }
+    ++summary->images_one_sided;
+    if (summary->one_sided.size() < kListedFailures) {
+      summary->one_sided.push_back(SplitLineText(job.rows[row].id));
+    }
+  }
 }
 
 // A folder one level above or below `root` under which some of the first rows' images are.

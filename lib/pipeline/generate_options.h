@@ -47,6 +47,10 @@ struct GenerateOptions {
   bool native_size = false;
   SweepConfig sweep = SweepConfig::Reference();
   FusionOptions fusion;  // the hole rule, and whether the store keeps the confidence
+  // > 0: the left-right cross-check with this tolerance in pixels (fusion/cross_check.h), for
+  // every row whose pair's other side is a row of the job too (of the whole split, for a
+  // shard); needed by HoleRule::kCrossCheck.
+  float cross_check_pixels = 0;
   // --extra-candidates: a folder of one more candidate per image (pipeline/extra_candidate.h);
   // empty: the sweep's candidates alone.
   std::string extra_candidates;

@@ -20,6 +20,7 @@
 #include "dataset/input_text.h"
 #include "dataset/split_list.h"
 #include "image/stereo_pair.h"
+#include "pipeline/cross_checked_hints.h"
 #include "pipeline/extra_candidate.h"
 #include "pipeline/generate_check.h"
 #include "pipeline/generate_job.h"
@@ -59,6 +60,7 @@ struct ImageTask {
   size_t row = 0;
   ImageRecord record;
   PairFiles files;
+  bool other_side_listed = false;   // its pair's other side is a row of the job too
   std::optional<EncodedHint> hint;  // set when the image succeeded
   StageSeconds seconds;
 };
@@ -126,10 +128,28 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
     loaded = true;
   });
   if (!loaded) return;
+  std::vector<FusedHint> checked_hints;
+  std::vector<HintTimings> checked_timings(tasks.size());
+  if (options.cross_check_pixels > 0) {
+    bool made = false;
+    RecordFailure(tasks, files.left, [&] {
+      std::vector<Side> sides;
+      std::vector<bool> checked;
+      for (const ImageTask* task : tasks) {
+        sides.push_back(task->record.id.side);
+        checked.push_back(task->other_side_listed);
+      }
+      checked_hints =
+          MakeCrossCheckedHints(pair, sides, checked, matcher, camera, options.fusion,
+                                options.cross_check_pixels, workspaces, &checked_timings);
+      made = true;
+    });
+    if (!made) return;
+  }
   tbb::parallel_for(size_t{0}, tasks.size(), [&](size_t side) {
     ImageTask* task = tasks[side];
     RecordFailure({task}, files.left, [&] {
-      HintTimings timings;
+      HintTimings timings = checked_timings[side];
       std::optional<FusionCandidate> extra;
       if (!options.extra_candidates.empty()) {
         extra = FusionCandidate{
@@ -137,9 +157,11 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
                                     hint_size),
             static_cast<uint8_t>(matcher.config().settings.size())};
       }
-      const FusedHint hint =
-          MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
-                   &workspaces->local(), &timings, extra ? &*extra : nullptr, !options.no_sweep);
+      const FusedHint hint = checked_hints.empty()
+                                 ? MakeHint(pair, task->record.id.side, matcher, camera,
+                                            options.fusion, &workspaces->local(), &timings,
+                                            extra ? &*extra : nullptr, !options.no_sweep)
+                                 : std::move(checked_hints[side]);
       task->seconds.match = timings.match;
       task->seconds.fuse = timings.fuse;
       const auto encode_start = Clock::now();
@@ -361,6 +383,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
       journal.Remove();
       note_skipped(&*complete);
       complete->shard = options.shard;
+      generate_internal::CountCrossChecked(job, &*complete);
       complete->wall_seconds = SecondsSince(start);
       complete->peak_memory_mib = PeakMemoryMiB();
       return *complete;
@@ -459,6 +482,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
                         ImageTask& image = task->images.emplace_back();
                         image.row = row;
                         image.files = job.files[row];
+                        image.other_side_listed = job.other_side_listed[row];
                         image.record = job.rows[row];
                       }
                       ++next_pair;
@@ -500,6 +524,7 @@ GenerateSummary RunGenerate(const GenerateOptions& options, const ProgressCallba
       summary.images_done - summary.images_resumed + summary.images_failed - summary.images_unread;
   summary.images_per_second = finished / std::max(summary.run_seconds, 1e-9);
   summary.mean_coverage = summary.images_done > 0 ? coverage_sum / summary.images_done : 0.0;
+  generate_internal::CountCrossChecked(job, &summary);
   summary.store_bytes = summary.interrupted_by ? 0 : fs::file_size(job.store_path, error);
   summary.peak_memory_mib = PeakMemoryMiB();
   WriteSummary(summary, options.overwrite);

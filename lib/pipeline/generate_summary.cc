@@ -170,6 +170,10 @@ std::string SummaryToJson(const GenerateSummary& summary) {
       summary.images_done > 0 ? summary.store_bytes / summary.images_done : 0;
   json["peak_memory_mib"] = summary.peak_memory_mib;
   json["journal_entries_dropped"] = summary.journal_entries_dropped;
+  json["images_cross_checked"] = summary.images_cross_checked;
+  json["images_one_sided"] = summary.images_one_sided;
+  json["one_sided"] = nlohmann::json::array();
+  for (const std::string& image : summary.one_sided) json["one_sided"].push_back(EscapeText(image));
   json["failures_not_listed"] = summary.images_failed - summary.failures.size();
   json["failures"] = nlohmann::json::array();
   for (const ImageFailure& failure : summary.failures) {

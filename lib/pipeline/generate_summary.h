@@ -50,6 +50,10 @@ struct GenerateSummary {
   uint64_t hint_bytes = 0;     // of store_bytes, the done images' hints (the rest: index, metadata)
   double peak_memory_mib = 0;  // peak resident set of the process
   size_t journal_entries_dropped = 0;  // damaged entries of the resumed journal, made again
+  // With the cross-check: rows found (not images_unread) whose other side is in the job
+  // (checked) or not (made without the check), and the first kListedFailures of the latter.
+  size_t images_cross_checked = 0, images_one_sided = 0;
+  std::vector<std::string> one_sided;
   // The first kListedFailures failed images (images_failed counts them all; the store's index
   // holds every one), so that a job of a million bad lines keeps a small summary.
   std::vector<ImageFailure> failures;

@@ -14,7 +14,7 @@
 // created_utc. Schema 3 adds the root attributes hole_rule ("reference" | "never-win": see
 // HoleRule) and inverse_intrinsics (how the warp's inverse intrinsics were made: see
 // HintCamera::WarpInverseIntrinsics), and the index column image_path; with hole_rule
-// "confidence", confidence_threshold (int32). Optional (generate --keep-confidence):
+// "confidence" | "cross-check", confidence_threshold (int32). Optional (--keep-confidence):
 // /hints/confidence uint8 [N,H,W], chunked and filtered as the others: 0 where there is no hint,
 // else 1..255, higher = more likely right; the root attribute confidence_scale says in words how
 // the value is made from the sweep (see ConfidenceScale in fusion.h). Schema 2 is schema 3
@@ -98,6 +98,9 @@ struct StoreAttributes {
   std::string inverse_intrinsics = "exact";  // HintCamera::WarpInverseIntrinsicsName()
   // What a /hints/confidence value means (ConfidenceScale); empty: the store has no confidence.
   std::string confidence_scale;
+  // generate --cross-check's tolerance in pixels (root attribute cross_check_pixels, float32);
+  // 0: no cross-check (the attribute is absent).
+  float cross_check_pixels = 0;
   // The matcher that made the disparities, "opencv" or "native" (same bits; schema 3; stores of
   // schema 1 and 2 were all made by OpenCV and read as "opencv").
   std::string matcher = "opencv";

@@ -60,6 +60,7 @@ constexpr char kSchemaVersion[] = "schema_version";
 constexpr char kHoleRule[] = "hole_rule";
 constexpr char kInverseIntrinsics[] = "inverse_intrinsics";
 constexpr char kConfidenceThreshold[] = "confidence_threshold";
+constexpr char kCrossCheckPixels[] = "cross_check_pixels";
 constexpr char kConfidenceScale[] = "confidence_scale";
 constexpr char kExtraCandidates[] = "extra_candidates";
 constexpr char kExtraCandidatesOnly[] = "extra_candidates_only";
@@ -228,6 +229,9 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
   if (!attributes.confidence_scale.empty()) {
     hdf5::WriteAttribute(file, kConfidenceScale, attributes.confidence_scale, path);
   }
+  if (attributes.cross_check_pixels > 0) {
+    hdf5::WriteAttribute(file, kCrossCheckPixels, attributes.cross_check_pixels, path);
+  }
   if (!attributes.extra_candidates.empty()) {
     hdf5::WriteAttribute(file, kExtraCandidates, attributes.extra_candidates, path);
   }
@@ -292,6 +296,9 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
     attributes.inverse_intrinsics = hdf5::ReadStringAttribute(file, kInverseIntrinsics, path);
     if (hdf5::HasAttribute(file, kConfidenceScale, path)) {
       attributes.confidence_scale = hdf5::ReadStringAttribute(file, kConfidenceScale, path);
+    }
+    if (hdf5::HasAttribute(file, kCrossCheckPixels, path)) {
+      attributes.cross_check_pixels = hdf5::ReadFloatAttribute(file, kCrossCheckPixels, path);
     }
   }
   if (hdf5::HasAttribute(file, "matcher", path)) {

@@ -97,6 +97,13 @@ class ExtraCandidatesOnSample : public ::testing::Test {
 TEST_F(ExtraCandidatesOnSample, TheSyntheticTruthAloneWithNoSweepIsTheTruth) {
   EXPECT_EQ(RunDepthHints(job + " --no-sweep --out " + (dir / "x.h5").string(), &output), 1);
   EXPECT_NE(output.find("--no-sweep requires --extra-candidates"), std::string::npos) << output;
+  EXPECT_EQ(RunDepthHints(job + " --extra-candidates " + candidates.string() +
+                              " --holes cross-check --out " + (dir / "x.h5").string(),
+                          &output),
+            1);
+  EXPECT_NE(output.find("the cross-check (--cross-check, --holes cross-check) fuses the sweep"),
+            std::string::npos)
+      << output;
   ASSERT_EQ(RunDepthHints(job + " --extra-candidates " + candidates.string() +
                               " --no-sweep --out " + (dir / "alone.h5").string(),
                           &output),
