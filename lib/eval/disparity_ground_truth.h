@@ -8,20 +8,12 @@
 
 namespace depth_hints {
 
-// KITTI's 16-bit grey PNG maps, value / 256 with 0 = none: stereo 2012/2015 disp_occ_0 and
-// disp_noc_0 (disparity in pixels), depth completion's velodyne_raw and groundtruth (metres).
-cv::Mat ReadKitti16BitPng(const std::string& path);
-
-// A one-channel PFM ("Pf"): rows stored bottom to top, byte order from the sign of the scale
-// (negative = little-endian); the scale's magnitude is not applied (Middlebury's files carry
-// 1/255 there, yet hold disparities in pixels; cv::imread would divide by it). Values as stored.
-cv::Mat ReadPfm(const std::string& path);
-
-// Middlebury 2014 disp0GT.pfm: disparity in pixels, infinity = none (becomes 0).
-cv::Mat ReadPfmDisparity(const std::string& path);
-
-// Middlebury 2005/2006 disp1.png at reduced size: 8-bit grey, disparity = value / scale, 0 = none
-// (scale 3 for ThirdSize, 2 for HalfSize, 1 for full size).
+// Each is the image/disparity_file.h reader named beside it (see there for the format).
+cv::Mat ReadKitti16BitPng(const std::string& path);  // ReadKitti16BitMap: KITTI 2015, depth maps
+cv::Mat ReadPfm(const std::string& path);            // ReadPfmValues
+cv::Mat ReadPfmDisparity(const std::string& path);   // ReadPfmDisparityMap: Middlebury disp0GT.pfm
+// ReadScaledPngMap: Middlebury 2005/2006 disp1.png at reduced size (scale 3 for ThirdSize, 2
+// for HalfSize, 1 for full size).
 cv::Mat ReadScaledPngDisparity(const std::string& path, double scale);
 
 }  // namespace depth_hints
