@@ -158,11 +158,11 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
                                     hint_size),
             static_cast<uint8_t>(matcher.config().settings.size())};
       }
-      const FusedHint hint =
-          checked_hints.empty()
-              ? MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
-                         &workspaces->local(), &timings, extra ? &*extra : nullptr)
-              : std::move(checked_hints[side]);
+      const FusedHint hint = checked_hints.empty()
+                                 ? MakeHint(pair, task->record.id.side, matcher, camera,
+                                            options.fusion, &workspaces->local(), &timings,
+                                            extra ? &*extra : nullptr, !options.no_sweep)
+                                 : std::move(checked_hints[side]);
       task->seconds.match = timings.match;
       task->seconds.fuse = timings.fuse;
       const auto encode_start = Clock::now();
