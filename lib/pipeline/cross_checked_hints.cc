@@ -38,7 +38,7 @@ std::vector<FusedHint> MakeCrossCheckedHints(
   std::vector<HintTimings> view_timings(views.size());
   tbb::parallel_for(size_t{0}, views.size(), [&](size_t view) {
     fused[view] = MakeHint(pair, views[view], matcher, camera, never_win, &workspaces->local(),
-                           &view_timings[view], nullptr, &candidates[view]);
+                           &view_timings[view], nullptr, true, &candidates[view]);
   });
   for (size_t view = 0; view < views.size(); ++view) {
     (*timings)[owner[view]].match += view_timings[view].match;

@@ -18,6 +18,7 @@
 #include "pipeline/generate_check.h"
 #include "pipeline/generate_job.h"
 #include "store/hint_store_writer.h"
+#include "store/store_attributes.h"
 #include "util/output_file.h"
 
 // The inputs of a `generate` job and their check: the options, the rows of its listing, the
@@ -276,6 +277,7 @@ Job PlanJob(const GenerateOptions& options) {
   if (!options.extra_candidates.empty()) {
     attributes.extra_candidates =
         fs::absolute(options.extra_candidates).lexically_normal().string();
+    attributes.extra_candidates_only = options.no_sweep;
   }
   if (options.layout) {
     attributes.source_root = fs::absolute(options.layout_root).string();

@@ -28,6 +28,7 @@
 #include "store/hint_journal.h"
 #include "store/hint_store_reader.h"
 #include "store/hint_store_writer.h"
+#include "store/store_attributes.h"
 #include "store/store_identity.h"
 #include "util/memory.h"
 #include "util/output_file.h"
@@ -157,11 +158,11 @@ void ComputePair(const GenerateOptions& options, const SweepMatcher& matcher,
                                     hint_size),
             static_cast<uint8_t>(matcher.config().settings.size())};
       }
-      const FusedHint hint =
-          checked_hints.empty()
-              ? MakeHint(pair, task->record.id.side, matcher, camera, options.fusion,
-                         &workspaces->local(), &timings, extra ? &*extra : nullptr)
-              : std::move(checked_hints[side]);
+      const FusedHint hint = checked_hints.empty()
+                                 ? MakeHint(pair, task->record.id.side, matcher, camera,
+                                            options.fusion, &workspaces->local(), &timings,
+                                            extra ? &*extra : nullptr, !options.no_sweep)
+                                 : std::move(checked_hints[side]);
       task->seconds.match = timings.match;
       task->seconds.fuse = timings.fuse;
       const auto encode_start = Clock::now();

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "dataset/input_text.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints {
 
@@ -30,7 +31,8 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
           {"confidence_scale", a.confidence_scale},
           {"cross_check_pixels", fmt::format("{:.9g}", a.cross_check_pixels)},
           {"codec", StoreCodecName(a.codec)},
-          {"extra_candidates", a.extra_candidates}};
+          {"extra_candidates", a.extra_candidates},
+          {"extra_candidates_only", a.extra_candidates_only ? "true" : "false"}};
 }
 
 std::string AttributeDifference(const StoreAttributes& a, const std::string& a_label,

@@ -10,6 +10,7 @@
 #include "dataset/input_text.h"
 #include "dataset/split_list.h"
 #include "image/image_io.h"
+#include "store/store_attributes.h"
 
 namespace depth_hints::store_schema {
 namespace {
@@ -63,6 +64,7 @@ constexpr char kConfidenceThreshold[] = "confidence_threshold";
 constexpr char kCrossCheckPixels[] = "cross_check_pixels";
 constexpr char kConfidenceScale[] = "confidence_scale";
 constexpr char kExtraCandidates[] = "extra_candidates";
+constexpr char kExtraCandidatesOnly[] = "extra_candidates_only";
 
 // The calibration columns of schema 2: where a record keeps each value, where the index keeps
 // each dataset.
@@ -234,6 +236,9 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
   if (!attributes.extra_candidates.empty()) {
     hdf5::WriteAttribute(file, kExtraCandidates, attributes.extra_candidates, path);
   }
+  if (attributes.extra_candidates_only) {
+    hdf5::WriteAttribute(file, kExtraCandidatesOnly, std::string("true"), path);
+  }
   hdf5::WriteAttribute(file, "created_utc", UtcNow(), path);
 }
 
@@ -302,6 +307,10 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
   }
   if (hdf5::HasAttribute(file, kExtraCandidates, path)) {
     attributes.extra_candidates = hdf5::ReadStringAttribute(file, kExtraCandidates, path);
+  }
+  if (hdf5::HasAttribute(file, kExtraCandidatesOnly, path)) {
+    attributes.extra_candidates_only =
+        hdf5::ReadStringAttribute(file, kExtraCandidatesOnly, path) == "true";
   }
   if (hdf5::HasAttribute(file, "codec", path)) {
     const std::string name = hdf5::ReadStringAttribute(file, "codec", path);
