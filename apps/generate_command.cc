@@ -477,8 +477,9 @@ void AddGenerateCommand(CLI::App& app, int* status) {
                    "what a pixel gets where a candidate without a disparity reprojects best: "
                    "'reference' no hint (as the reference), 'never-win' the best candidate with "
                    "one, 'confidence' as never-win, then no hint below --min-confidence, "
-                   "'cross-check' never-win's hints whose cross-check confidence is at least "
-                   "--min-confidence (docs/hint-modes.md)")
+                   "'cross-check' never-win's hints, a failing one replaced by the best candidate "
+                   "that agrees with the other view, kept where the cross-check confidence is at "
+                   "least --min-confidence (docs/hint-modes.md)")
       ->check(CLI::IsMember({"reference", "never-win", "confidence", "cross-check"}))
       ->capture_default_str();
   CLI::Option* extra_candidates =
@@ -513,7 +514,8 @@ void AddGenerateCommand(CLI::App& app, int* status) {
       ->add_option("--cross-check", args->cross_check,
                    "PX: drop hints that disagree by more than PX pixels with the other view's "
                    "hint at the matched pixel, where the frame's other side is in the job "
-                   "(default with --holes cross-check: 2; docs/hint-modes.md)")
+                   "(default with --holes cross-check: " +
+                       fmt::format("{:g}", kDefaultCrossCheckPixels) + "; docs/hint-modes.md)")
       ->check(CLI::Range(0.0, 1000.0));
   command
       ->add_option("--matcher", args->matcher,
