@@ -27,8 +27,8 @@ void AddBenchCommand(CLI::App& app, int* status) {
       ->capture_default_str();
   command->add_option("--images", o.max_images)->group("");  // its name before 0.3
   command->add_option("--size", args->size, "hint resolution WIDTHxHEIGHT")->capture_default_str();
-  command->add_option("--matcher", args->matcher, "the matcher of the pipeline run (b)")
-      ->check(CLI::IsMember({"native", "opencv"}))
+  AddChoiceOption<MatcherKind>(command, "--matcher", &args->matcher,
+                               "the matcher of the pipeline run (b)")
       ->capture_default_str();
   command->add_option("--threads", o.threads, "threads (0: all cores)")
       ->check(CountOrZero("all cores"))

@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "pipeline/stop_signals.h"
+#include "util/closed_set.h"
 
 namespace depth_hints::cli {
 
 // Exit statuses shared by all commands.
 constexpr int kExitOk = 0;
-constexpr int kExitError = 1;        // nothing or not all was done: bad options, I/O error
-constexpr int kExitSomeFailed = 3;   // the job ran, but some images failed (listed)
+constexpr int kExitError = 1;       // nothing or not all was done: bad options, I/O error
+constexpr int kExitSomeFailed = 3;  // the job ran, but some images failed (listed)
 // verify: the store is not whole (worst finding wins; each finding is listed).
 constexpr int kExitStoreIncomplete = 4;  // a generate did not finish: .partial/.journal, pending
 constexpr int kExitStoreDamaged = 5;     // unreadable, truncated, corrupt, index disagrees
@@ -71,6 +72,19 @@ CLI::Validator InExistingFolder();
 // The one --overwrite of every command that writes: replace an existing output this tool did not
 // make for the same job (an input of the run is never replaced; docs/bad-input.md).
 CLI::Option* AddOverwriteOption(CLI::App* command, bool* overwrite);
+
+// An option taking one name of a closed set (util/closed_set.h): CLI11 accepts only the
+// registry's names, and the help ends with each name and its description.
+template <typename Enum>
+CLI::Option* AddChoiceOption(CLI::App* command, const std::string& flag, std::string* name,
+                             std::string help) {
+  const char* separator = ": ";
+  for (const NamedValue<Enum>& entry : RegistryOf<Enum>()) {
+    help += separator + std::string(entry.name) + " " + entry.description;
+    separator = "; ";
+  }
+  return command->add_option(flag, *name, help)->check(CLI::IsMember(NamesOf<Enum>()));
+}
 
 // Parses "1024x320"; throws CLI::ValidationError.
 cv::Size ParseSize(const std::string& text);

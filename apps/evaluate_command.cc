@@ -147,9 +147,9 @@ void AddEvaluateCommand(CLI::App& app, int* status) {
                       "calib_*.txt, or the layout's root (default: the store's source root)");
   command
       ->add_option("--layout", args->layout,
-                   "the ground truth's layout: kitti-raw (LiDAR), kitti-2015, middlebury-2014 "
+                   "the ground truth's layout: kitti-raw (LiDAR) or that of a layout's store "
                    "(default: the layout the store was generated from, else kitti-raw)")
-      ->check(CLI::IsMember({"kitti-raw", "kitti-2015", "middlebury-2014"}));
+      ->check(CLI::IsMember(NamesOf<StereoLayout>()));
   command->add_flag("--per-setting", args->per_setting,
                     "also score each sweep setting alone (recomputes its SGBM disparity)");
   command

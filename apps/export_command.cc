@@ -30,13 +30,7 @@ void AddExportCommand(CLI::App& app, int* status) {
       "Write a store out in the reference's layout, for its Python trainer (npy) or as KITTI "
       "disparity PNGs (png16); exit 3 when some images of the store have no hint, each counted "
       "and the first 20 named");
-  std::vector<std::string> format_names;
-  for (const ExportFormatEntry& entry : kExportFormats) format_names.emplace_back(entry.name);
-  command
-      ->add_option("--format", args->format,
-                   "npy: float32 (1,H,W) depth, the reference's files; png16: KITTI disparity "
-                   "(uint16 = disparity x 256, 0 = no hint) and a JSON with the camera beside it")
-      ->check(CLI::IsMember(format_names))
+  AddChoiceOption<ExportFormat>(command, "--format", &args->format, "what each image becomes")
       ->capture_default_str();
   command->add_option("STORE", args->store, "hint store (.h5)")->required();
   command
@@ -49,7 +43,8 @@ void AddExportCommand(CLI::App& app, int* status) {
   command->callback([args, status] {
     const HintStoreReader store(args->store);
     const HintExport exported =
-        ExportHints(store, args->out_dir, *ParseExportFormat(args->format), args->overwrite);
+        ExportHints(store, args->out_dir, RequireValueNamed<ExportFormat>(args->format, "--format"),
+                    args->overwrite);
     size_t failed = 0;
     for (const size_t row : exported.without_hint) {
       failed += store.record(row).status == ImageStatus::kFailed;

@@ -324,7 +324,7 @@ void PrintSummary(const GenerateSummary& s) {
 // The layouts, one per line, for --help.
 std::string LayoutListing() {
   std::string listing = "Layouts (--layout NAME --root DIR):\n";
-  for (const StereoLayoutInfo& info : StereoLayouts()) {
+  for (const NamedValue<StereoLayout>& info : RegistryOf<StereoLayout>()) {
     listing += fmt::format("  {:<16} {}\n", info.name, info.description);
   }
   return listing +
@@ -383,7 +383,7 @@ int Run(GenerateArgs& args) {
   } else {
     options.sweep.settings = ParseSweepSettings(args.sweep);
   }
-  const HoleRule rule = *ParseHoleRule(args.holes);  // checked by CLI11
+  const HoleRule rule = RequireValueNamed<HoleRule>(args.holes, "--holes");
   const bool cross_check_rule = rule == HoleRule::kCrossCheck;
   options.fusion.holes = {
       rule, args.min_confidence.value_or(cross_check_rule ? kDefaultCrossCheckMinConfidence
@@ -395,9 +395,10 @@ int Run(GenerateArgs& args) {
                                "the cross-check (--cross-check, --holes cross-check) fuses the "
                                "sweep alone: give one or the other");
   }
-  options.fusion.confidence_signal = *ParseConfidenceSignal(args.confidence_signal);
+  options.fusion.confidence_signal =
+      RequireValueNamed<ConfidenceSignal>(args.confidence_signal, "--confidence-signal");
   options.matcher = ParseMatcherKind(args.matcher);
-  options.codec = *ParseStoreCodec(args.codec);  // checked by CLI11
+  options.codec = RequireValueNamed<StoreCodec>(args.codec, "--codec");
   options.tool_version = DEPTH_HINTS_VERSION;
   if (args.check) return RunCheck(options);
   options.shard = ChooseShard(args);
@@ -451,10 +452,8 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   CLI::Option* manifest =
       command->add_option("--manifest", o.manifest_path, "CSV of stereo pairs (see below)")
           ->excludes(kitti_root);
-  std::vector<std::string> layout_names;
-  for (const StereoLayoutInfo& info : StereoLayouts()) layout_names.push_back(info.name);
   command->add_option("--layout", args->layout, "a ready layout of stereo pairs (see below)")
-      ->check(CLI::IsMember(layout_names))
+      ->check(CLI::IsMember(NamesOf<StereoLayout>()))
       ->excludes(manifest);
   command->add_option("--root", args->root, "the folder --layout is found in");
   command->add_option("--sides", args->sides, "the images of each pair to make hints for")
@@ -472,14 +471,9 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   command->add_option("--sweep", args->sweep,
                       "SGBM settings BLOCKxDISPARITIES,... (default: the reference's 12, their "
                       "disparity counts scaled by hint width / 1024)");
-  command
-      ->add_option("--holes", args->holes,
-                   "what a pixel gets where a candidate without a disparity reprojects best: "
-                   "'reference' no hint (as the reference), 'never-win' the best candidate with "
-                   "one, 'confidence' as never-win, then no hint below --min-confidence, "
-                   "'cross-check' never-win's hints whose cross-check confidence is at least "
-                   "--min-confidence (docs/hint-modes.md)")
-      ->check(CLI::IsMember({"reference", "never-win", "confidence", "cross-check"}))
+  AddChoiceOption<HoleRule>(command, "--holes", &args->holes,
+                            "what a pixel gets where a candidate without a disparity reprojects "
+                            "best (docs/hint-modes.md)")
       ->capture_default_str();
   CLI::Option* extra_candidates =
       command
@@ -496,11 +490,9 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   command->add_flag("--keep-confidence", o.fusion.keep_confidence,
                     "also store each pixel's confidence (/hints/confidence, uint8, 0 = no hint, "
                     "1..255 higher = more likely right)");
-  command
-      ->add_option("--confidence-signal", args->confidence_signal,
-                   "what the confidence is made from (docs/hint-modes.md has the curves)")
-      ->check(CLI::IsMember({"loss", "margin", "identity-margin", "hole-margin", "agreement",
-                             "combined", "combined-hole"}))
+  AddChoiceOption<ConfidenceSignal>(
+      command, "--confidence-signal", &args->confidence_signal,
+      "what the confidence is made from (docs/hint-modes.md has the curves)")
       ->capture_default_str();
   command
       ->add_option("--min-confidence", args->min_confidence,
@@ -515,10 +507,7 @@ void AddGenerateCommand(CLI::App& app, int* status) {
                    "hint at the matched pixel, where the frame's other side is in the job "
                    "(default with --holes cross-check: 2; docs/hint-modes.md)")
       ->check(CLI::Range(0.0, 1000.0));
-  command
-      ->add_option("--matcher", args->matcher,
-                   "SGBM code: native (ours) or opencv; the same bits (docs/matcher.md)")
-      ->check(CLI::IsMember({"native", "opencv"}))
+  AddChoiceOption<MatcherKind>(command, "--matcher", &args->matcher, "SGBM code (docs/matcher.md)")
       ->capture_default_str();
   command->add_option("--threads", o.threads, "worker threads (0: all cores)")
       ->check(CountOrZero("all cores"))
@@ -531,12 +520,8 @@ void AddGenerateCommand(CLI::App& app, int* status) {
       ->capture_default_str();
   command->add_option("--deflate-level", o.deflate_level, "store compression 0..9")
       ->capture_default_str();
-  command
-      ->add_option("--codec", args->codec,
-                   "compression of the disparity: deflate (shuffle + deflate, read by every "
-                   "h5py) or szip (smaller and faster to read, needs an HDF5 with SZIP; "
-                   "docs/store-format.md)")
-      ->check(CLI::IsMember({"deflate", "szip"}))
+  AddChoiceOption<StoreCodec>(command, "--codec", &args->codec,
+                              "compression of the disparity (docs/store-format.md)")
       ->capture_default_str();
   command
       ->add_option("--log-interval", args->log_interval,

@@ -94,12 +94,9 @@ void AddMergeCommand(CLI::App& app, int* status) {
       ->check(InExistingFolder());
   command->add_option("shards", args->shard_paths,
                       "shard stores (default: every <out stem>.shard-K-of-N.h5 beside --out)");
-  command
-      ->add_option("--codec", args->codec,
-                   "compress the merged store with this codec (as generate --codec), decoding "
-                   "and encoding every image again (default: copy the shards' chunks)")
-      ->check(
-          CLI::IsMember({StoreCodecName(StoreCodec::kDeflate), StoreCodecName(StoreCodec::kSzip)}));
+  AddChoiceOption<StoreCodec>(command, "--codec", &args->codec,
+                              "compress the merged store with this codec, decoding and encoding "
+                              "every image again (default: copy the shards' chunks)");
   command
       ->add_option("--deflate-level", args->deflate_level,
                    "deflate level 0..9 of the images encoded again (given alone: every image "
@@ -110,7 +107,7 @@ void AddMergeCommand(CLI::App& app, int* status) {
     const std::vector<std::string> shards =
         args->shard_paths.empty() ? DiscoverShards(args->out_path) : args->shard_paths;
     MergeCoding coding;
-    if (!args->codec.empty()) coding.codec = ParseStoreCodec(args->codec);
+    if (!args->codec.empty()) coding.codec = RequireValueNamed<StoreCodec>(args->codec, "--codec");
     coding.deflate_level = args->deflate_level;
     const MergeSummary summary = MergeShardStores(shards, args->out_path, coding, args->overwrite);
     fmt::print("merge: {} shards, {} images: {} done, {} failed -> {} ({:.1f} MB{})\n",

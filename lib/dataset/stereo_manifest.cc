@@ -7,29 +7,27 @@
 
 namespace depth_hints {
 
-const std::vector<StereoLayoutInfo>& StereoLayouts() {
-  static const std::vector<StereoLayoutInfo> layouts = {
-      {StereoLayout::kKittiRaw, "kitti-raw",
-       "KITTI raw: <root>/<date>/<drive>/image_02|03/data/<frame>.png|jpg, images from --split"},
-      {StereoLayout::kKitti2015, "kitti-2015",
-       "KITTI 2015 stereo: <root>/training|testing/image_2|image_3/<name>.png"},
-      {StereoLayout::kMiddlebury2014, "middlebury-2014",
-       "Middlebury 2014: every <root>/.../<scene>/ with im0.png, im1.png (calib.txt)"}};
-  return layouts;
-}
-
-std::optional<StereoLayout> FindStereoLayout(std::string_view name) {
-  for (const StereoLayoutInfo& info : StereoLayouts()) {
-    if (name == info.name) return info.layout;
-  }
-  return std::nullopt;
-}
-
-const char* StereoLayoutName(StereoLayout layout) {
-  for (const StereoLayoutInfo& info : StereoLayouts()) {
-    if (info.layout == layout) return info.name;
-  }
-  return "?";
+template <>
+const Registry<StereoLayout>& RegistryOf<StereoLayout>() {
+  using Entry = NamedValue<StereoLayout>;
+  static const Registry<StereoLayout> registry =
+      MakeRegistry<StereoLayout>([](StereoLayout layout) {
+        switch (layout) {
+          case StereoLayout::kKittiRaw:
+            return Entry{layout, "kitti-raw",
+                         "KITTI raw: <root>/<date>/<drive>/image_02|03/data/<frame>.png|jpg, "
+                         "images from --split"};
+          case StereoLayout::kKitti2015:
+            return Entry{layout, "kitti-2015",
+                         "KITTI 2015 stereo: <root>/training|testing/image_2|image_3/<name>.png"};
+          case StereoLayout::kMiddlebury2014:
+            return Entry{layout, "middlebury-2014",
+                         "Middlebury 2014: every <root>/.../<scene>/ with im0.png, im1.png "
+                         "(calib.txt)"};
+        }
+        return Entry{};
+      });
+  return registry;
 }
 
 namespace {

@@ -13,6 +13,7 @@
 
 #include "dataset/image_id.h"
 #include "dataset/stereo_calibration.h"
+#include "util/closed_set.h"
 
 namespace depth_hints {
 
@@ -45,16 +46,14 @@ struct StereoManifest {
 
 enum class StereoLayout { kKittiRaw, kKitti2015, kMiddlebury2014 };
 
-struct StereoLayoutInfo {
-  StereoLayout layout;
-  const char* name;         // as given to --layout
-  const char* description;  // one line for --help
-};
-
-// Every layout, in --help order.
-const std::vector<StereoLayoutInfo>& StereoLayouts();
-std::optional<StereoLayout> FindStereoLayout(std::string_view name);
-const char* StereoLayoutName(StereoLayout layout);
+// The registry (util/closed_set.h): each layout's name as given to --layout ("kitti-raw",
+// "kitti-2015", "middlebury-2014") and one line for --help.
+template <>
+const Registry<StereoLayout>& RegistryOf<StereoLayout>();
+inline std::optional<StereoLayout> FindStereoLayout(std::string_view name) {
+  return ValueNamed<StereoLayout>(name);
+}
+inline const char* StereoLayoutName(StereoLayout layout) { return NameOf(layout); }
 // "<layout> layout of <root>": what a store made from a scanned layout records as its listing;
 // LayoutOfListing reads the layout back (nullopt for any other text).
 std::string LayoutListing(StereoLayout layout, const std::string& root);

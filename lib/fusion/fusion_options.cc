@@ -2,26 +2,25 @@
 
 namespace depth_hints {
 
-const char* HoleRuleName(HoleRule rule) {
-  switch (rule) {
-    case HoleRule::kReference:
-      return "reference";
-    case HoleRule::kNeverWin:
-      return "never-win";
-    case HoleRule::kConfidence:
-      return "confidence";
-    case HoleRule::kCrossCheck:
-      return "cross-check";
-  }
-  return "";
-}
-
-std::optional<HoleRule> ParseHoleRule(const std::string& name) {
-  for (HoleRule rule :
-       {HoleRule::kReference, HoleRule::kNeverWin, HoleRule::kConfidence, HoleRule::kCrossCheck}) {
-    if (name == HoleRuleName(rule)) return rule;
-  }
-  return std::nullopt;
+template <>
+const Registry<HoleRule>& RegistryOf<HoleRule>() {
+  static const Registry<HoleRule> registry = MakeRegistry<HoleRule>([](HoleRule rule) {
+    switch (rule) {
+      case HoleRule::kReference:
+        return NamedValue<HoleRule>{rule, "reference", "no hint (as the reference)"};
+      case HoleRule::kNeverWin:
+        return NamedValue<HoleRule>{rule, "never-win", "the best candidate with a disparity"};
+      case HoleRule::kConfidence:
+        return NamedValue<HoleRule>{rule, "confidence",
+                                    "as never-win, then no hint below --min-confidence"};
+      case HoleRule::kCrossCheck:
+        return NamedValue<HoleRule>{
+            rule, "cross-check",
+            "never-win's hints whose cross-check confidence is at least --min-confidence"};
+    }
+    return NamedValue<HoleRule>{};
+  });
+  return registry;
 }
 
 bool HolesCompete(HoleRule rule) {
@@ -52,32 +51,31 @@ HolePolicy RecordedHolePolicy(const HolePolicy& policy) {
   return {policy.rule, NeedsConfidence(policy.rule) ? policy.min_confidence : 0};
 }
 
-const char* ConfidenceSignalName(ConfidenceSignal signal) {
-  switch (signal) {
-    case ConfidenceSignal::kLoss:
-      return "loss";
-    case ConfidenceSignal::kMargin:
-      return "margin";
-    case ConfidenceSignal::kIdentityMargin:
-      return "identity-margin";
-    case ConfidenceSignal::kHoleMargin:
-      return "hole-margin";
-    case ConfidenceSignal::kAgreement:
-      return "agreement";
-    case ConfidenceSignal::kCombined:
-      return "combined";
-    case ConfidenceSignal::kCombinedHole:
-      return "combined-hole";
-  }
-  return "";
-}
-
-std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name) {
-  for (size_t k = 0; k < kConfidenceSignalCount; ++k) {
-    const auto signal = static_cast<ConfidenceSignal>(k);
-    if (name == ConfidenceSignalName(signal)) return signal;
-  }
-  return std::nullopt;
+template <>
+const Registry<ConfidenceSignal>& RegistryOf<ConfidenceSignal>() {
+  using Entry = NamedValue<ConfidenceSignal>;
+  static const Registry<ConfidenceSignal> registry =
+      MakeRegistry<ConfidenceSignal>([](ConfidenceSignal signal) {
+        switch (signal) {
+          case ConfidenceSignal::kLoss:
+            return Entry{signal, "loss", "the winner's loss"};
+          case ConfidenceSignal::kMargin:
+            return Entry{signal, "margin", "the best loss of another disparity minus the winner's"};
+          case ConfidenceSignal::kIdentityMargin:
+            return Entry{signal, "identity-margin",
+                         "the unwarped other image's loss minus the winner's"};
+          case ConfidenceSignal::kHoleMargin:
+            return Entry{signal, "hole-margin", "the best hole's loss minus the winner's"};
+          case ConfidenceSignal::kAgreement:
+            return Entry{signal, "agreement", "SGBM runs within 1 px of the winner"};
+          case ConfidenceSignal::kCombined:
+            return Entry{signal, "combined", "agreement, then the loss within it"};
+          case ConfidenceSignal::kCombinedHole:
+            return Entry{signal, "combined-hole", "combined, raised where a hole loses"};
+        }
+        return Entry{};
+      });
+  return registry;
 }
 
 }  // namespace depth_hints

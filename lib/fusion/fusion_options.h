@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "util/closed_set.h"
 #include "util/cpu_features.h"
 
 namespace depth_hints {
@@ -44,13 +45,20 @@ enum class ConfidenceSignal {
 // How many signals there are (the last enumerator + 1).
 constexpr size_t kConfidenceSignalCount = static_cast<size_t>(ConfidenceSignal::kCombinedHole) + 1;
 
-// "reference", "never-win", "confidence", "cross-check"; and back (nullopt for another name).
-const char* HoleRuleName(HoleRule rule);
-std::optional<HoleRule> ParseHoleRule(const std::string& name);
-// "loss", "margin", "identity-margin", "hole-margin", "agreement", "combined", "combined-hole";
-// and back.
-const char* ConfidenceSignalName(ConfidenceSignal signal);
-std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name);
+// The registries (util/closed_set.h): "reference", "never-win", "confidence", "cross-check";
+// "loss", "margin", "identity-margin", "hole-margin", "agreement", "combined", "combined-hole".
+template <>
+const Registry<HoleRule>& RegistryOf<HoleRule>();
+template <>
+const Registry<ConfidenceSignal>& RegistryOf<ConfidenceSignal>();
+inline const char* HoleRuleName(HoleRule rule) { return NameOf(rule); }
+inline std::optional<HoleRule> ParseHoleRule(const std::string& name) {
+  return ValueNamed<HoleRule>(name);
+}
+inline const char* ConfidenceSignalName(ConfidenceSignal signal) { return NameOf(signal); }
+inline std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name) {
+  return ValueNamed<ConfidenceSignal>(name);
+}
 
 // A hole rule with its parameters: what a fusion applies and a store records (store_schema.cc
 // writes and reads it, as the root attributes hole_rule and confidence_threshold).

@@ -22,14 +22,18 @@ cv::Ptr<cv::StereoSGBM> CreateMatcher(const SweepConfig& config, int setting) {
 
 }  // namespace
 
-const char* MatcherName(MatcherKind kind) {
-  return kind == MatcherKind::kNative ? "native" : "opencv";
-}
-
-MatcherKind ParseMatcherKind(const std::string& text) {
-  if (text == "native") return MatcherKind::kNative;
-  if (text == "opencv") return MatcherKind::kOpenCv;
-  throw std::invalid_argument("unknown matcher '" + text + "' (expected native or opencv)");
+template <>
+const Registry<MatcherKind>& RegistryOf<MatcherKind>() {
+  static const Registry<MatcherKind> registry = MakeRegistry<MatcherKind>([](MatcherKind kind) {
+    switch (kind) {
+      case MatcherKind::kOpenCv:
+        return NamedValue<MatcherKind>{kind, "opencv", "OpenCV's StereoSGBM"};
+      case MatcherKind::kNative:
+        return NamedValue<MatcherKind>{kind, "native", "ours: the same bits, faster"};
+    }
+    return NamedValue<MatcherKind>{};
+  });
+  return registry;
 }
 
 SweepPlan PlanSweep(const SweepConfig& config) {

@@ -14,6 +14,7 @@
 #include "dataset/image_id.h"
 #include "stereo/native_sgbm.h"
 #include "stereo/sweep_config.h"
+#include "util/closed_set.h"
 
 namespace depth_hints {
 
@@ -21,9 +22,14 @@ namespace depth_hints {
 // matcher cannot reproduce exactly (NativeSweep::Handles) go to OpenCV either way.
 enum class MatcherKind { kOpenCv, kNative };
 constexpr MatcherKind kDefaultMatcher = MatcherKind::kNative;
-const char* MatcherName(MatcherKind kind);  // "opencv" | "native"
+// The registry (util/closed_set.h): "opencv", "native".
+template <>
+const Registry<MatcherKind>& RegistryOf<MatcherKind>();
+inline const char* MatcherName(MatcherKind kind) { return NameOf(kind); }
 // Throws std::invalid_argument naming the text when it is neither name.
-MatcherKind ParseMatcherKind(const std::string& text);
+inline MatcherKind ParseMatcherKind(const std::string& text) {
+  return RequireValueNamed<MatcherKind>(text, "matcher");
+}
 
 // Which settings of a sweep share one matcher run.
 struct SweepPlan {

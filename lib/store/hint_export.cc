@@ -12,25 +12,40 @@
 
 namespace depth_hints {
 
-const ExportFormatEntry& ExportFormatOf(ExportFormat format) {
-  for (const ExportFormatEntry& entry : kExportFormats) {
-    if (entry.format == format) return entry;
-  }
-  throw std::invalid_argument("unknown export format");
+template <>
+const Registry<ExportFormat>& RegistryOf<ExportFormat>() {
+  static const Registry<ExportFormat> registry =
+      MakeRegistry<ExportFormat>([](ExportFormat format) {
+        switch (format) {
+          case ExportFormat::kNpy:
+            return NamedValue<ExportFormat>{format, "npy",
+                                            "float32 (1,H,W) depth, the reference's files"};
+          case ExportFormat::kPng16:
+            return NamedValue<ExportFormat>{
+                format, "png16",
+                "KITTI disparity (uint16 = disparity x 256, 0 = no hint) and a JSON with the "
+                "camera beside it"};
+        }
+        return NamedValue<ExportFormat>{};
+      });
+  return registry;
 }
 
-std::optional<ExportFormat> ParseExportFormat(const std::string& name) {
-  for (const ExportFormatEntry& entry : kExportFormats) {
-    if (name == entry.name) return entry.format;
+const char* ExportExtension(ExportFormat format) {
+  switch (format) {
+    case ExportFormat::kNpy:
+      return ".npy";
+    case ExportFormat::kPng16:
+      return ".png";
   }
-  return std::nullopt;
+  return "";
 }
 
 HintExport ExportHints(const HintStoreReader& store, const std::string& out_dir,
                        ExportFormat format, bool overwrite) {
   namespace fs = std::filesystem;
   HintExport result;
-  const std::string extension = ExportFormatOf(format).extension;
+  const std::string extension = ExportExtension(format);
   std::vector<size_t> done;
   std::unordered_map<std::string, size_t> row_of_file;
   for (size_t row = 0; row < store.size(); ++row) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "store/hint_store_reader.h"
+#include "util/closed_set.h"
 
 namespace depth_hints {
 
@@ -16,18 +17,11 @@ enum class ExportFormat {
            // with the camera (png16_export.h)
 };
 
-// The name `export --format` takes and the file extension of each format.
-struct ExportFormatEntry {
-  ExportFormat format;
-  const char* name;
-  const char* extension;
-};
-inline constexpr ExportFormatEntry kExportFormats[] = {
-    {ExportFormat::kNpy, "npy", ".npy"},
-    {ExportFormat::kPng16, "png16", ".png"},
-};
-const ExportFormatEntry& ExportFormatOf(ExportFormat format);
-std::optional<ExportFormat> ParseExportFormat(const std::string& name);
+// The registry (util/closed_set.h) of the names `export --format` takes: "npy", "png16".
+template <>
+const Registry<ExportFormat>& RegistryOf<ExportFormat>();
+// ".npy", ".png".
+const char* ExportExtension(ExportFormat format);
 
 struct HintExport {
   size_t written = 0;                // images written, one per done row

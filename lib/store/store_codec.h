@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "util/closed_set.h"
+
 namespace depth_hints {
 
 // How the hint chunks are compressed, root attribute `codec`. Readers need not care: HDF5
@@ -17,13 +19,24 @@ enum class StoreCodec {
   kSzip,
 };
 
-inline const char* StoreCodecName(StoreCodec codec) {
-  return codec == StoreCodec::kSzip ? "szip" : "deflate";
+// The registry (util/closed_set.h): "deflate", "szip".
+template <>
+inline const Registry<StoreCodec>& RegistryOf<StoreCodec>() {
+  static const Registry<StoreCodec> registry = MakeRegistry<StoreCodec>([](StoreCodec codec) {
+    switch (codec) {
+      case StoreCodec::kDeflate:
+        return NamedValue<StoreCodec>{codec, "deflate", "shuffle + deflate, read by every h5py"};
+      case StoreCodec::kSzip:
+        return NamedValue<StoreCodec>{codec, "szip",
+                                      "smaller and faster to read, needs an HDF5 with SZIP"};
+    }
+    return NamedValue<StoreCodec>{};
+  });
+  return registry;
 }
+inline const char* StoreCodecName(StoreCodec codec) { return NameOf(codec); }
 inline std::optional<StoreCodec> ParseStoreCodec(const std::string& name) {
-  if (name == "deflate") return StoreCodec::kDeflate;
-  if (name == "szip") return StoreCodec::kSzip;
-  return std::nullopt;
+  return ValueNamed<StoreCodec>(name);
 }
 
 }  // namespace depth_hints

@@ -11,16 +11,16 @@ TEST(StereoLayout, Names) {
   EXPECT_EQ(FindStereoLayout("kitti-2015"), StereoLayout::kKitti2015);
   EXPECT_EQ(FindStereoLayout("middlebury-2014"), StereoLayout::kMiddlebury2014);
   EXPECT_FALSE(FindStereoLayout("middlebury"));
-  for (const StereoLayoutInfo& info : StereoLayouts()) {
-    EXPECT_EQ(FindStereoLayout(StereoLayoutName(info.layout)), info.layout);
+  for (const NamedValue<StereoLayout>& info : RegistryOf<StereoLayout>()) {
+    EXPECT_EQ(FindStereoLayout(StereoLayoutName(info.value)), info.value);
   }
-  EXPECT_EQ(StereoLayouts().size(), 3u);
+  EXPECT_EQ(RegistryOf<StereoLayout>().size(), 3u);
 }
 
 // A store records its layout in its listing text; evaluate reads it back from there.
 TEST(StereoLayout, ListingNamesItsLayout) {
-  for (const StereoLayoutInfo& info : StereoLayouts()) {
-    EXPECT_EQ(LayoutOfListing(LayoutListing(info.layout, "/data/a layout of b")), info.layout);
+  for (const NamedValue<StereoLayout>& info : RegistryOf<StereoLayout>()) {
+    EXPECT_EQ(LayoutOfListing(LayoutListing(info.value, "/data/a layout of b")), info.value);
   }
   EXPECT_FALSE(LayoutOfListing("/data/splits/eigen_full/train_files.txt"));
   EXPECT_FALSE(LayoutOfListing("kitti-2016 layout of /data"));
