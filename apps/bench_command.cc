@@ -12,7 +12,7 @@ void AddBenchCommand(CLI::App& app, int* status) {
   struct Args {
     BenchmarkOptions options;
     std::string size = "1024x320";
-    std::string matcher = MatcherName(kDefaultMatcher);
+    std::string matcher = NameOf(kDefaultMatcher);
   };
   auto args = std::make_shared<Args>();
   BenchmarkOptions& o = args->options;
@@ -43,7 +43,7 @@ void AddBenchCommand(CLI::App& app, int* status) {
   AddOverwriteOption(command, &o.overwrite);
   command->callback([args, status] {
     args->options.hint_size = ParseSize(args->size);
-    args->options.matcher = ParseMatcherKind(args->matcher);
+    args->options.matcher = RequireValueNamed<MatcherKind>(args->matcher, "matcher");
     const BenchmarkResult r = RunBenchmark(args->options);
     fmt::print("bench: {} images at {}, {} distinct SGBM runs each, {} threads\n", r.images,
                args->size, r.runs_per_image, r.threads);

@@ -101,7 +101,7 @@ int EvaluateHints(const EvaluateArgs& args) {
   if (!args.quiet) progress.emplace("evaluate", store.size());
   const std::optional<StereoLayout> layout = args.layout.empty()
                                                  ? LayoutOfListing(store.attributes().split_path)
-                                                 : FindStereoLayout(args.layout);
+                                                 : ValueNamed<StereoLayout>(args.layout);
   if (args.confidence) {
     return EvaluateConfidence(args, store, layout.value_or(StereoLayout::kKittiRaw),
                               progress ? &*progress : nullptr);

@@ -36,11 +36,11 @@ struct GenerateArgs {
   std::string image_ext = "auto";
   std::string sweep;
   std::string holes = "reference";
-  std::string confidence_signal = ConfidenceSignalName(ConfidenceSignal::kCombinedHole);
+  std::string confidence_signal = NameOf(ConfidenceSignal::kCombinedHole);
   std::optional<int> min_confidence;  // default: kDefaultMinConfidence, of cross-check its own
   std::optional<float> cross_check;
-  std::string matcher = MatcherName(kDefaultMatcher);
-  std::string codec = StoreCodecName(StoreCodec::kDeflate);
+  std::string matcher = NameOf(kDefaultMatcher);
+  std::string codec = NameOf(StoreCodec::kDeflate);
   std::string shard;    // "K/N", "off", or empty: from the environment
   int shard_count = 0;  // for JOB_COMPLETION_INDEX
   double log_interval = 30.0;
@@ -340,7 +340,7 @@ void ChooseInputs(GenerateArgs& args) {
     throw CLI::ValidationError("--layout", "--layout and --root go together");
   }
   if (!args.layout.empty()) {
-    const std::optional<StereoLayout> layout = FindStereoLayout(args.layout);
+    const std::optional<StereoLayout> layout = ValueNamed<StereoLayout>(args.layout);
     if (layout == StereoLayout::kKittiRaw) {
       if (!options.kitti_root.empty()) {
         throw CLI::ValidationError("--layout", "give --layout kitti-raw --root or --kitti-root");
@@ -397,7 +397,7 @@ int Run(GenerateArgs& args) {
   }
   options.fusion.confidence_signal =
       RequireValueNamed<ConfidenceSignal>(args.confidence_signal, "--confidence-signal");
-  options.matcher = ParseMatcherKind(args.matcher);
+  options.matcher = RequireValueNamed<MatcherKind>(args.matcher, "matcher");
   options.codec = RequireValueNamed<StoreCodec>(args.codec, "--codec");
   options.tool_version = DEPTH_HINTS_VERSION;
   if (args.check) return RunCheck(options);

@@ -35,13 +35,13 @@ constexpr std::string_view kLayoutListingSeparator = " layout of ";
 }  // namespace
 
 std::string LayoutListing(StereoLayout layout, const std::string& root) {
-  return std::string(StereoLayoutName(layout)) + std::string(kLayoutListingSeparator) + root;
+  return std::string(NameOf(layout)) + std::string(kLayoutListingSeparator) + root;
 }
 
 std::optional<StereoLayout> LayoutOfListing(const std::string& listing) {
   const size_t separator = listing.find(kLayoutListingSeparator);
   if (separator == std::string::npos) return std::nullopt;
-  return FindStereoLayout(std::string_view(listing).substr(0, separator));
+  return ValueNamed<StereoLayout>(std::string_view(listing).substr(0, separator));
 }
 
 StereoManifest ScanStereoLayout(StereoLayout layout, const std::string& root) {

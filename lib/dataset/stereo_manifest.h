@@ -50,10 +50,6 @@ enum class StereoLayout { kKittiRaw, kKitti2015, kMiddlebury2014 };
 // "kitti-2015", "middlebury-2014") and one line for --help.
 template <>
 const Registry<StereoLayout>& RegistryOf<StereoLayout>();
-inline std::optional<StereoLayout> FindStereoLayout(std::string_view name) {
-  return ValueNamed<StereoLayout>(name);
-}
-inline const char* StereoLayoutName(StereoLayout layout) { return NameOf(layout); }
 // "<layout> layout of <root>": what a store made from a scanned layout records as its listing;
 // LayoutOfListing reads the layout back (nullopt for any other text).
 std::string LayoutListing(StereoLayout layout, const std::string& root);

@@ -157,8 +157,7 @@ ConfidenceEvaluation EvaluateStoreConfidence(const HintStoreReader& store, Stere
 std::string ConfidenceProtocolDescription(StereoLayout layout, const std::string& root,
                                           const DepthProtocol& protocol) {
   if (layout == StereoLayout::kKittiRaw) return LidarProtocolDescription(protocol);
-  return fmt::format("ground-truth disparity of the {} layout under {}", StereoLayoutName(layout),
-                     root);
+  return fmt::format("ground-truth disparity of the {} layout under {}", NameOf(layout), root);
 }
 
 std::optional<std::vector<ConfidenceErrorCurve>> EvaluateImageConfidence(

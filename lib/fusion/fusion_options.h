@@ -51,14 +51,6 @@ template <>
 const Registry<HoleRule>& RegistryOf<HoleRule>();
 template <>
 const Registry<ConfidenceSignal>& RegistryOf<ConfidenceSignal>();
-inline const char* HoleRuleName(HoleRule rule) { return NameOf(rule); }
-inline std::optional<HoleRule> ParseHoleRule(const std::string& name) {
-  return ValueNamed<HoleRule>(name);
-}
-inline const char* ConfidenceSignalName(ConfidenceSignal signal) { return NameOf(signal); }
-inline std::optional<ConfidenceSignal> ParseConfidenceSignal(const std::string& name) {
-  return ValueNamed<ConfidenceSignal>(name);
-}
 
 // A hole rule with its parameters: what a fusion applies and a store records (store_schema.cc
 // writes and reads it, as the root attributes hole_rule and confidence_threshold).

@@ -272,7 +272,7 @@ Job PlanJob(const GenerateOptions& options) {
   }
   attributes.cross_check_pixels = options.cross_check_pixels;
   attributes.inverse_intrinsics = attributes.camera.WarpInverseIntrinsicsName();
-  attributes.matcher = MatcherName(options.matcher);
+  attributes.matcher = NameOf(options.matcher);
   attributes.codec = options.codec;
   if (!options.extra_candidates.empty()) {
     attributes.extra_candidates =

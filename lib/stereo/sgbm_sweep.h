@@ -25,11 +25,6 @@ constexpr MatcherKind kDefaultMatcher = MatcherKind::kNative;
 // The registry (util/closed_set.h): "opencv", "native".
 template <>
 const Registry<MatcherKind>& RegistryOf<MatcherKind>();
-inline const char* MatcherName(MatcherKind kind) { return NameOf(kind); }
-// Throws std::invalid_argument naming the text when it is neither name.
-inline MatcherKind ParseMatcherKind(const std::string& text) {
-  return RequireValueNamed<MatcherKind>(text, "matcher");
-}
 
 // Which settings of a sweep share one matcher run.
 struct SweepPlan {

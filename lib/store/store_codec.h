@@ -34,9 +34,5 @@ inline const Registry<StoreCodec>& RegistryOf<StoreCodec>() {
   });
   return registry;
 }
-inline const char* StoreCodecName(StoreCodec codec) { return NameOf(codec); }
-inline std::optional<StoreCodec> ParseStoreCodec(const std::string& name) {
-  return ValueNamed<StoreCodec>(name);
-}
 
 }  // namespace depth_hints

@@ -25,12 +25,12 @@ std::vector<std::pair<std::string, std::string>> AttributeValues(const StoreAttr
           {"source_root", a.source_root},
           {"split_path", a.split_path},
           {"split_sha256", a.split_sha256},
-          {"hole_rule", HoleRuleName(a.holes.rule)},
+          {"hole_rule", NameOf(a.holes.rule)},
           {"inverse_intrinsics", a.inverse_intrinsics},
           {"confidence_threshold", std::to_string(a.holes.min_confidence)},
           {"confidence_scale", a.confidence_scale},
           {"cross_check_pixels", fmt::format("{:.9g}", a.cross_check_pixels)},
-          {"codec", StoreCodecName(a.codec)},
+          {"codec", NameOf(a.codec)},
           {"extra_candidates", a.extra_candidates},
           {"extra_candidates_only", a.extra_candidates_only ? "true" : "false"}};
 }

@@ -178,7 +178,7 @@ std::string IndexStorageSha256(const IndexDatasets& index, const std::string& pa
 // The hole policy, the one place a store writes and reads it: hole_rule, and the parameters
 // its rule uses (confidence_threshold for "confidence").
 void WriteHolePolicy(hid_t file, const HolePolicy& policy, const std::string& path) {
-  hdf5::WriteAttribute(file, kHoleRule, std::string(HoleRuleName(policy.rule)), path);
+  hdf5::WriteAttribute(file, kHoleRule, std::string(NameOf(policy.rule)), path);
   if (NeedsConfidence(policy.rule)) {
     hdf5::WriteAttribute(file, kConfidenceThreshold, int32_t{policy.min_confidence}, path);
   }
@@ -186,7 +186,7 @@ void WriteHolePolicy(hid_t file, const HolePolicy& policy, const std::string& pa
 
 HolePolicy ReadHolePolicy(hid_t file, const std::string& path) {
   const std::string rule = hdf5::ReadStringAttribute(file, kHoleRule, path);
-  const std::optional<HoleRule> hole_rule = ParseHoleRule(rule);
+  const std::optional<HoleRule> hole_rule = ValueNamed<HoleRule>(rule);
   if (!hole_rule) {
     throw StoreError(path, fmt::format("bad hint store: unknown {} '{}'", kHoleRule, rule));
   }
@@ -223,7 +223,7 @@ void WriteAttributes(hid_t file, const StoreAttributes& attributes, const std::s
     hdf5::WriteAttribute(file, field.name, attributes.*field.member, path);
   }
   hdf5::WriteAttribute(file, "matcher", attributes.matcher, path);
-  hdf5::WriteAttribute(file, "codec", std::string(StoreCodecName(attributes.codec)), path);
+  hdf5::WriteAttribute(file, "codec", std::string(NameOf(attributes.codec)), path);
   hdf5::WriteAttribute(file, "align_corners", std::string("true"), path);
   WriteHolePolicy(file, attributes.holes, path);
   hdf5::WriteAttribute(file, kInverseIntrinsics, attributes.inverse_intrinsics, path);
@@ -314,7 +314,7 @@ StoreAttributes ReadAttributes(hid_t file, const std::string& path) {
   }
   if (hdf5::HasAttribute(file, "codec", path)) {
     const std::string name = hdf5::ReadStringAttribute(file, "codec", path);
-    const std::optional<StoreCodec> codec = ParseStoreCodec(name);
+    const std::optional<StoreCodec> codec = ValueNamed<StoreCodec>(name);
     if (!codec) throw StoreError(fmt::format("{}: bad hint store: unknown codec '{}'", path, name));
     attributes.codec = *codec;
   }

@@ -7,12 +7,12 @@ namespace depth_hints {
 namespace {
 
 TEST(StereoLayout, Names) {
-  EXPECT_EQ(FindStereoLayout("kitti-raw"), StereoLayout::kKittiRaw);
-  EXPECT_EQ(FindStereoLayout("kitti-2015"), StereoLayout::kKitti2015);
-  EXPECT_EQ(FindStereoLayout("middlebury-2014"), StereoLayout::kMiddlebury2014);
-  EXPECT_FALSE(FindStereoLayout("middlebury"));
+  EXPECT_EQ(ValueNamed<StereoLayout>("kitti-raw"), StereoLayout::kKittiRaw);
+  EXPECT_EQ(ValueNamed<StereoLayout>("kitti-2015"), StereoLayout::kKitti2015);
+  EXPECT_EQ(ValueNamed<StereoLayout>("middlebury-2014"), StereoLayout::kMiddlebury2014);
+  EXPECT_FALSE(ValueNamed<StereoLayout>("middlebury"));
   for (const NamedValue<StereoLayout>& info : RegistryOf<StereoLayout>()) {
-    EXPECT_EQ(FindStereoLayout(StereoLayoutName(info.value)), info.value);
+    EXPECT_EQ(ValueNamed<StereoLayout>(NameOf(info.value)), info.value);
   }
   EXPECT_EQ(RegistryOf<StereoLayout>().size(), 3u);
 }

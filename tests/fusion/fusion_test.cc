@@ -399,9 +399,9 @@ TEST(Fusion, EveryConfidenceSignalRisesWithItsEvidence) {
       return ConfidenceFromSignals(signal, {loss, margin, identity, identity, agreement}, 8);
     };
     const uint8_t low = c(0.3f, 0.f, -0.1f, 1), high = c(0.01f, 0.2f, 0.2f, 8);
-    EXPECT_GE(low, 1) << ConfidenceSignalName(signal);
-    EXPECT_GT(high, low) << ConfidenceSignalName(signal);
-    EXPECT_EQ(ParseConfidenceSignal(ConfidenceSignalName(signal)), signal);
+    EXPECT_GE(low, 1) << NameOf(signal);
+    EXPECT_GT(high, low) << NameOf(signal);
+    EXPECT_EQ(ValueNamed<ConfidenceSignal>(NameOf(signal)), signal);
     EXPECT_FALSE(ConfidenceScale(signal).empty());
   }
   // The combined signals order by agreement first.
@@ -475,8 +475,7 @@ TEST(Fusion, RowConfidenceEqualsThePixelConfidenceEverywhere) {
         const int expected = has_hint[x] ? ConfidenceFromSignals(signal, pixel, candidates) : 0;
         differing += confidence[x] != expected;
       }
-      EXPECT_EQ(differing, 0u) << ConfidenceSignalName(signal) << ", " << candidates
-                               << " candidates";
+      EXPECT_EQ(differing, 0u) << NameOf(signal) << ", " << candidates << " candidates";
     }
   }
 }
@@ -512,7 +511,7 @@ TEST(Fusion, BestKernelsGiveTheBaselineBits) {
           const FusedHint a = FuseCandidates(inputs, candidates);
           inputs.options.kernels = KernelIsa::kBaseline;
           const FusedHint b = FuseCandidates(inputs, candidates);
-          SCOPED_TRACE(std::string(HoleRuleName(rule)) + " " + ConfidenceSignalName(signal));
+          SCOPED_TRACE(std::string(NameOf(rule)) + " " + NameOf(signal));
           EXPECT_TRUE(SameBits(a.disparity, b.disparity));
           EXPECT_TRUE(SameBits(a.setting, b.setting));
           EXPECT_TRUE(SameBits(a.confidence, b.confidence));

@@ -128,7 +128,7 @@ print('h5py read', len(rows), 'rows')
       fmt::arg("source_root", PyString(attributes.source_root)),
       fmt::arg("split_path", PyString(attributes.split_path)),
       fmt::arg("split_sha256", PyString(attributes.split_sha256)),
-      fmt::arg("hole_rule", PyString(HoleRuleName(attributes.holes.rule))),
+      fmt::arg("hole_rule", PyString(NameOf(attributes.holes.rule))),
       fmt::arg("inverse_intrinsics", PyString(attributes.inverse_intrinsics)),
       fmt::arg("deflate_level", kDefaultDeflateLevel));
   std::string output;

@@ -318,7 +318,7 @@ std::vector<std::string> WriteShards(const fs::path& dir, size_t count,
 // into a garbage merged store, exit 0.
 TEST(StoreIntegrity, MergeDecodesAShardStoredWithAnotherPipeline) {
   for (const StoreCodec codec : {StoreCodec::kDeflate, StoreCodec::kSzip}) {
-    const fs::path dir = MakeScratchDir(std::string("merge_repacked_") + StoreCodecName(codec));
+    const fs::path dir = MakeScratchDir(std::string("merge_repacked_") + NameOf(codec));
     std::vector<FusedHint> hints;
     const std::vector<std::string> shards = WriteShards(dir, 2, &hints, codec);
     ReplaceDataset(shards[1], "/hints/disparity", H5T_STD_I16LE, H5T_NATIVE_INT16, 2, false, 9);
@@ -400,7 +400,7 @@ TEST(StoreCampaign, EveryBitFlipIsRefusedOrChangesNothingAReaderReturns) {
   const fs::path dir = MakeScratchDir("flip_campaign");
   for (const StoreCodec codec : {StoreCodec::kDeflate, StoreCodec::kSzip}) {
     Campaign campaign;
-    campaign.path = WriteDoneStore(dir, std::string(StoreCodecName(codec)) + ".h5", codec, 4, 8,
+    campaign.path = WriteDoneStore(dir, std::string(NameOf(codec)) + ".h5", codec, 4, 8,
                                    codec == StoreCodec::kDeflate);
     campaign.before = EverythingRead(campaign.path);
     std::mt19937 rng(codec == StoreCodec::kDeflate ? 11 : 12);
@@ -436,13 +436,12 @@ TEST(StoreCampaign, EveryBitFlipIsRefusedOrChangesNothingAReaderReturns) {
     }
     EXPECT_EQ(EverythingRead(campaign.path), campaign.before) << "the flips were not undone";
     EXPECT_TRUE(campaign.silent.empty())
-        << StoreCodecName(codec)
-        << ": read as other values: " << ::testing::PrintToString(campaign.silent);
+        << NameOf(codec) << ": read as other values: " << ::testing::PrintToString(campaign.silent);
     EXPECT_TRUE(campaign.unflagged.empty())
-        << StoreCodecName(codec)
+        << NameOf(codec)
         << ": verify saw no damage: " << ::testing::PrintToString(campaign.unflagged);
-    EXPECT_GT(campaign.refused, campaign.flips * 9 / 10) << StoreCodecName(codec);
-    std::cout << StoreCodecName(codec) << ": " << campaign.flips << " flips, " << campaign.refused
+    EXPECT_GT(campaign.refused, campaign.flips * 9 / 10) << NameOf(codec);
+    std::cout << NameOf(codec) << ": " << campaign.flips << " flips, " << campaign.refused
               << " refused by the reader and verify, " << campaign.unchanged
               << " changed nothing a reader returns\n";
   }

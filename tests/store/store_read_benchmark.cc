@@ -34,7 +34,7 @@ void ReadRows(benchmark::State& state, const std::string& path, const Read& read
     next = (next + 1) % rows.size();
   }
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel(StoreCodecName(store.attributes().codec));
+  state.SetLabel(NameOf(store.attributes().codec));
 }
 
 int RegisterStores() {
