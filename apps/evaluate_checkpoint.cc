@@ -4,7 +4,6 @@
 
 #include "commands.h"
 #include "store/hint_store_reader.h"
-#include "store/store_attributes.h"
 #include "train/network_evaluation.h"
 
 namespace depth_hints::cli {
@@ -12,7 +11,7 @@ namespace depth_hints::cli {
 int EvaluateCheckpoint(const CheckpointEvaluationArgs& args) {
   const HintStoreReader store(args.store);
   NetworkEvaluationOptions options;
-  options.kitti_root = args.kitti_root.empty() ? store.attributes().source_root : args.kitti_root;
+  options.kitti_root = args.kitti_root.empty() ? store.source_root() : args.kitti_root;
   options.truth = args.synthetic_truth ? GroundTruthSource::kSynthetic : GroundTruthSource::kLidar;
   options.protocol.garg_crop = !args.no_crop;
   options.median_scaling = args.median_scaling;

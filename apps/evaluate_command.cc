@@ -9,7 +9,6 @@
 #include "eval/confidence_evaluation.h"
 #include "eval/disparity_evaluation.h"
 #include "eval/store_evaluation.h"
-#include "store/store_attributes.h"
 
 namespace depth_hints::cli {
 
@@ -55,7 +54,7 @@ int ReportFailures(const ImageEvaluations& images) {
 int EvaluateDisparity(const EvaluateArgs& args, const HintStoreReader& store, StereoLayout layout,
                       ProgressReporter* progress) {
   const std::string root =
-      args.kitti_root.empty() ? store.attributes().source_root : args.kitti_root;
+      args.kitti_root.empty() ? store.source_root() : args.kitti_root;
   const DisparityEvaluation evaluation = EvaluateStoreDisparity(store, layout, root, progress);
   if (args.json) {
     fmt::print("{}\n", DisparityEvaluationJson(evaluation)
@@ -77,7 +76,7 @@ int EvaluateConfidence(const EvaluateArgs& args, const HintStoreReader& store, S
                                "--per-setting and --reference-hints");
   }
   const std::string root =
-      args.kitti_root.empty() ? store.attributes().source_root : args.kitti_root;
+      args.kitti_root.empty() ? store.source_root() : args.kitti_root;
   DepthProtocol protocol;
   protocol.garg_crop = !args.no_crop;
   const ConfidenceEvaluation evaluation =
@@ -100,7 +99,7 @@ int EvaluateHints(const EvaluateArgs& args) {
   std::optional<ProgressReporter> progress;
   if (!args.quiet) progress.emplace("evaluate", store.size());
   const std::optional<StereoLayout> layout = args.layout.empty()
-                                                 ? LayoutOfListing(store.attributes().split_path)
+                                                 ? LayoutOfListing(store.split_path())
                                                  : ValueNamed<StereoLayout>(args.layout);
   if (args.confidence) {
     return EvaluateConfidence(args, store, layout.value_or(StereoLayout::kKittiRaw),

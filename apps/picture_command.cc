@@ -13,7 +13,6 @@
 #include "report/base_image.h"
 #include "report/hint_picture.h"
 #include "store/hint_store_reader.h"
-#include "store/store_attributes.h"
 #include "util/output_file.h"
 
 namespace depth_hints::cli {
@@ -56,7 +55,7 @@ size_t ChosenRow(const HintStoreReader& store, const std::string& image) {
 // The hint of `row` in `units`, and the label of those units.
 std::pair<cv::Mat, std::string> HintValues(const HintStoreReader& store, size_t row,
                                            MapUnits units) {
-  const HintCamera& camera = store.attributes().camera;
+  const HintCamera& camera = store.camera();
   if (units == MapUnits::kDisparity) {
     return {store.ReadDisparity(row), fmt::format("px at {}x{}", camera.width, camera.height)};
   }
@@ -103,8 +102,8 @@ Picture DrawPicture(const PictureArgs& args, FileSet& inputs) {
   std::string title = fmt::format("{} (row {} of {})", ToString(record.id), row, args.store);
   if (!args.compare.empty()) {
     const HintStoreReader other(args.compare);
-    if (other.attributes().camera.width != store.attributes().camera.width ||
-        other.attributes().camera.height != store.attributes().camera.height) {
+    if (other.camera().width != store.camera().width ||
+        other.camera().height != store.camera().height) {
       throw std::runtime_error(
           fmt::format("{} holds hints of another size than {}", args.compare, args.store));
     }
@@ -117,11 +116,11 @@ Picture DrawPicture(const PictureArgs& args, FileSet& inputs) {
   std::optional<HintErrorMap> truth;
   if (!args.no_truth) {
     const std::string root =
-        args.kitti_root.empty() ? store.attributes().source_root : args.kitti_root;
+        args.kitti_root.empty() ? store.source_root() : args.kitti_root;
     try {
       truth = HintErrorAgainstTruth(
           store, row,
-          LayoutOfListing(store.attributes().split_path).value_or(StereoLayout::kKittiRaw), root);
+          LayoutOfListing(store.split_path()).value_or(StereoLayout::kKittiRaw), root);
     } catch (const GroundTruthError& error) {
       std::cerr << "picture: no ground-truth overlay: " << error.what() << "\n";
     } catch (const CalibrationError& error) {

@@ -10,7 +10,6 @@
 #include "eval/lidar_ground_truth.h"
 #include "eval/masked_pixels.h"
 #include "eval/store_evaluation.h"
-#include "store/store_attributes.h"
 
 namespace depth_hints {
 namespace {
@@ -109,7 +108,7 @@ ConfidenceEvaluation EvaluateStoreConfidence(const HintStoreReader& store, Stere
                                              ProgressReporter* progress) {
   RequireConfidence(store);
   ConfidenceEvaluation evaluation;
-  evaluation.confidence_scale = store.attributes().confidence_scale;
+  evaluation.confidence_scale = store.confidence_scale();
   evaluation.protocol = ConfidenceProtocolDescription(layout, root, protocol);
   const std::vector<std::string> errors = ErrorNames(layout);
   Collected collected;

@@ -13,7 +13,6 @@
 #include "eval/ground_truth_error.h"
 #include "eval/hint_depth.h"
 #include "eval/lidar_ground_truth.h"
-#include "store/store_attributes.h"
 
 namespace depth_hints {
 namespace {
@@ -43,7 +42,7 @@ cv::Mat GatherErrors(const cv::Mat& hint, const cv::Mat& truth, cv::Size hint_si
 std::optional<HintErrorMap> HintErrorAgainstTruth(const HintStoreReader& store, size_t row,
                                                   StereoLayout layout, const std::string& root) {
   const ImageRecord& record = store.record(row);
-  const HintCamera& camera = store.attributes().camera;
+  const HintCamera& camera = store.camera();
   const cv::Size hint_size(camera.width, camera.height);
   const cv::Mat raw = store.ReadHint(row).disparity;
   switch (layout) {

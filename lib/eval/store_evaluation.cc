@@ -11,7 +11,6 @@
 #include "eval/lidar_ground_truth.h"
 #include "image/stereo_pair.h"
 #include "stereo/sgbm_sweep.h"
-#include "store/store_attributes.h"
 
 namespace depth_hints {
 namespace {
@@ -32,8 +31,8 @@ class StoreEvaluator {
   StoreEvaluator(const HintStoreReader& store, const StoreEvaluationOptions& options)
       : store_(store),
         options_(options),
-        root_(options.kitti_root.empty() ? store.attributes().source_root : options.kitti_root),
-        matcher_(store.attributes().sweep),
+        root_(options.kitti_root.empty() ? store.source_root() : options.kitti_root),
+        matcher_(store.sweep()),
         calibrations_(root_) {}
 
   std::vector<std::string> Sources() const {
@@ -78,7 +77,7 @@ class StoreEvaluator {
       };
       image.scores.push_back(score_disparity(store_.ReadHint(row).disparity));
       if (options_.per_setting) {
-        const HintCamera& camera = store_.attributes().camera;
+        const HintCamera& camera = store_.camera();
         const StereoPair pair =
             LoadStereoPair(root_, record.id, cv::Size(camera.width, camera.height));
         for (const cv::Mat& run : matcher_.MatchAll(pair.left, pair.right, record.id.side)) {

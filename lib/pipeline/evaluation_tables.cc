@@ -6,7 +6,6 @@
 #include "eval/depth_evaluation.h"
 #include "eval/disparity_evaluation.h"
 #include "eval/store_evaluation.h"
-#include "store/store_attributes.h"
 
 namespace depth_hints {
 namespace {
@@ -66,7 +65,7 @@ std::vector<ReportTable> DisparityTables(const HintStoreReader& store, StereoLay
 
 std::vector<ReportTable> EvaluationTables(const HintStoreReader& store, const std::string& root) {
   const StereoLayout layout =
-      LayoutOfListing(store.attributes().split_path).value_or(StereoLayout::kKittiRaw);
+      LayoutOfListing(store.split_path()).value_or(StereoLayout::kKittiRaw);
   switch (layout) {
     case StereoLayout::kKittiRaw:
       return LidarTables(store, root);

@@ -7,14 +7,13 @@
 #include "dataset/csv_manifest.h"
 #include "dataset/kitti_layout.h"
 #include "dataset/stereo_manifest.h"
-#include "store/store_attributes.h"
 
 namespace depth_hints {
 
 namespace fs = std::filesystem;
 
 BaseImageFinder::BaseImageFinder(const HintStoreReader& store, std::string root)
-    : store_(store), root_(root.empty() ? store.attributes().source_root : std::move(root)) {}
+    : store_(store), root_(root.empty() ? store.source_root() : std::move(root)) {}
 
 BaseImage BaseImageFinder::Find(size_t row) {
   const ImageRecord& record = store_.record(row);
@@ -35,7 +34,7 @@ BaseImage BaseImageFinder::Find(size_t row) {
 BaseImage BaseImageFinder::FromLayoutOrManifest(const ImageRecord& record) {
   if (!scanned_) {
     scanned_ = true;
-    const std::string& listing = store_.attributes().split_path;
+    const std::string& listing = store_.split_path();
     try {
       StereoManifest manifest;
       const std::optional<StereoLayout> layout = LayoutOfListing(listing);
@@ -59,7 +58,7 @@ BaseImage BaseImageFinder::FromLayoutOrManifest(const ImageRecord& record) {
   return {std::nullopt,
           fmt::format("input image of {} not found under {} (neither a KITTI raw frame nor a "
                       "pair of the store's layout or manifest {})",
-                      ToString(record.id), root_, store_.attributes().split_path)};
+                      ToString(record.id), root_, store_.split_path())};
 }
 
 }  // namespace depth_hints

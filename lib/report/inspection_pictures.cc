@@ -296,7 +296,7 @@ WrittenPictures WriteInspectionPictures(const HintStoreReader& store,
     SheetExtras extras;
     std::string confidence;
     if (store.HasConfidence()) {
-      extras.confidence_scale = store.attributes().confidence_scale;
+      extras.confidence_scale = store.confidence_scale();
       ConfidenceCurves curves;
       if (options.confidence_curves) {
         curves = options.confidence_curves(row);

@@ -150,6 +150,13 @@ HintStoreReader::~HintStoreReader() = default;
 const std::string& HintStoreReader::path() const { return impl_->path; }
 
 const StoreAttributes& HintStoreReader::attributes() const { return impl_->attributes; }
+const HintCamera& HintStoreReader::camera() const { return impl_->attributes.camera; }
+const SweepConfig& HintStoreReader::sweep() const { return impl_->attributes.sweep; }
+const std::string& HintStoreReader::source_root() const { return impl_->attributes.source_root; }
+const std::string& HintStoreReader::split_path() const { return impl_->attributes.split_path; }
+const std::string& HintStoreReader::confidence_scale() const {
+  return impl_->attributes.confidence_scale;
+}
 
 size_t HintStoreReader::size() const { return impl_->records.size(); }
 

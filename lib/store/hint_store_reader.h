@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "dataset/hint_camera.h"
 #include "fusion/fusion.h"
+#include "stereo/sweep_config.h"
 #include "store/hint_store.h"
 
 namespace depth_hints {
@@ -30,7 +32,16 @@ class HintStoreReader {
   HintStoreReader& operator=(const HintStoreReader&) = delete;
 
   const std::string& path() const;
+  // All root attributes; include store/store_attributes.h to use them.
   const StoreAttributes& attributes() const;
+  // The attributes most readers need, readable without store_attributes.h, so that a new root
+  // attribute does not recompile them: the hint camera, the sweep, the images' root, the split
+  // list (or manifest, or scanned layout) and the confidence scale (empty: no confidence).
+  const HintCamera& camera() const;
+  const SweepConfig& sweep() const;
+  const std::string& source_root() const;
+  const std::string& split_path() const;
+  const std::string& confidence_scale() const;
   size_t size() const;
   // The index entry of `row` as it was when the store was opened; throws std::out_of_range.
   const ImageRecord& record(size_t row) const;

@@ -9,7 +9,6 @@
 
 #include "cli_support.h"
 #include "store/hint_store_reader.h"
-#include "store/store_attributes.h"
 #include "test_support.h"
 
 namespace depth_hints {
@@ -57,7 +56,7 @@ TEST(Confidence, KeptThroughGenerateReadMergeReencodingAndVerify) {
   ASSERT_TRUE(c.HasConfidence());
   ASSERT_TRUE(a.HasConfidence());
   ASSERT_TRUE(b.HasConfidence());
-  EXPECT_EQ(a.attributes().confidence_scale, ConfidenceScale(ConfidenceSignal::kCombinedHole));
+  EXPECT_EQ(a.confidence_scale(), ConfidenceScale(ConfidenceSignal::kCombinedHole));
   ASSERT_EQ(a.size(), 8u);
   for (size_t row = 0; row < a.size(); ++row) {
     const cv::Mat confidence = a.ReadConfidence(row);

@@ -136,7 +136,7 @@ TEST_F(CrossCheckSample, TheModeIsMoreAccurateThanTheReferenceRule) {
   EXPECT_EQ(store.attributes().holes.rule, HoleRule::kCrossCheck);
   EXPECT_EQ(store.attributes().cross_check_pixels, kDefaultCrossCheckPixels);
   EXPECT_EQ(store.attributes().holes.min_confidence, kDefaultCrossCheckMinConfidence);
-  EXPECT_EQ(store.attributes().confidence_scale.rfind("cross-check: ", 0), 0u);
+  EXPECT_EQ(store.confidence_scale().rfind("cross-check: ", 0), 0u);
   const Accuracy ref = Score(reference, dir_ / "kitti"), mode = Score(cross, dir_ / "kitti");
   std::printf("reference: coverage %.4f EPE %.4f; cross-check: coverage %.4f EPE %.4f\n",
               ref.coverage(), ref.epe(), mode.coverage(), mode.epe());

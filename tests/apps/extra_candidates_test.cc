@@ -116,7 +116,7 @@ TEST_F(ExtraCandidatesOnSample, TheSyntheticTruthAloneWithNoSweepIsTheTruth) {
     ASSERT_EQ(record.status, ImageStatus::kDone) << record.error;
     const cv::Mat candidate = ExtraCandidateDisparity(
         ExtraCandidatePath(candidates.string(), record.id),
-        {store.attributes().camera.width, store.attributes().camera.height});
+        {store.camera().width, store.camera().height});
     const FusedHint hint = store.ReadHint(row);
     ASSERT_GT(cv::countNonZero(candidate > 0), 0);
     EXPECT_EQ(cv::countNonZero((hint.disparity != candidate) & (candidate > 0)), 0) << row;

@@ -76,8 +76,8 @@ TEST(Manifest, NamesEveryBadLineOnceAndDoesTheGoodOnes) {
 
   const HintStoreReader reader(store.string());
   ASSERT_EQ(reader.size(), 6u);
-  EXPECT_EQ(reader.attributes().split_path, fs::absolute(manifest).string());
-  EXPECT_EQ(reader.attributes().source_root, fs::absolute(manifest.parent_path()).string());
+  EXPECT_EQ(reader.split_path(), fs::absolute(manifest).string());
+  EXPECT_EQ(reader.source_root(), fs::absolute(manifest.parent_path()).string());
   const ImageRecord& calibrated = reader.record(0);
   EXPECT_EQ(calibrated.id, (ImageId{"calibrated", 0, Side::kLeft}));
   ASSERT_EQ(calibrated.status, ImageStatus::kDone);
@@ -175,7 +175,7 @@ TEST(Manifest, TheKittiRawLayoutIsAKittiRootWithASplit) {
     ASSERT_EQ(reader.size(), 4u) << inputs;
     EXPECT_EQ(reader.record(1).id,
               (ImageId{"2000_01_01/2000_01_01_drive_0001_sync", 0, Side::kRight}));
-    EXPECT_EQ(reader.attributes().source_root, fs::absolute(kitti).string());
+    EXPECT_EQ(reader.source_root(), fs::absolute(kitti).string());
   }
   EXPECT_NE(testing::RunDepthHints("generate --kitti-root " + kitti.string() + split +
                                        " --sides left --out " + (pairs / "h.h5").string(),

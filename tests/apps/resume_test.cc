@@ -18,7 +18,6 @@
 #include "small_disk.h"
 #include "store/hint_journal.h"
 #include "store/hint_store_reader.h"
-#include "store/store_attributes.h"
 #include "store_equality.h"
 #include "test_support.h"
 
@@ -269,13 +268,13 @@ TEST(Resume, ARestartKeepsTheCompleteStoreUntilTheNewOneIsComplete) {
   ASSERT_TRUE(fs::exists(store))
       << "the complete store was removed before its replacement was made";
   testing::ExpectSameImages(old_copy.string(), store.string());
-  EXPECT_TRUE(HintStoreReader(store.string()).attributes().confidence_scale.empty());
+  EXPECT_TRUE(HintStoreReader(store.string()).confidence_scale().empty());
   // The stopped --restart run is resumed by the same job without --restart.
   std::string output;
   ASSERT_EQ(testing::RunDepthHints(command, &output), 0) << output;
   const auto summary = nlohmann::json::parse(ReadText(sample.dir / "kept.summary.json"));
   EXPECT_GT(summary["images_resumed"].get<int>(), 0);
-  EXPECT_FALSE(HintStoreReader(store.string()).attributes().confidence_scale.empty());
+  EXPECT_FALSE(HintStoreReader(store.string()).confidence_scale().empty());
   EXPECT_FALSE(fs::exists(journal));
 }
 

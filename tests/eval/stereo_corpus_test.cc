@@ -13,7 +13,6 @@
 #include "eval/disparity_ground_truth.h"
 #include "eval/disparity_metrics.h"
 #include "store/hint_store_reader.h"
-#include "store/store_attributes.h"
 #include "test_support.h"
 
 namespace depth_hints {
@@ -55,8 +54,8 @@ TEST(StereoCorpusTest, Kitti2015NativeHintsAgainstDispOcc) {
   const fs::path root = SharedDir() / "data/kitti2015";
   const fs::path store_path = GenerateNative("kitti-2015", root, "corpus_kitti2015");
   const HintStoreReader store(store_path.string());
-  EXPECT_EQ(store.attributes().camera.width, 1242);
-  EXPECT_EQ(store.attributes().camera.height, 375);
+  EXPECT_EQ(store.camera().width, 1242);
+  EXPECT_EQ(store.camera().height, 375);
   ASSERT_EQ(store.size(), 6u);  // 3 frames, both sides
   const BadPixelRule rule = BadPixelRule::KittiD1();
   int64_t gt_pixels = 0, scored_pixels = 0;
@@ -131,7 +130,7 @@ TEST(StereoCorpusTest, Middlebury2014NativeHintsAgainstDisp0GT) {
   const fs::path scene = root / "2014-MiddEval3-trainingQ/Motorcycle";
   const cv::Mat truth = ReadPfmDisparity((scene / "disp0GT.pfm").string());
   ASSERT_EQ(truth.size(),
-            cv::Size(store.attributes().camera.width, store.attributes().camera.height));
+            cv::Size(store.camera().width, store.camera().height));
   const BadPixelRule rule = BadPixelRule::Middlebury(2.f);
   const DisparityScore score = ScoreDisparity(store.ReadDisparity(*row), truth, rule);
   PrintRow("Middlebury 2014 Motorcycle (Q)", score, rule);

@@ -118,7 +118,7 @@ TEST(HintStoreTest, DepthDisparityAndMaskFollowTheCameraAndNearestResize) {
   const cv::Size hint_size(1024, 320);
   const TestStore store = WriteTestStore(dir, hint_size, 1, 4);
   const HintStoreReader reader(store.path);
-  const HintCamera& camera = reader.attributes().camera;
+  const HintCamera& camera = reader.camera();
   const cv::Mat& raw = store.hints[0].disparity;
 
   cv::Mat expected_depth(hint_size, CV_32FC1), expected_disparity(hint_size, CV_32FC1);
@@ -412,7 +412,7 @@ TEST(HintStoreTest, ConfidenceRoundTripsAndAMinimumConfidenceRemovesHints) {
   }
   const HintStoreReader reader(path);
   ASSERT_TRUE(reader.HasConfidence());
-  EXPECT_EQ(reader.attributes().confidence_scale, attributes.confidence_scale);
+  EXPECT_EQ(reader.confidence_scale(), attributes.confidence_scale);
   for (size_t row = 0; row < hints.size(); ++row) {
     EXPECT_TRUE(SameImage(reader.ReadHint(row).confidence, hints[row].confidence)) << row;
     EXPECT_TRUE(SameImage(reader.ReadConfidence(row), hints[row].confidence)) << row;

@@ -72,8 +72,8 @@ TEST(Png16ExportTest, RoundTripsTheStoresDisparityAndDepth) {
     EXPECT_EQ(json["height"], size.height);
     EXPECT_EQ(json["disparity_scale"], 256);
     const float fx = json["fx"], baseline = json["baseline"];
-    EXPECT_EQ(fx, reader.attributes().camera.fx);
-    EXPECT_EQ(baseline, reader.attributes().camera.baseline);
+    EXPECT_EQ(fx, reader.camera().fx);
+    EXPECT_EQ(baseline, reader.camera().baseline);
     EXPECT_EQ(json["calibration"].is_null(), !record.calibration.has_value());
     const cv::Mat metric = record.calibration ? reader.ReadMetricDepth(row) : cv::Mat();
     int holes = 0;
