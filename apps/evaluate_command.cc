@@ -53,8 +53,7 @@ int ReportFailures(const ImageEvaluations& images) {
 
 int EvaluateDisparity(const EvaluateArgs& args, const HintStoreReader& store, StereoLayout layout,
                       ProgressReporter* progress) {
-  const std::string root =
-      args.kitti_root.empty() ? store.source_root() : args.kitti_root;
+  const std::string root = args.kitti_root.empty() ? store.source_root() : args.kitti_root;
   const DisparityEvaluation evaluation = EvaluateStoreDisparity(store, layout, root, progress);
   if (args.json) {
     fmt::print("{}\n", DisparityEvaluationJson(evaluation)
@@ -75,8 +74,7 @@ int EvaluateConfidence(const EvaluateArgs& args, const HintStoreReader& store, S
                                "--confidence scores the store's confidence, not sources: without "
                                "--per-setting and --reference-hints");
   }
-  const std::string root =
-      args.kitti_root.empty() ? store.source_root() : args.kitti_root;
+  const std::string root = args.kitti_root.empty() ? store.source_root() : args.kitti_root;
   DepthProtocol protocol;
   protocol.garg_crop = !args.no_crop;
   const ConfidenceEvaluation evaluation =

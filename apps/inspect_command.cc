@@ -80,8 +80,7 @@ int Run(const InspectArgs& args) {
     picture_options.overwrite = args.overwrite;
     picture_options.kitti_root = args.kitti_root;
     picture_options.rows = PictureRows(inspection);
-    const std::string truth_root =
-        args.kitti_root.empty() ? store.source_root() : args.kitti_root;
+    const std::string truth_root = args.kitti_root.empty() ? store.source_root() : args.kitti_root;
     if (store.HasConfidence()) {
       picture_options.confidence_curves = GroundTruthConfidenceCurves(store, truth_root);
     }

@@ -115,12 +115,10 @@ Picture DrawPicture(const PictureArgs& args, FileSet& inputs) {
 
   std::optional<HintErrorMap> truth;
   if (!args.no_truth) {
-    const std::string root =
-        args.kitti_root.empty() ? store.source_root() : args.kitti_root;
+    const std::string root = args.kitti_root.empty() ? store.source_root() : args.kitti_root;
     try {
       truth = HintErrorAgainstTruth(
-          store, row,
-          LayoutOfListing(store.split_path()).value_or(StereoLayout::kKittiRaw), root);
+          store, row, LayoutOfListing(store.split_path()).value_or(StereoLayout::kKittiRaw), root);
     } catch (const GroundTruthError& error) {
       std::cerr << "picture: no ground-truth overlay: " << error.what() << "\n";
     } catch (const CalibrationError& error) {

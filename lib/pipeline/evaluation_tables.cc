@@ -64,8 +64,7 @@ std::vector<ReportTable> DisparityTables(const HintStoreReader& store, StereoLay
 }  // namespace
 
 std::vector<ReportTable> EvaluationTables(const HintStoreReader& store, const std::string& root) {
-  const StereoLayout layout =
-      LayoutOfListing(store.split_path()).value_or(StereoLayout::kKittiRaw);
+  const StereoLayout layout = LayoutOfListing(store.split_path()).value_or(StereoLayout::kKittiRaw);
   switch (layout) {
     case StereoLayout::kKittiRaw:
       return LidarTables(store, root);

@@ -32,8 +32,7 @@ LineChart CurveChart(const ConfidenceErrorCurve& curve) {
 
 ConfidenceCurvesOf GroundTruthConfidenceCurves(const HintStoreReader& store,
                                                const std::string& root) {
-  const StereoLayout layout =
-      LayoutOfListing(store.split_path()).value_or(StereoLayout::kKittiRaw);
+  const StereoLayout layout = LayoutOfListing(store.split_path()).value_or(StereoLayout::kKittiRaw);
   const DepthProtocol protocol;
   auto calibrations = std::make_shared<KittiCalibrationCache>(root);
   const std::string against = ConfidenceProtocolDescription(layout, root, protocol);

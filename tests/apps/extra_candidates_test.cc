@@ -114,9 +114,9 @@ TEST_F(ExtraCandidatesOnSample, TheSyntheticTruthAloneWithNoSweepIsTheTruth) {
   for (size_t row = 0; row < store.size(); ++row) {
     const ImageRecord& record = store.record(row);
     ASSERT_EQ(record.status, ImageStatus::kDone) << record.error;
-    const cv::Mat candidate = ExtraCandidateDisparity(
-        ExtraCandidatePath(candidates.string(), record.id),
-        {store.camera().width, store.camera().height});
+    const cv::Mat candidate =
+        ExtraCandidateDisparity(ExtraCandidatePath(candidates.string(), record.id),
+                                {store.camera().width, store.camera().height});
     const FusedHint hint = store.ReadHint(row);
     ASSERT_GT(cv::countNonZero(candidate > 0), 0);
     EXPECT_EQ(cv::countNonZero((hint.disparity != candidate) & (candidate > 0)), 0) << row;

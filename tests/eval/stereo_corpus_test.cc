@@ -129,8 +129,7 @@ TEST(StereoCorpusTest, Middlebury2014NativeHintsAgainstDisp0GT) {
   ASSERT_TRUE(row);
   const fs::path scene = root / "2014-MiddEval3-trainingQ/Motorcycle";
   const cv::Mat truth = ReadPfmDisparity((scene / "disp0GT.pfm").string());
-  ASSERT_EQ(truth.size(),
-            cv::Size(store.camera().width, store.camera().height));
+  ASSERT_EQ(truth.size(), cv::Size(store.camera().width, store.camera().height));
   const BadPixelRule rule = BadPixelRule::Middlebury(2.f);
   const DisparityScore score = ScoreDisparity(store.ReadDisparity(*row), truth, rule);
   PrintRow("Middlebury 2014 Motorcycle (Q)", score, rule);
