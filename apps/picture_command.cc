@@ -26,6 +26,7 @@ struct PictureArgs {
   std::string units = "disparity";
   std::string range;  // "LOW:HIGH"; empty: automatic
   std::string colour_map = "magma";
+  std::string no_hint_colour = "black";
   bool no_title = false, no_truth = false, overwrite = false;
   std::string compare;  // another store of the same hint size; empty: none
 };
@@ -111,7 +112,9 @@ Picture DrawPicture(const PictureArgs& args, FileSet& inputs) {
     panels.push_back({"hint of " + args.compare, HintValues(other, other_row, units).first});
     title = fmt::format("{}: {} above, {} below", ToString(record.id), args.store, args.compare);
   }
-  const HintPictureStyle style{ScaleOf(args, units, values), unit_label, !args.no_title};
+  // --no-hint-colour was checked when parsed.
+  const HintPictureStyle style{ScaleOf(args, units, values), unit_label, !args.no_title,
+                               ParseNoValueColour(args.no_hint_colour).value()};
 
   std::optional<HintErrorMap> truth;
   if (!args.no_truth) {
@@ -170,6 +173,14 @@ void AddPictureCommand(CLI::App& app, int* status) {
                       "percentile of the image's values; depth: 1st to 99th)");
   command->add_option("--colormap", args->colour_map, "colour map")
       ->check(CLI::IsMember(ColourMapNames()))
+      ->capture_default_str();
+  command
+      ->add_option("--no-hint-colour", args->no_hint_colour,
+                   "colour of the pixels without a hint: black, white, gray or #rrggbb (the far "
+                   "end of magma and inferno is nearly black)")
+      ->check([](const std::string& text) -> std::string {
+        return ParseNoValueColour(text) ? "" : "not black, white, gray or #rrggbb";
+      })
       ->capture_default_str();
   command->add_flag("--no-title", args->no_title, "no title line (for a figure with a caption)");
   command->add_flag("--no-truth", args->no_truth, "no ground-truth error overlay");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
@@ -14,10 +15,13 @@ struct NamedColourMap {
   const char* name;
   int opencv_map;  // -1: gray
 };
-const NamedColourMap kColourMaps[] = {
-    {"magma", cv::COLORMAP_MAGMA}, {"viridis", cv::COLORMAP_VIRIDIS},
-    {"inferno", cv::COLORMAP_INFERNO}, {"plasma", cv::COLORMAP_PLASMA},
-    {"turbo", cv::COLORMAP_TURBO}, {"jet", cv::COLORMAP_JET}, {"gray", -1}};
+const NamedColourMap kColourMaps[] = {{"magma", cv::COLORMAP_MAGMA},
+                                      {"viridis", cv::COLORMAP_VIRIDIS},
+                                      {"inferno", cv::COLORMAP_INFERNO},
+                                      {"plasma", cv::COLORMAP_PLASMA},
+                                      {"turbo", cv::COLORMAP_TURBO},
+                                      {"jet", cv::COLORMAP_JET},
+                                      {"gray", -1}};
 
 int OpenCvColourMap(const std::string& name) {
   for (const NamedColourMap& map : kColourMaps) {
@@ -76,7 +80,21 @@ const std::vector<std::string>& ColourMapNames() {
   return names;
 }
 
-cv::Mat ColourScale::Colour(const cv::Mat& values) const {
+std::optional<NoValueColour> ParseNoValueColour(const std::string& text) {
+  if (text == "black") return NoValueColour{text, cv::Scalar::all(0)};
+  if (text == "white") return NoValueColour{text, cv::Scalar::all(255)};
+  if (text == "gray") return NoValueColour{text, cv::Scalar::all(128)};
+  unsigned red = 0, green = 0, blue = 0;
+  char rest = 0;
+  if (text.size() == 7 &&
+      std::sscanf(text.c_str(), "#%2x%2x%2x%c", &red, &green, &blue, &rest) == 3 &&
+      text.find_first_not_of("#0123456789abcdefABCDEF") == std::string::npos) {
+    return NoValueColour{text, cv::Scalar(blue, green, red)};
+  }
+  return std::nullopt;
+}
+
+cv::Mat ColourScale::Colour(const cv::Mat& values, const NoValueColour& no_value) const {
   if (!(high > low)) {
     throw std::invalid_argument(fmt::format("colour range {}..{} is empty", low, high));
   }
@@ -103,7 +121,7 @@ cv::Mat ColourScale::Colour(const cv::Mat& values) const {
   } else {
     cv::applyColorMap(levels, coloured, opencv_map);
   }
-  coloured.setTo(cv::Scalar::all(0), none);
+  coloured.setTo(no_value.bgr, none);
   return coloured;
 }
 

@@ -156,7 +156,8 @@ cv::Mat DrawTruthOverlay(const cv::Mat& input, const cv::Mat& error, const Colou
     for (int x = 0; x < error.cols; ++x) {
       if (std::isnan(row[x])) continue;
       const cv::Vec3b c = colours.at<cv::Vec3b>(y, x);
-      const cv::Scalar colour = row[x] < 0 ? cv::Scalar(255, 255, 255) : cv::Scalar(c[0], c[1], c[2]);
+      const cv::Scalar colour =
+          row[x] < 0 ? cv::Scalar(255, 255, 255) : cv::Scalar(c[0], c[1], c[2]);
       cv::circle(canvas, {x * factor + factor / 2, y * factor + factor / 2}, radius, colour,
                  cv::FILLED);
     }
@@ -203,9 +204,9 @@ cv::Mat HintPicture(const std::string& title, const cv::Mat& input_rgb,
     cv::Mat values;
     panel.values.convertTo(values, CV_32F);
     const double coverage = static_cast<double>(cv::countNonZero(values > 0)) / size.area();
-    parts.push_back(Caption(width, fmt::format("{} (near is bright, black: none), coverage {:.1f} %",
-                                               panel.caption, 100 * coverage)));
-    parts.push_back(Enlarged(style.scale.Colour(values), factor));
+    parts.push_back(Caption(width, fmt::format("{} (near is bright, {}: none), coverage {:.1f} %",
+                                               panel.caption, style.no_hint.name, 100 * coverage)));
+    parts.push_back(Enlarged(style.scale.Colour(values, style.no_hint), factor));
   }
   parts.push_back(ScaleStrip(width, style.scale, style.unit_label));
   if (overlay != nullptr) {

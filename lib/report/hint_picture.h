@@ -38,9 +38,10 @@ struct TruthOverlay {
 };
 
 struct HintPictureStyle {
-  ColourScale scale;       // for every panel, so that they compare
-  std::string unit_label;  // written at the end of the colour bar, e.g. "px at 1024x320", "m"
-  bool title = true;       // false: no title line (a figure whose caption says it)
+  ColourScale scale;        // for every panel, so that they compare
+  std::string unit_label;   // written at the end of the colour bar, e.g. "px at 1024x320", "m"
+  bool title = true;        // false: no title line (a figure whose caption says it)
+  NoValueColour no_hint{};  // of the panels' pixels without a value
 };
 
 // A picture for people, BGR, at least 768 px wide, ready for cv::imwrite: the title (unless

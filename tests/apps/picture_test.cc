@@ -65,6 +65,19 @@ TEST(Picture, UnitsRangeColourMapTitleAndComparisonShapeThePicture) {
   EXPECT_NE(output.find("'5:2' is not LOW:HIGH"), std::string::npos) << output;
   EXPECT_EQ(picture(" --units metres", "bad").first, 1);
   EXPECT_EQ(picture(" --colormap rainbow", "bad").first, 1);
+  EXPECT_EQ(picture(" --no-hint-colour pink", "bad").first, 1);
+  EXPECT_NE(output.find("not black, white, gray or #rrggbb"), std::string::npos) << output;
+
+  // Pure green is in no colour map: where it appears, it marks the pixels without a hint.
+  const auto green_pixels = [](const cv::Mat& image) {
+    cv::Mat green;
+    cv::inRange(image, cv::Scalar(0, 255, 0), cv::Scalar(0, 255, 0), green);
+    return cv::countNonZero(green);
+  };
+  const auto [marked_status, marked] = picture(" --no-hint-colour '#00ff00'", "marked");
+  ASSERT_EQ(marked_status, 0) << output;
+  EXPECT_EQ(green_pixels(plain), 0);
+  EXPECT_GT(green_pixels(marked), 0) << "the sample's hints have holes";
   EXPECT_FALSE(fs::exists(dir / "bad.png"));
 }
 

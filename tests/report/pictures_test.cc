@@ -1,11 +1,11 @@
 // Charts, hint sheets and the picture folder of the inspect report.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <cmath>
+#include <fstream>
 #include <iterator>
-#include <set>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 
 #include "dataset/kitti_layout.h"
 #include "image/image_io.h"
@@ -185,7 +185,8 @@ TEST(ColourScale, NearIsBrightInEveryUnitAndValuesOutsideTheRangeSaturate) {
     seen.insert(std::vector<uchar>(coloured.datastart, coloured.dataend));
   }
   EXPECT_EQ(seen.size(), ColourMapNames().size());
-  const cv::Vec3b grey = ColourScale{MapUnits::kDisparity, 0.f, 6.f, "gray"}.Colour(values).at<cv::Vec3b>(0, 2);
+  const cv::Vec3b grey =
+      ColourScale{MapUnits::kDisparity, 0.f, 6.f, "gray"}.Colour(values).at<cv::Vec3b>(0, 2);
   EXPECT_TRUE(grey[0] == grey[1] && grey[1] == grey[2]) << grey;
   EXPECT_THROW(ColourScale({MapUnits::kDepth, 0.f, 1.f, "rainbow"}).Colour(values),
                std::invalid_argument);
@@ -207,6 +208,25 @@ TEST(ColourScale, TheAutomaticScaleSpansThePercentilesOfTheValues) {
   EXPECT_LT(empty.low, empty.high);
 }
 
+TEST(ColourScale, PixelsWithoutAValueTakeTheChosenColourElseBlack) {
+  const cv::Mat values = (cv::Mat_<float>(1, 4) << 0.f, std::nanf(""), 0.01f, 1.f);
+  const cv::Mat black = ColourScale{MapUnits::kDepth, 0.01f, 1.f, "magma"}.Colour(values);
+  EXPECT_EQ(black.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0));
+  EXPECT_LE(cv::norm(black.at<cv::Vec3b>(0, 3)), 5.0) << "the far end of magma is nearly black";
+
+  const std::optional<NoValueColour> orange = ParseNoValueColour("#FF8000");
+  ASSERT_TRUE(orange.has_value());
+  const cv::Mat marked = ColourScale{MapUnits::kDepth, 0.01f, 1.f, "magma"}.Colour(values, *orange);
+  EXPECT_EQ(marked.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 128, 255));  // BGR
+  EXPECT_EQ(marked.at<cv::Vec3b>(0, 1), cv::Vec3b(0, 128, 255));
+  EXPECT_EQ(marked.at<cv::Vec3b>(0, 3), black.at<cv::Vec3b>(0, 3)) << "values keep their colour";
+  EXPECT_EQ(ParseNoValueColour("white")->bgr, cv::Scalar::all(255));
+  EXPECT_EQ(ParseNoValueColour("gray")->bgr, cv::Scalar::all(128));
+  for (const char* bad : {"orange", "#ff80", "#ff80001", "ff8000", "#gg0000", "#+1+2+3", ""}) {
+    EXPECT_FALSE(ParseNoValueColour(bad).has_value()) << bad;
+  }
+}
+
 TEST(HintPicture, PanelsShareOneScaleAndTheTruthOverlayMarksPointsWithoutAHint) {
   cv::Mat input(16, 128, CV_8UC3, cv::Scalar(0, 255, 0));
   const cv::Mat near(16, 128, CV_32F, cv::Scalar(8.f)), far(16, 128, CV_32F, cv::Scalar(2.f));
@@ -215,7 +235,7 @@ TEST(HintPicture, PanelsShareOneScaleAndTheTruthOverlayMarksPointsWithoutAHint) 
   style.unit_label = "px";
   const cv::Mat one = HintPicture("title", input, {{"a", near}}, style);
   const cv::Mat two = HintPicture("title", input, {{"a", near}, {"b", far}}, style);
-  EXPECT_EQ(one.cols, 768);  // 128 px enlarged 6 times
+  EXPECT_EQ(one.cols, 768);                     // 128 px enlarged 6 times
   EXPECT_EQ(two.rows - one.rows, 16 * 6 + 26);  // a second map and its caption
   HintPictureStyle untitled = style;
   untitled.title = false;
