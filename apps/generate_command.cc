@@ -361,14 +361,12 @@ void ChooseInputs(GenerateArgs& args) {
   if (split_listed && args.sides != "both") {
     throw CLI::ValidationError("--sides", "a split list names the side of every image itself");
   }
-  if (args.image_ext != "auto" && !split_listed) {
+  options.image_extension = RequireValueNamed<ImageExtension>(args.image_ext, "--image-ext");
+  if (options.image_extension != ImageExtension::kAuto && !split_listed) {
     throw CLI::ValidationError("--image-ext",
                                "chooses among a KITTI raw tree's images (--kitti-root); a "
                                "manifest or layout names its files itself");
   }
-  options.image_extension = args.image_ext == "png"   ? ImageExtension::kPng
-                            : args.image_ext == "jpg" ? ImageExtension::kJpg
-                                                      : ImageExtension::kAuto;
   options.sides = args.sides == "left"    ? SideChoice::kLeft
                   : args.sides == "right" ? SideChoice::kRight
                                           : SideChoice::kBoth;
@@ -442,12 +440,9 @@ void AddGenerateCommand(CLI::App& app, int* status) {
   CLI::Option* kitti_root = command->add_option("--kitti-root", o.kitti_root,
                                                 "KITTI raw root (holds <date>/<drive>/...)");
   command->add_option("--split", o.split_path, "split list: '<sequence> <frame> <l|r>' lines");
-  command
-      ->add_option("--image-ext", args->image_ext,
-                   "which KITTI images to read: png, jpg (or .jpeg), or auto: the one that "
-                   "exists (a frame with both fails, naming them: their hints differ). The file "
-                   "read is recorded per row (inspect shows it)")
-      ->check(CLI::IsMember({"auto", "png", "jpg"}))
+  AddChoiceOption<ImageExtension>(command, "--image-ext", &args->image_ext,
+                                  "which KITTI images to read (the file read is recorded per row; "
+                                  "inspect shows it)")
       ->capture_default_str();
   CLI::Option* manifest =
       command->add_option("--manifest", o.manifest_path, "CSV of stereo pairs (see below)")

@@ -11,12 +11,14 @@
 namespace depth_hints::cli {
 namespace {
 
-// Writes the lines of the split list `split_path` that generate could make from `kitti_root`
-// (their pair there and readable) to `out_path`, and says how many were kept and dropped.
+// Writes the lines of the split list `split_path` that generate could make from `kitti_root` with
+// `extension` (their pair there and readable) to `out_path`, and says how many were kept and
+// dropped.
 void WritePresentLines(const std::string& kitti_root, const std::string& split_path,
-                       const std::string& out_path, const OutputRule& rule) {
+                       ImageExtension extension, const std::string& out_path,
+                       const OutputRule& rule) {
   const SplitList split = ReadSplitList(split_path);
-  const StereoManifest manifest = KittiRawManifest(kitti_root, split);
+  const StereoManifest manifest = KittiRawManifest(kitti_root, split, extension);
   std::string text;
   size_t kept = 0;
   for (const ManifestLine& line : manifest.lines) {
@@ -38,6 +40,7 @@ void AddSplitCommand(CLI::App& app, int* status) {
     std::string kitti_root;
     std::string out_path;
     std::string intersect_path;
+    std::string image_ext = "auto";
     bool overwrite = false;
   };
   auto args = std::make_shared<Args>();
@@ -46,9 +49,14 @@ void AddSplitCommand(CLI::App& app, int* status) {
       "Write a split list of every stereo frame (both sides) of a KITTI raw tree, or (--intersect) "
       "the lines of a split list whose images it holds");
   command->add_option("--kitti-root", args->kitti_root, "KITTI raw root")->required();
-  command->add_option("--intersect", args->intersect_path,
-                      "write only the lines of this split list whose images are there (and "
-                      "readable) under --kitti-root: the same text, in its order");
+  CLI::Option* intersect =
+      command->add_option("--intersect", args->intersect_path,
+                          "write only the lines of this split list whose images are there (and "
+                          "readable) under --kitti-root: the same text, in its order");
+  AddChoiceOption<ImageExtension>(command, "--image-ext", &args->image_ext,
+                                  "with --intersect, which images count, as generate's --image-ext")
+      ->capture_default_str()
+      ->needs(intersect);
   command->add_option("--out", args->out_path, "split list to write")
       ->required()
       ->check(InExistingFolder());
@@ -60,7 +68,9 @@ void AddSplitCommand(CLI::App& app, int* status) {
     rule.overwrite = args->overwrite;
     CheckOutputTarget(args->out_path, rule);
     if (!args->intersect_path.empty()) {
-      WritePresentLines(args->kitti_root, args->intersect_path, args->out_path, rule);
+      WritePresentLines(args->kitti_root, args->intersect_path,
+                        RequireValueNamed<ImageExtension>(args->image_ext, "--image-ext"),
+                        args->out_path, rule);
       *status = kExitOk;
       return;
     }

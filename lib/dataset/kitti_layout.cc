@@ -54,16 +54,24 @@ std::string KittiImageStem(const std::string& root, const std::string& sequence,
       .string();
 }
 
-const char* ImageExtensionName(ImageExtension extension) {
-  switch (extension) {
-    case ImageExtension::kPng:
-      return "png";
-    case ImageExtension::kJpg:
-      return "jpg";
-    case ImageExtension::kAuto:
-      break;
-  }
-  return "auto";
+template <>
+const Registry<ImageExtension>& RegistryOf<ImageExtension>() {
+  using Entry = NamedValue<ImageExtension>;
+  static const Registry<ImageExtension> registry =
+      MakeRegistry<ImageExtension>([](ImageExtension extension) {
+        switch (extension) {
+          case ImageExtension::kAuto:
+            return Entry{extension, "auto",
+                         "the one that exists (a frame with both fails, naming them: their hints "
+                         "differ)"};
+          case ImageExtension::kPng:
+            return Entry{extension, "png", ".png files"};
+          case ImageExtension::kJpg:
+            return Entry{extension, "jpg", ".jpg (or .jpeg) files"};
+        }
+        return Entry{};
+      });
+  return registry;
 }
 
 std::optional<std::string> FindKittiImage(const std::string& root, const std::string& sequence,
@@ -88,15 +96,32 @@ FoundImage FindKittiImageFile(const std::string& root, const std::string& sequen
   };
   const std::optional<std::string> png = existing({".png"});
   const std::optional<std::string> jpg = existing({".jpg", ".jpeg"});
+  // A name that is taken by something other than a file: said as such, not as missing.
+  const auto taken =
+      [&](std::initializer_list<const char*> extensions) -> std::optional<FoundImage> {
+    for (const char* candidate : extensions) {
+      const std::string path = stem + candidate;
+      std::error_code error;
+      if (!fs::exists(fs::symlink_status(path, error))) continue;
+      const fs::file_status target = fs::status(path, error);
+      const char* what = fs::is_directory(target) ? "is a folder, not an image file"
+                         : !fs::exists(target)    ? "is a link to nothing"
+                                                  : "is not a regular file";
+      return FoundImage{std::nullopt, fmt::format("{} {}", path, what)};
+    }
+    return std::nullopt;
+  };
   switch (extension) {
     case ImageExtension::kPng:
       if (png) return {png, {}};
+      if (auto entry = taken({".png"})) return *entry;
       return {std::nullopt, fmt::format("missing image {}.png{}", stem,
                                         jpg ? fmt::format(" ({} exists: --image-ext jpg reads it)",
                                                           fs::path(*jpg).filename().string())
                                             : "")};
     case ImageExtension::kJpg:
       if (jpg) return {jpg, {}};
+      if (auto entry = taken({".jpg", ".jpeg"})) return *entry;
       return {std::nullopt, fmt::format("missing image {}.jpg{}", stem,
                                         png ? " (a .png exists: --image-ext png reads it)" : "")};
     case ImageExtension::kAuto:
@@ -110,6 +135,7 @@ FoundImage FindKittiImageFile(const std::string& root, const std::string& sequen
   }
   if (png) return {png, {}};
   if (jpg) return {jpg, {}};
+  if (auto entry = taken({".png", ".jpg", ".jpeg"})) return *entry;
   return {std::nullopt, fmt::format("missing image {}.png (nor .jpg)", stem)};
 }
 

@@ -10,6 +10,7 @@
 #include "dataset/image_id.h"
 #include "dataset/split_list.h"
 #include "dataset/stereo_manifest.h"
+#include "util/closed_set.h"
 
 namespace depth_hints {
 
@@ -19,15 +20,17 @@ std::string KittiImageStem(const std::string& root, const std::string& sequence,
 
 // Which image files of a frame are read: .png, .jpg (or .jpeg), or the one that exists.
 enum class ImageExtension { kAuto, kPng, kJpg };
-// "auto", "png", "jpg".
-const char* ImageExtensionName(ImageExtension extension);
+// The registry (util/closed_set.h): "auto", "png", "jpg" as given to --image-ext, each with a line
+// for --help.
+template <>
+const Registry<ImageExtension>& RegistryOf<ImageExtension>();
 
 // The existing file for the frame: .png first, then .jpg, .jpeg; nullopt if none exists.
 std::optional<std::string> FindKittiImage(const std::string& root, const std::string& sequence,
                                           int frame, Side camera);
 
-// The file of the frame with the chosen extension, or why there is none: the file that was
-// looked for is missing, or (kAuto) both a .png and a .jpg exist and the choice is the user's.
+// The file of the frame with the chosen extension, or why there is none: missing, its name taken by
+// a folder or a broken link, or (kAuto) both a .png and a .jpg exist and the choice is the user's.
 struct FoundImage {
   std::optional<std::string> path;
   std::string error;  // set when path is not

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli_support.h"
+#include "dataset/kitti_layout.h"
 #include "dataset/stereo_manifest.h"
 #include "fusion/fusion_options.h"
 #include "stereo/sgbm_sweep.h"
@@ -42,6 +43,7 @@ TEST(ClosedSets, EveryValueRoundTripsThroughItsName) {
   ExpectWholeRegistry<StoreCodec>("codecs");
   ExpectWholeRegistry<ExportFormat>("export formats");
   ExpectWholeRegistry<StereoLayout>("layouts");
+  ExpectWholeRegistry<ImageExtension>("image extensions");
 }
 
 // The help of `command` lists every value of Enum with its description after `flag`.
@@ -75,6 +77,8 @@ TEST(ClosedSets, TheHelpListsEveryValueOfEverySet) {
   ExpectHelpLists<MatcherKind>("bench", "--matcher");
   ExpectHelpLists<StoreCodec>("merge", "--codec");
   ExpectHelpLists<ExportFormat>("export", "--format");
+  ExpectHelpLists<ImageExtension>("generate", "--image-ext");
+  ExpectHelpLists<ImageExtension>("split", "--image-ext");
 }
 
 }  // namespace

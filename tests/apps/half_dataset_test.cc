@@ -77,6 +77,41 @@ TEST(HalfDataset, SplitIntersectKeepsThePresentLinesAsTheyAreInOrder) {
   EXPECT_NE(output.find("3 dropped"), std::string::npos) << output;
 }
 
+TEST(HalfDataset, SplitIntersectWithImageExtCountsTheChosenCopies) {
+  const fs::path root = testing::MakeScratchDir("half_intersect_ext");
+  ASSERT_TRUE(testing::MakeSampleTree(root, 2));
+  for (const char* camera : {"image_02", "image_03"}) {  // frame 0 also as .jpg
+    fs::path jpg = Frame(root, 0, camera);
+    fs::copy_file(Frame(root, 0, camera), jpg.replace_extension(".jpg"));
+  }
+  const fs::path split = root / "split.txt";
+  std::ofstream(split) << "2000_01_01/2000_01_01_drive_0001_sync 0 l\n"
+                          "2000_01_01/2000_01_01_drive_0001_sync 1 l\n";
+  std::string output;
+  const auto intersect = [&](const std::string& options) {
+    const fs::path out = root / "present.txt";
+    fs::remove(out);
+    EXPECT_EQ(testing::RunDepthHints("split --kitti-root " + root.string() + " --intersect " +
+                                         split.string() + " --out " + out.string() + options,
+                                     &output),
+              0)
+        << output;
+    return ReadText(out);
+  };
+  // auto: frame 0 has both copies, which generate refuses to choose between.
+  EXPECT_EQ(intersect(""), "2000_01_01/2000_01_01_drive_0001_sync 1 l\n");
+  EXPECT_EQ(intersect(" --image-ext png"),
+            "2000_01_01/2000_01_01_drive_0001_sync 0 l\n"
+            "2000_01_01/2000_01_01_drive_0001_sync 1 l\n");
+  EXPECT_EQ(intersect(" --image-ext jpg"), "2000_01_01/2000_01_01_drive_0001_sync 0 l\n");
+  EXPECT_NE(testing::RunDepthHints("split --kitti-root " + root.string() + " --out " +
+                                       (root / "all.txt").string() + " --image-ext jpg",
+                                   &output),
+            0)
+      << "--image-ext only chooses among the lines of --intersect";
+  EXPECT_NE(output.find("--intersect"), std::string::npos) << output;
+}
+
 TEST(HalfDataset, RerunAfterTheImagesArriveSaysRetryFailedMakesThem) {
   const fs::path root = testing::MakeScratchDir("half_arrive");
   const fs::path kitti = root / "kitti";

@@ -113,6 +113,30 @@ TEST(KittiRawManifest, FromASplitList) {
   EXPECT_EQ(manifest.lines[1].text, "not a split line at all");
 }
 
+TEST(FindKittiImageFile, ANameTakenByAFolderOrADeadLinkIsSaidSoNotCalledMissing) {
+  const fs::path root = testing::MakeScratchDir("taken_image_names");
+  const std::string sequence = "2011_09_26/2011_09_26_drive_0001_sync";
+  const fs::path data = root / sequence / "image_02" / "data";
+  fs::create_directories(data / "0000000000.png");
+  fs::create_symlink(data / "nowhere.jpg", data / "0000000001.jpg");
+  for (const ImageExtension extension : {ImageExtension::kAuto, ImageExtension::kPng}) {
+    const FoundImage folder =
+        FindKittiImageFile(root.string(), sequence, 0, Side::kLeft, extension);
+    EXPECT_FALSE(folder.path);
+    EXPECT_NE(folder.error.find("0000000000.png is a folder, not an image file"), std::string::npos)
+        << folder.error;
+    EXPECT_EQ(folder.error.find("missing"), std::string::npos) << folder.error;
+  }
+  const FoundImage link =
+      FindKittiImageFile(root.string(), sequence, 1, Side::kLeft, ImageExtension::kJpg);
+  EXPECT_FALSE(link.path);
+  EXPECT_NE(link.error.find("0000000001.jpg is a link to nothing"), std::string::npos)
+      << link.error;
+  const FoundImage absent =
+      FindKittiImageFile(root.string(), sequence, 2, Side::kLeft, ImageExtension::kAuto);
+  EXPECT_NE(absent.error.find("missing image"), std::string::npos) << absent.error;
+}
+
 TEST(KittiRawManifest, FindsEveryImageOfTheSharedTree) {
   DEPTH_HINTS_REQUIRE_SHARED();
   const std::string root = (testing::SharedDir() / "data" / "kitti_raw").string();
