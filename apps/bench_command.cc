@@ -45,8 +45,8 @@ void AddBenchCommand(CLI::App& app, int* status) {
     args->options.hint_size = ParseSize(args->size);
     args->options.matcher = RequireValueNamed<MatcherKind>(args->matcher, "matcher");
     const BenchmarkResult r = RunBenchmark(args->options);
-    fmt::print("bench: {} images at {}, {} distinct SGBM runs each, {} threads\n", r.images,
-               args->size, r.runs_per_image, r.threads);
+    fmt::print("bench: {} images at {}, {} distinct SGBM runs each, {} thread{}\n", r.images,
+               args->size, r.runs_per_image, r.threads, r.threads == 1 ? "" : "s");
     fmt::print("  (a) bare OpenCV SGBM runs            {:7.3f} images/s\n",
                r.sgbm_images_per_second);
     fmt::print("  (b) whole pipeline, {:6} matcher   {:7.3f} images/s   (b)/(a) {:5.2f}\n",
